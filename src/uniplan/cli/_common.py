@@ -1,0 +1,130 @@
+"""Shared plumbing for the command-line layer (kept light: typer, rich and stdlib only).
+
+Conventions (DESIGN.md, Interfaces):
+
+* ``--json`` prints exactly one JSON object on stdout and nothing else there;
+  progress, logs and warnings go to stderr.
+* A :class:`~uniplan.errors.UniplanError` becomes a one-line message on stderr and exit
+  code 2 (with ``--json`` also ``{"error": "..."}`` on stdout). No traceback.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+import math
+import sys
+from collections.abc import Callable
+from typing import Annotated, Any, TypeVar
+
+import typer
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+JsonOption = Annotated[
+    bool, typer.Option("--json", help="Print exactly one JSON object on stdout.")
+]
+
+EXIT_USAGE = 2
+
+
+def _json_default(obj: Any) -> Any:
+    """Make numpy scalars/arrays and paths JSON-serialisable without importing numpy."""
+    if hasattr(obj, "tolist"):
+        return obj.tolist()
+    if hasattr(obj, "__fspath__"):
+        return str(obj)
+    if hasattr(obj, "to_json"):
+        return obj.to_json()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def _clean_floats(obj: Any) -> Any:
+    """Replace NaN/inf (not valid JSON) by None, recursively."""
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _clean_floats(v) for k, v in obj.items()}
+    if isinstance(obj, list | tuple):
+        return [_clean_floats(v) for v in obj]
+    return obj
+
+
+def print_json(obj: Any) -> None:
+    """Write one JSON object on stdout, followed by a newline."""
+    text = json.dumps(_clean_floats(json.loads(json.dumps(obj, default=_json_default))))
+    sys.stdout.write(text + "\n")
+    sys.stdout.flush()
+
+
+def stderr_console():
+    """A rich console on stderr (progress bars, warnings, human tables of errors)."""
+    from rich.console import Console
+
+    return Console(stderr=True)
+
+
+def stdout_console():
+    """A rich console on stdout, for human-readable tables."""
+    from rich.console import Console
+
+    return Console()
+
+
+def fail(message: str, as_json: bool = False) -> typer.Exit:
+    """Report a user error as one line (and as JSON if requested); return the Exit to raise."""
+    one_line = " ".join(str(message).split())
+    if as_json:
+        print_json({"error": one_line})
+    sys.stderr.write(f"error: {one_line}\n")
+    sys.stderr.flush()
+    return typer.Exit(code=EXIT_USAGE)
+
+
+def handle_errors(func: F) -> F:
+    """Decorate a command so that UniplanError exits 2 with a one-line message.
+
+    The decorated command must accept a keyword argument ``as_json`` (the ``--json``
+    flag) if it supports JSON output.
+    """
+
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        from uniplan.errors import UniplanError
+
+        as_json = bool(kwargs.get("as_json", False))
+        try:
+            return func(*args, **kwargs)
+        except UniplanError as exc:
+            raise fail(str(exc), as_json) from None
+        except KeyboardInterrupt:
+            sys.stderr.write("interrupted\n")
+            raise typer.Exit(code=130) from None
+
+    return wrapper  # type: ignore[return-value]
+
+
+def parse_cell(text: str, what: str = "cell") -> tuple[int, ...]:
+    """Parse ``"x,y"`` (or more coordinates) into a tuple of ints, with a clear error."""
+    from uniplan.errors import InputError
+
+    try:
+        parts = tuple(int(p) for p in text.split(","))
+    except ValueError:
+        raise InputError(f"{what} {text!r}: expected integers 'x,y'") from None
+    if len(parts) < 2:
+        raise InputError(f"{what} {text!r}: expected at least two coordinates 'x,y'")
+    return parts
+
+
+def parse_point(text: str, what: str = "point") -> tuple[float, float]:
+    """Parse a planar point ``"x,y"`` of reals."""
+    from uniplan.errors import InputError
+
+    try:
+        x, y = (float(p) for p in text.split(","))
+    except ValueError:
+        raise InputError(f"{what} {text!r}: expected two reals 'x,y'") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise InputError(f"{what} {text!r}: coordinates must be finite")
+    return x, y
