@@ -1,0 +1,227 @@
+"""Run a study: split the missing trials into tasks, execute them, store rows as they finish.
+
+Local execution runs the tasks one after another in this process (the engines spread
+each batch over all cores themselves) or, with ``workers > 1``, in a pool of processes;
+``scheduler=ADDRESS`` sends them to a Dask distributed cluster
+(:mod:`uniplan.study.dask_exec`). Whatever the executor, every finished task is committed
+to the store at once, so Ctrl-C, SIGTERM or SIGKILL lose at most the tasks in flight and
+the next run computes only what is missing. Results do not depend on the executor, the
+batch size or interruptions: each trial's result is a function of its condition and
+offset alone.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import enum
+import signal
+import threading
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from uniplan.study.spec import StudySpec
+from uniplan.study.store import ResultStore
+from uniplan.study.tasks import Task, TaskResult, make_tasks, run_task
+
+__all__ = ["RunOutcome", "StudyRun", "run_study"]
+
+
+class RunOutcome(enum.Enum):
+    COMPLETE = "complete"
+    INTERRUPTED = "interrupted"
+
+
+@dataclass(frozen=True)
+class StudyRun:
+    """What one ``run_study`` call did."""
+
+    name: str
+    db: str
+    outcome: RunOutcome
+    n_total: int
+    n_done: int
+    n_new: int
+    seconds: float
+    steps_executed: int
+    executor: str
+
+    def summary(self) -> str:
+        rate = self.steps_executed / self.seconds if self.seconds > 0 else 0.0
+        state = "complete" if self.outcome is RunOutcome.COMPLETE else "interrupted"
+        return (
+            f"study {self.name}: {state}, {self.n_done} of {self.n_total} trials stored "
+            f"({self.n_new} computed now in {self.seconds:.1f} s, {rate / 1e6:.1f} M steps/s) "
+            f"in {self.db}"
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "db": self.db,
+            "outcome": self.outcome.value,
+            "n_total": self.n_total,
+            "n_done": self.n_done,
+            "n_new": self.n_new,
+            "seconds": self.seconds,
+            "steps_executed": self.steps_executed,
+            "executor": self.executor,
+        }
+
+
+def run_study(
+    spec: StudySpec,
+    db: str | Path,
+    *,
+    scheduler: str | None = None,
+    client: Any = None,
+    workers: int = 1,
+    progress: bool = True,
+    on_task: Callable[[TaskResult], None] | None = None,
+) -> StudyRun:
+    """Run every trial of ``spec`` not yet stored in ``db``; return what was done.
+
+    Parameters
+    ----------
+    spec : the validated study spec.
+    db : path of the SQLite results store (created if absent; refused if it holds
+        another spec's results).
+    scheduler, client : a Dask scheduler address, or a ``distributed.Client``.
+    workers : local worker processes (1: run in this process).
+    progress : show a rich progress bar on stderr.
+    on_task : called after each task's rows are committed (tests use it).
+    """
+    with ResultStore(db, spec) as store:
+        done = {c.index: store.done_trials(c.index) for c in spec.conditions}
+        tasks = make_tasks(spec, done)
+        n_total = spec.trials * len(spec.conditions)
+        already = n_total - sum(len(t.trials) for t in tasks)
+        executor = "dask" if (scheduler or client) else ("processes" if workers > 1 else "local")
+        bar = _Progress(spec, n_total, already, enabled=progress)
+        stats = {"new": 0, "steps": 0}
+        t0 = time.perf_counter()
+
+        def finished(result: TaskResult) -> None:
+            store.add_batch(result.rows, result.seconds, executor)
+            steps = sum(r.steps if r.reached else spec.max_steps for r in result.rows)
+            stats["new"] += len(result.rows)
+            stats["steps"] += steps
+            bar.advance(len(result.rows), steps)
+            if on_task is not None:
+                on_task(result)
+
+        outcome = RunOutcome.COMPLETE
+        try:
+            with bar, _sigterm_as_interrupt():
+                for result in _execute(tasks, scheduler, client, workers):
+                    finished(result)
+        except KeyboardInterrupt:
+            outcome = RunOutcome.INTERRUPTED
+        n_done = store.count()
+    return StudyRun(
+        name=spec.name,
+        db=str(db),
+        outcome=outcome,
+        n_total=n_total,
+        n_done=n_done,
+        n_new=stats["new"],
+        seconds=time.perf_counter() - t0,
+        steps_executed=stats["steps"],
+        executor=executor,
+    )
+
+
+def _execute(tasks: list[Task], scheduler, client, workers: int) -> Iterator[TaskResult]:
+    if not tasks:
+        return iter(())
+    if scheduler is not None or client is not None:
+        from uniplan.study.dask_exec import run_on_dask
+
+        return run_on_dask(tasks, scheduler=scheduler, client=client)
+    if workers > 1:
+        return _run_in_processes(tasks, workers)
+    return (run_task(t) for t in tasks)
+
+
+def _run_in_processes(tasks: list[Task], workers: int) -> Iterator[TaskResult]:
+    import multiprocessing
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    ctx = multiprocessing.get_context("spawn")  # numba threads and fork do not mix
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=ctx)
+    try:
+        futures = [pool.submit(run_task, t) for t in tasks]
+        for fut in as_completed(futures):
+            yield fut.result()
+    finally:
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt() -> Iterator[None]:
+    """Treat SIGTERM like Ctrl-C (finished batches are already committed)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def handler(signum, frame):
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+class _Progress:
+    """A rich progress bar on stderr: trials done, steps/s, ETA."""
+
+    def __init__(self, spec: StudySpec, total: int, done: int, enabled: bool) -> None:
+        self.enabled = enabled
+        self.steps = 0
+        self.t0 = time.perf_counter()
+        if not enabled:
+            return
+        from rich.console import Console
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+            TimeRemainingColumn,
+        )
+
+        self.progress = Progress(
+            TextColumn("[bold]{task.description}"),
+            BarColumn(),
+            MofNCompleteColumn(),
+            TextColumn("trials"),
+            TextColumn("{task.fields[rate]}"),
+            TimeElapsedColumn(),
+            TextColumn("ETA"),
+            TimeRemainingColumn(),
+            console=Console(stderr=True),
+            transient=False,
+        )
+        self.task = self.progress.add_task(spec.name, total=total, completed=done, rate="")
+
+    def advance(self, n: int, steps: int) -> None:
+        self.steps += steps
+        if not self.enabled:
+            return
+        elapsed = max(time.perf_counter() - self.t0, 1e-9)
+        rate = f"{self.steps / elapsed / 1e6:,.1f} M steps/s"
+        self.progress.update(self.task, advance=n, rate=rate)
+
+    def __enter__(self) -> _Progress:
+        if self.enabled:
+            self.progress.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.enabled:
+            self.progress.stop()

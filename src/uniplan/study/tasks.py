@@ -1,0 +1,276 @@
+"""The adapter between studies and the engines: a task (one batch of trials) -> rows.
+
+This is the only module of :mod:`uniplan.study` that calls the engines, and it calls only
+their public API (``uniplan.worlds.load_world``, ``uniplan.problem.Problem``,
+``uniplan.engine.trials`` for discrete worlds; ``uniplan.planar.PlanarProblem`` and
+``uniplan.planar.planar_trials`` for planar worlds). A task is a plain frozen dataclass
+so it pickles to Dask workers; worlds and problems are cached per process.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from dataclasses import dataclass
+from typing import Any
+
+from uniplan.errors import SpecError
+from uniplan.study.spec import Condition, PlanSpec, StudySpec, WorldSpec
+from uniplan.study.store import TrialRow
+
+__all__ = [
+    "Task",
+    "TaskResult",
+    "is_planar",
+    "make_tasks",
+    "problem_for",
+    "run_task",
+    "source_for",
+    "typical_run",
+]
+
+
+@dataclass(frozen=True)
+class Task:
+    """One batch of trials of one condition: trial numbers, their offsets, the budget."""
+
+    condition: int
+    world: WorldSpec
+    source: str
+    plan: PlanSpec
+    trials: tuple[int, ...]
+    offsets: tuple[int, ...]
+    max_steps: int
+
+    @property
+    def key(self) -> str:
+        return f"uniplan-task-{self.condition}-{self.trials[0]}-{len(self.trials)}"
+
+
+@dataclass(frozen=True)
+class TaskResult:
+    """Rows of a finished task, and the seconds its computation took."""
+
+    rows: tuple[TrialRow, ...]
+    seconds: float
+
+
+def make_tasks(spec: StudySpec, done: dict[int, set[int]]) -> list[Task]:
+    """Split the trials not yet in ``done`` into batches of ``spec.batch`` trials."""
+    tasks = []
+    for cond in spec.conditions:
+        todo = [i for i in range(1, spec.trials + 1) if i not in done.get(cond.index, ())]
+        for k in range(0, len(todo), spec.batch):
+            chunk = tuple(todo[k : k + spec.batch])
+            tasks.append(_task(spec, cond, chunk))
+    return tasks
+
+
+def _task(spec: StudySpec, cond: Condition, trials: tuple[int, ...]) -> Task:
+    return Task(
+        condition=cond.index,
+        world=cond.world,
+        source=cond.source,
+        plan=cond.plan,
+        trials=trials,
+        offsets=tuple(spec.offset_of(i) for i in trials),
+        max_steps=spec.max_steps,
+    )
+
+
+def run_task(task: Task) -> TaskResult:
+    """Run one batch of trials with the real engine and return its rows."""
+    t0 = time.perf_counter()
+    if is_planar(task.world):
+        result = _planar_trials(task)
+    else:
+        result = _discrete_trials(task)
+    seconds = time.perf_counter() - t0
+    rows = _rows(task, result)
+    return TaskResult(rows=rows, seconds=seconds)
+
+
+def _rows(task: Task, result: Any) -> tuple[TrialRow, ...]:
+    """TrialSet arrays -> rows; checks the engine returned the offsets asked for."""
+    offsets = [int(o) for o in result.offsets]
+    if offsets != list(task.offsets):
+        raise RuntimeError(f"engine returned offsets {offsets[:3]}..., expected the task's")
+    rows = []
+    for trial, off, steps, reached, visited in zip(
+        task.trials, offsets, result.steps, result.reached, result.visited, strict=True
+    ):
+        rows.append(
+            TrialRow(
+                condition=task.condition,
+                trial=trial,
+                offset=off,
+                steps=int(steps) if bool(reached) else None,
+                reached=bool(reached),
+                visited=int(visited),
+            )
+        )
+    return tuple(rows)
+
+
+# ------------------------------------------------------------------ sources and worlds
+@functools.lru_cache(maxsize=32)
+def source_for(name: str):
+    """A DigitSource from a study's source string, e.g. ``pi`` or ``random:seed=7``."""
+    from uniplan.digits import get_source
+
+    base, _, rest = name.partition(":")
+    if not rest:
+        return get_source(base)
+    kwargs: dict[str, Any] = {}
+    for part in rest.split(":"):
+        key, eq, value = part.partition("=")
+        if not eq:
+            return get_source(name)  # e.g. file:path/to/digits.txt
+        kwargs[key] = int(value) if value.lstrip("-").isdigit() else value
+    return get_source(base, **kwargs)
+
+
+@functools.lru_cache(maxsize=16)
+def _load(spec: str):
+    from uniplan.worlds import load_world
+
+    return load_world(spec)
+
+
+def is_planar(world: WorldSpec) -> bool:
+    """Whether the world spec loads to a planar (continuous) world."""
+    from uniplan.planar import PlanarWorld
+
+    return isinstance(_load(world.spec), PlanarWorld)
+
+
+@functools.lru_cache(maxsize=16)
+def problem_for(world: WorldSpec, collision: str = "endpoint"):
+    """The planning problem of a study world (cached per process)."""
+    loaded = _load(world.spec)
+    if is_planar(world):
+        from uniplan.planar import PlanarProblem
+
+        start = world.start if world.start is not None else loaded.start
+        goal = world.goal if world.goal is not None else loaded.goal
+        radius = world.goal_radius if world.goal_radius is not None else loaded.goal_radius
+        if isinstance(start, str) or isinstance(goal, str):
+            raise SpecError(f"world {world.name!r}: planar start/goal must be [x, y] points")
+        return PlanarProblem(loaded, start, goal, radius, collision=collision)
+    from uniplan.problem import Problem
+
+    start = _cell(loaded, world.start, getattr(loaded, "start_cell", None), world, "start")
+    goal = _cell(loaded, world.goal, getattr(loaded, "goal_cells", None), world, "goal")
+    problem = Problem(loaded, start, goal)
+    problem.require_reachable()
+    return problem
+
+
+def _cell(loaded, place, mark, world: WorldSpec, what: str):
+    if place is None:
+        if mark is None:
+            raise SpecError(f"world {world.name!r}: no {what} given and the map has no mark")
+        return mark
+    if isinstance(place, str):
+        return corner_cell(loaded, place)
+    return tuple(int(v) for v in place)
+
+
+def corner_cell(world, corner: str) -> tuple[int, int]:
+    """The free cell nearest (Manhattan) to a corner of the map; ties: lowest state."""
+    cells = [world.cell_of(s) for s in range(world.n_states)]
+    if any(len(c) != 2 for c in cells[:1]):
+        raise SpecError(f"corner {corner!r} needs a 2-D grid world")
+    width = getattr(world, "width", None) or 1 + max(c[0] for c in cells)
+    height = getattr(world, "height", None) or 1 + max(c[1] for c in cells)
+    cx = 0 if corner.endswith("left") else width - 1
+    cy = 0 if corner.startswith("top") else height - 1
+    best = min(range(len(cells)), key=lambda s: (abs(cells[s][0] - cx) + abs(cells[s][1] - cy), s))
+    return tuple(int(v) for v in cells[best])
+
+
+# ------------------------------------------------------------------ engine calls
+def _discrete_trials(task: Task):
+    import numpy as np
+
+    from uniplan.engine import trials
+
+    if task.plan.kind != "rich":
+        raise SpecError(
+            f"plan {task.plan.label!r} needs a planar world; {task.world.name!r} is discrete"
+        )
+    problem = problem_for(task.world)
+    kwargs = {}
+    if task.plan.action_map is not None:
+        kwargs["action_map"] = _action_map(task.plan.action_map)
+    return trials(
+        problem,
+        source_for(task.source),
+        n=len(task.offsets),
+        max_steps=task.max_steps,
+        offsets=np.asarray(task.offsets, dtype=np.int64),
+        progress=None,
+        **kwargs,
+    )
+
+
+def _action_map(digits: tuple[int, ...]):
+    from uniplan.plans import ActionMap
+
+    return ActionMap(list(digits))
+
+
+def _planar_trials(task: Task):
+    import numpy as np
+
+    from uniplan.planar import planar_trials
+
+    if task.plan.kind == "rich":
+        raise SpecError(f"world {task.world.name!r} is planar: use scale-free, dynamic or fixed")
+    problem = problem_for(task.world, task.plan.collision)
+    return planar_trials(
+        problem,
+        task.plan.kind,
+        source_for(task.source),
+        n=len(task.offsets),
+        max_steps=task.max_steps,
+        offsets=np.asarray(task.offsets, dtype=np.int64),
+        **_planar_params(task.plan),
+    )
+
+
+def _planar_params(plan: PlanSpec) -> dict[str, float]:
+    params: dict[str, float] = {}
+    if plan.kind == "scale-free":
+        params["w"] = plan.w
+    if plan.s0 is not None:
+        params["s0"] = plan.s0
+    if plan.kind == "fixed":
+        params["s"] = plan.s
+    return params
+
+
+def typical_run(cond: Condition, offset: int, max_steps: int):
+    """Re-run one trial with its trajectory recorded (for the Figure 5 style drawing).
+
+    Returns ``(problem, result)``; ``max_steps`` caps the recorded length (a long
+    Champernowne run is drawn as its first ``max_steps`` steps, as the paper does).
+    """
+    problem = problem_for(cond.world, cond.plan.collision)
+    source = source_for(cond.source)
+    if is_planar(cond.world):
+        from uniplan import planar
+
+        factory = {"scale-free": planar.ScaleFreePlan, "dynamic": planar.DynamicStepPlan}
+        if cond.plan.kind == "fixed":
+            plan = planar.FixedStepPlan(source, offset=offset, s=cond.plan.s)
+        else:
+            params = {"w": cond.plan.w} if cond.plan.kind == "scale-free" else {}
+            plan = factory[cond.plan.kind](source, offset=offset, s0=cond.plan.s0, **params)
+        return problem, planar.run_planar(problem, plan, max_steps, record_trajectory=True)
+    from uniplan.engine import run
+    from uniplan.plans import RichPlan
+
+    amap = None if cond.plan.action_map is None else _action_map(cond.plan.action_map)
+    plan = RichPlan(source, offset=offset, action_map=amap)
+    return problem, run(problem, plan, max_steps, record_trajectory=True, record_visits=True)

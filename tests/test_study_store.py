@@ -1,0 +1,85 @@
+"""The SQLite results store: atomic batches, refusing foreign specs, exports."""
+
+from __future__ import annotations
+
+import csv
+import sqlite3
+
+import pytest
+
+from uniplan.study.spec import parse_spec
+from uniplan.study.store import ResultStore, StoreMismatchError, TrialRow
+from uniplan.study.tasks import make_tasks
+
+SPEC = """\
+name = "store-test"
+trials = 5
+spacing = 10
+max_steps = 100
+batch = 2
+sources = ["pi"]
+[[worlds]]
+spec = "random:8x8:density=0.1:seed=1"
+"""
+
+
+def _rows(cond, trials, steps):
+    return [
+        TrialRow(cond, t, (t - 1) * 10, s, s is not None, 3)
+        for t, s in zip(trials, steps, strict=True)
+    ]
+
+
+def test_rows_round_trip_and_wal(tmp_path):
+    spec = parse_spec(SPEC)
+    db = tmp_path / "r.sqlite"
+    with ResultStore(db, spec) as store:
+        store.add_batch(_rows(0, [1, 2], [7, None]), seconds=0.5)
+        assert store.done_trials(0) == {1, 2}
+        assert store.rows()[1].steps is None and not store.rows()[1].reached
+        assert store.timing()["steps_executed"] == 7 + 100
+    mode = sqlite3.connect(db).execute("PRAGMA journal_mode").fetchone()[0]
+    assert mode == "wal"
+    again = ResultStore.open_existing(db)
+    assert again.spec.spec_hash == spec.spec_hash and again.count() == 2
+    again.close()
+
+
+def test_duplicate_trial_rolls_back_whole_batch(tmp_path):
+    spec = parse_spec(SPEC)
+    with ResultStore(tmp_path / "r.sqlite", spec) as store:
+        store.add_batch(_rows(0, [1], [5]))
+        with pytest.raises(sqlite3.IntegrityError):
+            store.add_batch(_rows(0, [2, 1], [6, 5]))
+        assert store.done_trials(0) == {1}  # trial 2 was not half-written
+
+
+def test_make_tasks_skips_done_trials():
+    spec = parse_spec(SPEC)
+    tasks = make_tasks(spec, {0: {1, 2, 4}})
+    assert [t.trials for t in tasks] == [(3, 5)]
+    assert tasks[0].offsets == (20, 40)
+    assert [t.trials for t in make_tasks(spec, {})] == [(1, 2), (3, 4), (5,)]
+
+
+def test_other_spec_is_refused(tmp_path):
+    db = tmp_path / "r.sqlite"
+    ResultStore(db, parse_spec(SPEC)).close()
+    other = parse_spec(SPEC.replace("spacing = 10", "spacing = 11"))
+    with pytest.raises(StoreMismatchError, match="refusing to mix"):
+        ResultStore(db, other)
+    (tmp_path / "junk.sqlite").write_text("not a database at all" * 100)
+    with pytest.raises(Exception, match="not a uniplan results database"):
+        ResultStore(tmp_path / "junk.sqlite", other)
+
+
+def test_csv_and_parquet_exports(tmp_path):
+    spec = parse_spec(SPEC)
+    with ResultStore(tmp_path / "r.sqlite", spec) as store:
+        store.add_batch(_rows(0, [2, 1], [9, None]))
+        rows = list(csv.DictReader(store.export_csv(tmp_path / "t.csv").open()))
+        assert [r["trial"] for r in rows] == ["1", "2"] and rows[0]["steps"] == ""
+        pq = pytest.importorskip("pyarrow.parquet")
+        table = pq.read_table(store.export_parquet(tmp_path / "t.parquet"))
+        assert table.column("steps").to_pylist() == [None, 9]
+        assert b"uniplan_spec" in table.schema.metadata
