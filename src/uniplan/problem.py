@@ -1,0 +1,185 @@
+"""The planning instance P = (X, U, f, x_I, X_G) of the paper, for discrete worlds.
+
+``Problem(world, start, goal)`` validates x_I and X_G against the world and answers,
+before anything runs, whether X_G is reachable from x_I at all (the robot cannot know;
+the library can, and says so instead of looping forever).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from typing import Any
+
+import numpy as np
+
+from uniplan.errors import InputError, UnreachableGoalError
+from uniplan.worlds.base import DiscreteWorld
+from uniplan.worlds.search import bfs_distances, shortest_actions
+
+__all__ = ["Problem", "shortest_path"]
+
+
+def _fmt_cell(cell: Any) -> str:
+    if isinstance(cell, tuple) and len(cell) == 1:
+        cell = cell[0]
+    if isinstance(cell, tuple):
+        return "(" + ",".join(str(c) for c in cell) + ")"
+    return str(cell)
+
+
+def _is_single_cell(goal: Any) -> bool:
+    """A cell is a scalar/str (automaton) or a flat sequence of integers (grid)."""
+    if isinstance(goal, str | int | np.integer):
+        return True
+    if isinstance(goal, np.ndarray):
+        return goal.ndim <= 1
+    if isinstance(goal, tuple | list):
+        return len(goal) > 0 and all(isinstance(c, int | np.integer) for c in goal)
+    return False
+
+
+class Problem:
+    """A discrete planning problem: a world, an initial state x_I and a goal set X_G.
+
+    Parameters
+    ----------
+    world : DiscreteWorld
+        A :class:`~uniplan.worlds.GridWorld` or :class:`~uniplan.worlds.Automaton`.
+    start : cell, optional
+        x_I as a cell ``(x, y)`` (a state index or name for an automaton). Defaults to
+        the world's ``start_cell`` (a text map's ``S``).
+    goal : cell or iterable of cells, optional
+        X_G; defaults to the world's ``goal_cells`` (a text map's ``G`` marks).
+
+    Attributes
+    ----------
+    start_state : int
+    goal_states : numpy.ndarray
+        Sorted distinct goal state indices (int64).
+    goal_mask : numpy.ndarray
+        bool, length |X|, True on X_G.
+    reachable : bool
+        Whether some goal state can be reached from x_I by some action word.
+    distance : int or None
+        Length of a shortest such word (BFS), None when unreachable.
+    """
+
+    def __init__(self, world: DiscreteWorld, start: Any = None, goal: Any = None) -> None:
+        self.world = world
+        if start is None:
+            start = getattr(world, "start_cell", None)
+            if start is None:
+                raise InputError(f"{world.name}: no start given and the map has no S mark")
+        if goal is None:
+            goal = getattr(world, "goal_cells", None)
+            if goal is None:
+                raise InputError(f"{world.name}: no goal given and the map has no G mark")
+        self.start_state = int(world.state_of(start, "start"))
+        cells = [goal] if _is_single_cell(goal) else list(goal)
+        if not cells:
+            raise InputError("goal: expected at least one goal cell, got an empty set")
+        states = [int(world.state_of(c, "goal")) for c in cells]
+        self.goal_states = np.unique(np.asarray(states, dtype=np.int64))
+        mask = np.zeros(world.n_states, dtype=bool)
+        mask[self.goal_states] = True
+        mask.setflags(write=False)
+        self.goal_mask = mask
+        self._distances: np.ndarray | None = None
+
+    # -- cells ------------------------------------------------------------------
+    @property
+    def start_cell(self) -> tuple:
+        """x_I as a cell."""
+        return self.world.cell_of(self.start_state)
+
+    @property
+    def goal_cells(self) -> tuple[tuple, ...]:
+        """X_G as cells, in state order."""
+        return tuple(self.world.cell_of(s) for s in self.goal_states)
+
+    # -- reachability -----------------------------------------------------------
+    @property
+    def distances(self) -> np.ndarray:
+        """BFS distance from x_I to every state (int64, -1 where unreachable)."""
+        if self._distances is None:
+            dist = bfs_distances(self.world, self.start_state)
+            dist.setflags(write=False)
+            self._distances = dist
+        return self._distances
+
+    @property
+    def reachable_mask(self) -> np.ndarray:
+        """States reachable from x_I (the part of X the robot can ever visit)."""
+        return self.distances >= 0
+
+    @property
+    def n_reachable(self) -> int:
+        """Number of states reachable from x_I (x_I included)."""
+        return int(np.count_nonzero(self.distances >= 0))
+
+    @property
+    def reachable(self) -> bool:
+        """True when X_G can be reached from x_I."""
+        return bool((self.distances[self.goal_states] >= 0).any())
+
+    @property
+    def distance(self) -> int | None:
+        """Length of a shortest action word from x_I into X_G, None when unreachable."""
+        d = self.distances[self.goal_states]
+        d = d[d >= 0]
+        return int(d.min()) if d.size else None
+
+    def require_reachable(self) -> Problem:
+        """Raise UnreachableGoalError (naming start and goal) unless X_G is reachable."""
+        if not self.reachable:
+            raise UnreachableGoalError(
+                f"{self.world.name}: goal {self._goal_text()} is not reachable from start "
+                f"{_fmt_cell(self.start_cell)} (only {self.n_reachable} of "
+                f"{self.world.n_states} states are reachable from the start)"
+            )
+        return self
+
+    def _goal_text(self) -> str:
+        cells = self.goal_cells
+        shown = ", ".join(_fmt_cell(c) for c in cells[:3])
+        if len(cells) == 1:
+            return shown
+        more = f", ... ({len(cells)} cells)" if len(cells) > 3 else ""
+        return "{" + shown + more + "}"
+
+    # -- output -----------------------------------------------------------------
+    def summary(self) -> str:
+        """One line: world, start, goal, reachability and shortest distance."""
+        state = f"shortest path {self.distance}" if self.reachable else "goal UNREACHABLE"
+        return (
+            f"{self.world.name}: start {_fmt_cell(self.start_cell)} -> goal "
+            f"{self._goal_text()}, {state}"
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON-ready dict (``start``, ``goal`` as lists of coordinates)."""
+        return {
+            "world": self.world.name,
+            "start": list(self.start_cell),
+            "goal": [list(c) for c in self.goal_cells],
+            "n_states": self.world.n_states,
+            "reachable": self.reachable,
+            "distance": self.distance,
+            "n_reachable": self.n_reachable,
+        }
+
+    def __repr__(self) -> str:
+        return f"Problem({self.summary()})"
+
+
+def shortest_path(problem: Problem) -> np.ndarray | None:
+    """A shortest action word (uint8 actions) solving ``problem``, None if unreachable."""
+    return shortest_actions(problem.world, problem.start_state, problem.goal_mask)
+
+
+def goal_mask_of(world: DiscreteWorld, cells: Iterable[Any]) -> np.ndarray:
+    """Boolean mask of the given cells (validated)."""
+    mask = np.zeros(world.n_states, dtype=bool)
+    for c in cells:
+        mask[world.state_of(c, "goal")] = True
+    return mask

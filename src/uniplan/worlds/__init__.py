@@ -1,0 +1,54 @@
+"""Discrete worlds: X, U and f of the paper, compiled to one transition table.
+
+* :class:`GridWorld` (2-D and n-D grids; from arrays, text maps, Moving AI maps, PNG),
+* :class:`Automaton` (any finite deterministic automaton),
+* generators :func:`random_world` and :func:`maze`,
+* :func:`load_world` (a file path or a spec such as ``random:100x100:density=0.29:seed=1``),
+* BFS tools in :mod:`uniplan.worlds.search`.
+
+See docs/worlds.md for formats and conventions.
+"""
+
+from __future__ import annotations
+
+from uniplan.worlds.automaton import Automaton
+from uniplan.worlds.base import DiscreteWorld, is_discrete_world
+from uniplan.worlds.grid import ACTION_NAMES_2D, GridWorld, action_names
+from uniplan.worlds.search import (
+    apply_actions,
+    bfs_distances,
+    bfs_distances_to,
+    reachable_mask,
+    shortest_actions,
+)
+
+__all__ = [
+    "ACTION_NAMES_2D",
+    "Automaton",
+    "DiscreteWorld",
+    "GridWorld",
+    "action_names",
+    "apply_actions",
+    "bfs_distances",
+    "bfs_distances_to",
+    "empty_grid",
+    "is_discrete_world",
+    "load_world",
+    "maze",
+    "random_world",
+    "reachable_mask",
+    "shortest_actions",
+]
+
+
+def __getattr__(name: str):
+    # generators and specs are imported on first use (they pull in scipy)
+    if name in ("random_world", "maze", "empty_grid"):
+        from uniplan.worlds import generators
+
+        return getattr(generators, name)
+    if name == "load_world":
+        from uniplan.worlds.spec import load_world
+
+        return load_world
+    raise AttributeError(f"module 'uniplan.worlds' has no attribute {name!r}")

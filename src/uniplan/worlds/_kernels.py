@@ -1,0 +1,167 @@
+"""Private numba kernels for graph search over a transition table.
+
+Array in, array out, no validation (the public functions in ``search.py`` validate).
+Each kernel has a pure-Python reference in ``tests/naive_worlds.py``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def bfs_forward(table, sources):
+    """Breadth-first distances from a set of source states (-1 = unreachable)."""
+    n, k = table.shape
+    dist = np.full(n, -1, np.int64)
+    queue = np.empty(n, np.int64)
+    tail = 0
+    for s in sources:
+        if dist[s] < 0:
+            dist[s] = 0
+            queue[tail] = s
+            tail += 1
+    head = 0
+    while head < tail:
+        x = queue[head]
+        head += 1
+        d = dist[x] + 1
+        for a in range(k):
+            y = table[x, a]
+            if dist[y] < 0:
+                dist[y] = d
+                queue[tail] = y
+                tail += 1
+    return dist
+
+
+@njit(cache=True)
+def bfs_backward(table, targets):
+    """Breadth-first distance from every state *to* the target set (-1 = cannot reach)."""
+    n, k = table.shape
+    # predecessors in CSR form: pred[start[y]:start[y+1]] = states x with f(x, a) = y
+    counts = np.zeros(n + 1, np.int64)
+    for x in range(n):
+        for a in range(k):
+            counts[table[x, a] + 1] += 1
+    for y in range(n):
+        counts[y + 1] += counts[y]
+    fill = counts[:-1].copy()
+    pred = np.empty(n * k, np.int64)
+    for x in range(n):
+        for a in range(k):
+            y = table[x, a]
+            pred[fill[y]] = x
+            fill[y] += 1
+    dist = np.full(n, -1, np.int64)
+    queue = np.empty(n, np.int64)
+    tail = 0
+    for t in targets:
+        if dist[t] < 0:
+            dist[t] = 0
+            queue[tail] = t
+            tail += 1
+    head = 0
+    while head < tail:
+        y = queue[head]
+        head += 1
+        d = dist[y] + 1
+        for i in range(counts[y], counts[y + 1]):
+            x = pred[i]
+            if dist[x] < 0:
+                dist[x] = d
+                queue[tail] = x
+                tail += 1
+    return dist
+
+
+@njit(cache=True)
+def bfs_path(table, start, goal_mask):
+    """Shortest action word from ``start`` into the goal set.
+
+    Returns the actions (uint8 array, empty when the start is a goal) and a flag
+    telling whether a goal was found. Among shortest words, the one found first by
+    trying actions in increasing order at each BFS expansion is returned.
+    """
+    n, k = table.shape
+    parent = np.full(n, -1, np.int64)
+    via = np.zeros(n, np.uint8)
+    queue = np.empty(n, np.int64)
+    if goal_mask[start]:
+        return np.zeros(0, np.uint8), True
+    parent[start] = start
+    queue[0] = start
+    head, tail = 0, 1
+    found = -1
+    while head < tail and found < 0:
+        x = queue[head]
+        head += 1
+        for a in range(k):
+            y = table[x, a]
+            if parent[y] < 0:
+                parent[y] = x
+                via[y] = a
+                if goal_mask[y]:
+                    found = y
+                    break
+                queue[tail] = y
+                tail += 1
+    if found < 0:
+        return np.zeros(0, np.uint8), False
+    length = 0
+    y = found
+    while y != start:
+        length += 1
+        y = parent[y]
+    word = np.empty(length, np.uint8)
+    y = found
+    for i in range(length - 1, -1, -1):
+        word[i] = via[y]
+        y = parent[y]
+    return word, True
+
+
+@njit(cache=True)
+def wilson_tree(width, height, root, order, randoms):
+    """Uniform spanning tree of the width x height grid graph (Wilson's algorithm).
+
+    Rooms are numbered r * width + c. ``order`` is the order in which rooms start
+    their loop-erased random walks; each walk step uses one entry of ``randoms``
+    (uniform in [0, 1)). Returns ``parent`` (parent[root] = -1) and the number of
+    random numbers used, or -1 if ``randoms`` ran out (the caller retries with more).
+    """
+    n = width * height
+    in_tree = np.zeros(n, np.bool_)
+    nxt = np.full(n, -1, np.int64)
+    in_tree[root] = True
+    used = 0
+    nbrs = np.empty(4, np.int64)
+    for s in order:
+        u = s
+        while not in_tree[u]:
+            if used >= randoms.size:
+                return nxt, -1
+            r, c = u // width, u % width
+            deg = 0
+            if c > 0:
+                nbrs[deg] = u - 1
+                deg += 1
+            if c < width - 1:
+                nbrs[deg] = u + 1
+                deg += 1
+            if r > 0:
+                nbrs[deg] = u - width
+                deg += 1
+            if r < height - 1:
+                nbrs[deg] = u + width
+                deg += 1
+            pick = int(randoms[used] * deg)
+            used += 1
+            nxt[u] = nbrs[min(pick, deg - 1)]
+            u = nxt[u]
+        u = s
+        while not in_tree[u]:
+            in_tree[u] = True
+            u = nxt[u]
+    return nxt, used

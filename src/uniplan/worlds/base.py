@@ -1,0 +1,50 @@
+"""The discrete-world protocol: X, U and f compiled to one transition table.
+
+Every discrete world (a :class:`~uniplan.worlds.grid.GridWorld`, an
+:class:`~uniplan.worlds.automaton.Automaton`) exposes the same five members, so the
+engine, the theory tools and the figures never need to know which kind they hold.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Protocol, runtime_checkable
+
+import numpy as np
+
+__all__ = ["DiscreteWorld", "is_discrete_world"]
+
+
+@runtime_checkable
+class DiscreteWorld(Protocol):
+    """A finite deterministic world (X, U, f).
+
+    Attributes
+    ----------
+    n_states : int
+        |X|, the number of states.
+    n_actions : int
+        |U| = k; a rich plan reads base-k digits.
+    table : numpy.ndarray
+        ``table[x, u] = f(x, u)``, shape ``(n_states, n_actions)``, C-contiguous,
+        dtype ``uint32``.
+    name : str
+        A short name (file name or generator spec).
+    """
+
+    n_states: int
+    n_actions: int
+    table: np.ndarray
+    name: str
+
+    def state_of(self, cell: Any) -> int:
+        """State index of a cell; raises InputError naming the cell."""
+        ...
+
+    def cell_of(self, state: int) -> tuple:
+        """The cell of a state index (inverse of :meth:`state_of`)."""
+        ...
+
+
+def is_discrete_world(obj: object) -> bool:
+    """True when ``obj`` implements the :class:`DiscreteWorld` protocol."""
+    return isinstance(obj, DiscreteWorld)

@@ -1,0 +1,114 @@
+"""World generators: random obstacle fields, empty n-D boxes, and mazes (``maze.py``).
+
+Generated worlds carry default marks like the paper's Figure 5: the start is the free
+cell nearest the top-left corner, the goal the free cell nearest the bottom-right
+corner (nearest in Manhattan distance, ties broken by state order).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from uniplan.errors import InputError
+from uniplan.worlds.grid import GridWorld
+
+__all__ = [
+    "PAPER_WORLD_B_SPEC",
+    "PAPER_WORLD_SPEC",
+    "corner_marks",
+    "empty_grid",
+    "largest_component",
+    "maze",
+    "random_world",
+]
+
+# 100x100 worlds with exactly the free-cell counts of the paper's Figure 5a (7124)
+# and 5b (7128); the paper does not give its generator, so these only match in size.
+PAPER_WORLD_SPEC = "random:100x100:density=0.28:seed=226"
+PAPER_WORLD_B_SPEC = "random:100x100:density=0.28:seed=61"
+
+
+def _check_extent(value: int, what: str) -> int:
+    if isinstance(value, bool) or int(value) != value or int(value) < 1:
+        raise InputError(f"{what}: expected a positive integer, got {value!r}")
+    return int(value)
+
+
+def largest_component(free: np.ndarray) -> np.ndarray:
+    """The largest 4-connected (2n-connected) region of ``free`` (ties: lowest label)."""
+    from scipy import ndimage
+
+    structure = ndimage.generate_binary_structure(free.ndim, 1)
+    labels, count = ndimage.label(free, structure=structure)
+    if count == 0:
+        return np.zeros_like(free, dtype=bool)
+    sizes = np.bincount(labels.ravel())[1:]
+    return labels == (int(np.argmax(sizes)) + 1)
+
+
+def corner_marks(free: np.ndarray) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """Free cells nearest the top-left (start) and bottom-right (goal) corners."""
+    coords = np.stack(np.nonzero(free), axis=1)  # array order (row, col, ...)
+    near_origin = coords.sum(axis=1)
+    far = (np.asarray(free.shape) - 1 - coords).sum(axis=1)
+    start = coords[int(np.argmin(near_origin))][::-1]
+    goal = coords[int(np.argmin(far))][::-1]
+    return tuple(int(c) for c in start), tuple(int(c) for c in goal)
+
+
+def random_world(
+    width: int, height: int, density: float, seed: int = 0, *, name: str | None = None
+) -> GridWorld:
+    """Random obstacles: each cell blocked with probability ``density``.
+
+    Only the largest 4-connected free region is kept (every other free cell becomes
+    blocked), so every start/goal pair of the result is solvable.
+
+    Parameters
+    ----------
+    width, height : int
+    density : float
+        Obstacle probability in [0, 1).
+    seed : int
+        Seed of numpy's PCG64 generator; the same seed gives the same world.
+    """
+    width, height = _check_extent(width, "width"), _check_extent(height, "height")
+    if not 0.0 <= float(density) < 1.0:
+        raise InputError(f"density: expected 0 <= density < 1, got {density!r}")
+    rng = np.random.default_rng(int(seed))
+    blocked = rng.random((height, width)) < float(density)
+    free = largest_component(~blocked)
+    if not free.any():
+        raise InputError(
+            f"random world {width}x{height} density={density} seed={seed}: no free cell"
+        )
+    start, goal = corner_marks(free)
+    spec = name or f"random:{width}x{height}:density={density:g}:seed={int(seed)}"
+    return GridWorld(free, name=spec, start_cell=start, goal_cells=[goal])
+
+
+def empty_grid(*size: int, name: str | None = None) -> GridWorld:
+    """An obstacle-free box of extent ``size = (width, height, depth, ...)`` (n-D)."""
+    if not size:
+        raise InputError("empty grid: expected at least one extent")
+    extents = tuple(_check_extent(s, "grid extent") for s in size)
+    free = np.ones(tuple(reversed(extents)), dtype=bool)
+    start, goal = corner_marks(free)
+    spec = name or "grid:" + "x".join(str(s) for s in extents)
+    return GridWorld(free, name=spec, start_cell=start, goal_cells=[goal])
+
+
+def maze(
+    width: int,
+    height: int,
+    seed: int = 0,
+    braid: float = 0.0,
+    corridor: int = 1,
+    wall: int = 1,
+    *,
+    name: str | None = None,
+) -> GridWorld:
+    """A maze of ``width`` x ``height`` rooms (see :func:`uniplan.worlds.maze.make_maze`)."""
+    from uniplan.worlds.maze import make_maze
+
+    return make_maze(width, height, seed, braid=braid, corridor=corridor, wall=wall, name=name)

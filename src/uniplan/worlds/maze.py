@@ -1,0 +1,180 @@
+"""Mazes: perfect mazes (uniform spanning trees, Wilson's algorithm) and braided mazes.
+
+A maze of ``width`` x ``height`` rooms is a spanning subgraph of the rooms' grid graph
+(the *passages*); it is drawn as a grid world with square rooms of ``corridor`` cells,
+walls of ``wall`` cells between and around them, and every passage opened through the
+wall between its two rooms. The drawn grid is ``width * (corridor + wall) + wall``
+cells wide and ``height * (corridor + wall) + wall`` tall.
+
+* ``braid = 0``: a perfect maze, the uniform spanning tree of Wilson's algorithm
+  (loop-erased random walks; D. B. Wilson, STOC 1996): exactly one path between any
+  two rooms.
+* ``braid = b`` in (0, 1]: the dead ends of that tree are taken in random order and the
+  first ``round(b * #dead_ends)`` still dead ends get one more passage (to a neighbour
+  that is itself a dead end if there is one), which creates loops; ``braid = 1``
+  leaves no dead end (except in a maze one room wide).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from uniplan.errors import InputError
+from uniplan.worlds import _kernels
+from uniplan.worlds.grid import GridWorld
+
+__all__ = ["braid_passages", "make_maze", "maze_passages", "render_passages", "spanning_tree"]
+
+
+def _streams(seed: int) -> list[np.random.SeedSequence]:
+    """Three independent seed sequences: walk setup, walk steps, braiding."""
+    return np.random.SeedSequence(int(seed)).spawn(3)
+
+
+def spanning_tree(width: int, height: int, seed: int = 0) -> np.ndarray:
+    """Uniform spanning tree of the rooms' grid graph (Wilson's algorithm).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(width*height - 1, 2)`` int64 passages ``(a, b)``, a < b, rooms numbered
+        ``row * width + col``; sorted.
+    """
+    n = width * height
+    setup_seq, walk_seq, _ = _streams(seed)
+    setup = np.random.default_rng(setup_seq)
+    root = int(setup.integers(n))
+    order = setup.permutation(n).astype(np.int64)
+    size = max(1024, int(8 * n * np.log2(n + 1)))
+    while True:
+        # same seed, larger buffer: the prefix is identical, so retries are reproducible
+        randoms = np.random.default_rng(walk_seq).random(size)
+        parent, used = _kernels.wilson_tree(width, height, root, order, randoms)
+        if used >= 0:
+            break
+        size *= 2
+    child = np.flatnonzero(parent >= 0)
+    edges = np.stack([np.minimum(child, parent[child]), np.maximum(child, parent[child])], axis=1)
+    return edges[np.lexsort((edges[:, 1], edges[:, 0]))]
+
+
+def _neighbours(room: int, width: int, height: int) -> list[int]:
+    r, c = divmod(room, width)
+    out = []
+    if c > 0:
+        out.append(room - 1)
+    if c < width - 1:
+        out.append(room + 1)
+    if r > 0:
+        out.append(room - width)
+    if r < height - 1:
+        out.append(room + width)
+    return out
+
+
+def braid_passages(
+    edges: np.ndarray, width: int, height: int, braid: float, seed: int = 0
+) -> np.ndarray:
+    """Add passages at dead ends: the first ``round(braid * #dead ends)`` in random order."""
+    rng = np.random.default_rng(_streams(seed)[2])
+    n = width * height
+    links: list[set[int]] = [set() for _ in range(n)]
+    for a, b in edges:
+        links[int(a)].add(int(b))
+        links[int(b)].add(int(a))
+    dead = [u for u in range(n) if len(links[u]) == 1]
+    order = [dead[i] for i in rng.permutation(len(dead))]
+    extra = []
+    for u in order[: round(braid * len(dead))]:
+        if len(links[u]) != 1:
+            continue  # already opened by an earlier dead end
+        closed = [v for v in _neighbours(u, width, height) if v not in links[u]]
+        if not closed:
+            continue  # a 1-room-wide maze: no wall to open
+        also_dead = [v for v in closed if len(links[v]) == 1]
+        pool = also_dead or closed
+        v = pool[int(rng.integers(len(pool)))]
+        links[u].add(v)
+        links[v].add(u)
+        extra.append((min(u, v), max(u, v)))
+    if not extra:
+        return edges
+    both = np.concatenate([edges, np.asarray(extra, dtype=np.int64)])
+    return both[np.lexsort((both[:, 1], both[:, 0]))]
+
+
+def maze_passages(width: int, height: int, seed: int = 0, braid: float = 0.0) -> np.ndarray:
+    """Passages of the maze (a spanning tree, plus braid passages when braid > 0)."""
+    edges = spanning_tree(width, height, seed)
+    return braid_passages(edges, width, height, braid, seed) if braid > 0 else edges
+
+
+def render_passages(
+    edges: np.ndarray, width: int, height: int, corridor: int = 1, wall: int = 1
+) -> np.ndarray:
+    """Draw rooms and passages as a boolean ``free[row, col]`` array."""
+    pitch = corridor + wall
+    free = np.zeros((height * pitch + wall, width * pitch + wall), dtype=bool)
+    for r in range(height):
+        for c in range(width):
+            y, x = wall + r * pitch, wall + c * pitch
+            free[y : y + corridor, x : x + corridor] = True
+    for a, b in np.asarray(edges, dtype=np.int64).reshape(-1, 2):
+        ra, ca = divmod(int(a), width)
+        y, x = wall + ra * pitch, wall + ca * pitch
+        if b == a + 1:  # passage to the right
+            free[y : y + corridor, x + corridor : x + pitch] = True
+        else:  # passage down
+            free[y + corridor : y + pitch, x : x + corridor] = True
+    return free
+
+
+def _positive(value: int, what: str) -> int:
+    if isinstance(value, bool) or int(value) != value or int(value) < 1:
+        raise InputError(f"maze {what}: expected a positive integer, got {value!r}")
+    return int(value)
+
+
+def make_maze(
+    width: int,
+    height: int,
+    seed: int = 0,
+    *,
+    braid: float = 0.0,
+    corridor: int = 1,
+    wall: int = 1,
+    name: str | None = None,
+) -> GridWorld:
+    """A maze of ``width`` x ``height`` rooms as a :class:`GridWorld`.
+
+    Parameters
+    ----------
+    width, height : int
+        Rooms per row / column.
+    seed : int
+        Same seed, same maze (numpy PCG64 streams derived from it).
+    braid : float
+        Fraction of dead ends given an extra passage, in [0, 1]; 0 = perfect maze.
+    corridor, wall : int
+        Widths in cells of rooms/passages and of walls.
+
+    The start mark is the top-left cell of the top-left room, the goal mark the
+    bottom-right cell of the bottom-right room.
+    """
+    width, height = _positive(width, "width"), _positive(height, "height")
+    corridor, wall = _positive(corridor, "corridor"), _positive(wall, "wall")
+    if not 0.0 <= float(braid) <= 1.0:
+        raise InputError(f"maze braid: expected 0 <= braid <= 1, got {braid!r}")
+    if width * height > 50_000_000:
+        raise InputError(f"maze {width}x{height}: too many rooms (limit 5e7)")
+    edges = maze_passages(width, height, seed, float(braid))
+    free = render_passages(edges, width, height, corridor, wall)
+    start = (wall, wall)
+    goal = (free.shape[1] - 1 - wall, free.shape[0] - 1 - wall)
+    spec = name or (
+        f"maze:{width}x{height}:seed={int(seed)}"
+        + (f":braid={braid:g}" if braid else "")
+        + (f":corridor={corridor}" if corridor != 1 else "")
+        + (f":wall={wall}" if wall != 1 else "")
+    )
+    return GridWorld(free, name=spec, start_cell=start, goal_cells=[goal])
