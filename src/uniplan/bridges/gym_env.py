@@ -1,0 +1,252 @@
+"""uniplan's worlds as Gymnasium environments: ``uniplan/Grid-v0`` and ``uniplan/Planar-v0``.
+
+This module exists for Gymnasium, so it imports ``gymnasium`` at the top; nothing in the
+core imports it. Importing it registers both ids (as ``gym.make("uniplan.bridges.gym_env:
+uniplan/Grid-v0", world=...)`` expects), and :func:`register_envs` does so explicitly.
+
+``uniplan/Grid-v0``: any discrete world (``GridWorld`` 2-D or n-D, ``Automaton``), given as
+an object or a world spec/path (``world="maze:15x15:seed=3"``). Observation: the state
+index, ``Discrete(|X|)``; actions ``Discrete(k)`` (k = 2n for an n-D grid, in the paper's
+order v_l, v_r, v_u, v_d); f(x, u) = x + u if free, else x; the episode terminates in the
+goal set with reward 1 (0 otherwise). ``info["cell"]`` is the cell ``(x, y)``.
+
+``uniplan/Planar-v0``: a ``PlanarWorld`` (object, file or spec such as ``discs:n=4:seed=1``).
+Observation: the position ``(x, y)`` (Box, y up). Action ``a`` moves by ``s0 * 2^-m`` in
+direction ``c(a mod 4)``, ``m = a // 4`` for ``m < n_scales`` (``Discrete(4 * n_scales)``);
+positions stay on the exact lattice ``x_I + Z^2 * s0 * 2^-(n_scales-1)``; a move whose
+endpoint (``collision="endpoint"``, the paper's model) or segment (``"segment"``) is not
+free leaves the robot in place. Terminates in the open goal ball, reward 1.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from uniplan.errors import InputError
+
+__all__ = ["GRID_ID", "PLANAR_ID", "GridEnv", "PlanarEnv", "register_envs"]
+
+GRID_ID = "uniplan/Grid-v0"
+PLANAR_ID = "uniplan/Planar-v0"
+_METADATA: dict[str, Any] = {"render_modes": ["ansi", "rgb_array"], "render_fps": 8}
+
+
+def register_envs() -> None:
+    """Register ``uniplan/Grid-v0`` and ``uniplan/Planar-v0`` (idempotent)."""
+    for env_id, entry, steps in (
+        (GRID_ID, "uniplan.bridges.gym_env:GridEnv", 1_000_000),
+        (PLANAR_ID, "uniplan.bridges.gym_env:PlanarEnv", 100_000),
+    ):
+        if env_id not in gym.registry:
+            gym.register(id=env_id, entry_point=entry, max_episode_steps=steps)
+
+
+def _load(world: Any) -> Any:
+    if isinstance(world, str):
+        from uniplan.worlds import load_world
+
+        return load_world(world)
+    if hasattr(world, "__fspath__"):
+        from uniplan.worlds import load_world
+
+        return load_world(str(world))
+    return world
+
+
+class GridEnv(gym.Env):
+    """A discrete world X, U, f with start x_I and goal set X_G as a Gymnasium env.
+
+    Parameters
+    ----------
+    world : DiscreteWorld or str or path
+        The world (or a spec/path for :func:`uniplan.worlds.load_world`).
+    start : cell or state, optional
+        x_I; default the world's ``S`` mark, else a uniformly random non-goal state drawn
+        from the environment's seeded ``np_random`` at each reset.
+    goal : cell or iterable of cells
+        X_G; default the world's ``G`` marks.
+    render_mode : {"ansi", "rgb_array"}, optional
+    """
+
+    metadata: ClassVar[dict[str, Any]] = _METADATA
+
+    def __init__(
+        self, world: Any, start: Any = None, goal: Any = None, render_mode: str | None = None
+    ) -> None:
+        from uniplan.problem import Problem
+
+        self.world = _load(world)
+        if not hasattr(self.world, "table"):
+            raise InputError(
+                f"{GRID_ID}: expected a discrete world, got {type(self.world).__name__}"
+            )
+        goal = goal if goal is not None else getattr(self.world, "goal_cells", None)
+        if goal is None:
+            raise InputError(f"{GRID_ID}: no goal given and the world has no G mark")
+        start = start if start is not None else getattr(self.world, "start_cell", None)
+        # Problem validates the cells; with no start we take any state, then draw at reset.
+        anchor = start if start is not None else self.world.cell_of(0)
+        self.problem = Problem(self.world, anchor, goal)
+        self._fixed_start = start is not None
+        self._table = np.ascontiguousarray(self.world.table)
+        self._candidates = np.flatnonzero(~self.problem.goal_mask)
+        if not self._fixed_start and self._candidates.size == 0:
+            raise InputError(f"{GRID_ID}: every state is a goal state; no start to draw")
+        self.observation_space = spaces.Discrete(int(self.world.n_states))
+        self.action_space = spaces.Discrete(int(self.world.n_actions))
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise InputError(f"render_mode: expected 'ansi' or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self.state = int(self.problem.start_state)
+
+    def _info(self) -> dict[str, Any]:
+        return {"cell": tuple(int(c) for c in self.world.cell_of(self.state))}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if options and "start" in options:
+            self.state = int(self.world.state_of(tuple(options["start"])))
+        elif self._fixed_start:
+            self.state = int(self.problem.start_state)
+        else:
+            self.state = int(self.np_random.choice(self._candidates))
+        return self.state, self._info()
+
+    def step(self, action: Any):
+        if not self.action_space.contains(action):
+            raise InputError(
+                f"action: expected an int in 0..{self.action_space.n - 1}, got {action!r}"
+            )
+        self.state = int(self._table[self.state, int(action)])
+        terminated = bool(self.problem.goal_mask[self.state])
+        return self.state, 1.0 if terminated else 0.0, terminated, False, self._info()
+
+    def render(self):
+        if self.render_mode is None:
+            return None
+        free = getattr(self.world, "free", None)
+        if free is None or np.ndim(free) != 2:
+            text = f"state {self.state} of {self.world.n_states}"
+            return text if self.render_mode == "ansi" else np.zeros((8, 8, 3), np.uint8)
+        marks = np.where(np.asarray(free, bool), ".", "@").astype("<U1")
+        for state in np.flatnonzero(self.problem.goal_mask):
+            x, y = self.world.cell_of(int(state))
+            marks[y, x] = "G"
+        x, y = self.world.cell_of(self.state)
+        marks[y, x] = "R"
+        if self.render_mode == "ansi":
+            return "\n".join("".join(row) for row in marks) + "\n"
+        colours = {".": (255, 255, 255), "@": (40, 40, 40), "G": (40, 170, 60), "R": (220, 40, 40)}
+        image = np.zeros((*marks.shape, 3), dtype=np.uint8)
+        for mark, rgb in colours.items():
+            image[marks == mark] = rgb
+        return np.kron(image, np.ones((4, 4, 1), dtype=np.uint8))
+
+
+_DIRECTIONS = np.array([[-1, 0], [1, 0], [0, 1], [0, -1]], dtype=np.int64)  # l, r, u, d (y up)
+
+
+class PlanarEnv(gym.Env):
+    """A planar world with a multi-scale step action set, as a Gymnasium environment.
+
+    Parameters
+    ----------
+    world : PlanarWorld or str or path
+    start, goal : (x, y), optional
+        Default the world's ``start``/``goal``; with no start, a uniformly random free
+        point of the bounding box is drawn from ``np_random`` at each reset.
+    goal_radius : float, optional
+        r of the goal ball B_r(x_G); default the world's.
+    n_scales : int
+        Step sizes s0, s0/2, ..., s0 * 2^-(n_scales-1).
+    s0 : float, optional
+        Unit step; default half the width of the world's bounding box (DESIGN conv. 6).
+    collision : {"endpoint", "segment"}
+    """
+
+    metadata: ClassVar[dict[str, Any]] = _METADATA
+
+    def __init__(
+        self,
+        world: Any,
+        start: Any = None,
+        goal: Any = None,
+        goal_radius: float | None = None,
+        n_scales: int = 6,
+        s0: float | None = None,
+        collision: str = "endpoint",
+        render_mode: str | None = None,
+    ) -> None:
+        from uniplan.bridges._planar_geometry import PlanarGeometry
+
+        self.world = _load(world)
+        self.geometry = PlanarGeometry.of(self.world, goal, goal_radius, collision)
+        if int(n_scales) < 1 or int(n_scales) > 40:
+            raise InputError(f"n_scales: expected 1..40, got {n_scales}")
+        self.n_scales = int(n_scales)
+        xmin, ymin, xmax, ymax = self.geometry.bounds
+        self.s0 = float(s0) if s0 is not None else (xmax - xmin) / 2.0
+        if not self.s0 > 0:
+            raise InputError(f"s0: expected a positive step, got {s0}")
+        self.h = self.s0 / 2.0 ** (self.n_scales - 1)  # lattice unit
+        start = start if start is not None else getattr(self.world, "start", None)
+        self._fixed_start = None if start is None else self.geometry.check_start(start)
+        self.observation_space = spaces.Box(
+            np.array([xmin, ymin]), np.array([xmax, ymax]), dtype=np.float64
+        )
+        self.action_space = spaces.Discrete(4 * self.n_scales)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise InputError(f"render_mode: expected 'ansi' or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
+        self.origin = np.zeros(2) if start is None else np.asarray(self._fixed_start, float)
+        self.lattice = np.zeros(2, dtype=np.int64)
+
+    @property
+    def position(self) -> np.ndarray:
+        return self.origin + self.lattice * self.h
+
+    def _obs(self) -> np.ndarray:
+        lo, hi = self.observation_space.low, self.observation_space.high
+        return np.clip(self.position, lo, hi)
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if options and "start" in options:
+            self.origin = np.asarray(self.geometry.check_start(options["start"]), float)
+        elif self._fixed_start is not None:
+            self.origin = np.asarray(self._fixed_start, float)
+        else:
+            self.origin = np.asarray(self.geometry.sample_free(self.np_random), float)
+        self.lattice = np.zeros(2, dtype=np.int64)
+        return self._obs(), {"position": tuple(self.position.tolist())}
+
+    def step(self, action: Any):
+        if not self.action_space.contains(action):
+            raise InputError(
+                f"action: expected an int in 0..{self.action_space.n - 1}, got {action!r}"
+            )
+        direction, scale = int(action) % 4, int(action) // 4
+        moved = self.lattice + _DIRECTIONS[direction] * (1 << (self.n_scales - 1 - scale))
+        target = self.origin + moved * self.h
+        if self.geometry.move_allowed(self.position, target):
+            self.lattice = moved
+        terminated = self.geometry.in_goal(self.position)
+        info = {"position": tuple(self.position.tolist())}
+        return self._obs(), 1.0 if terminated else 0.0, terminated, False, info
+
+    def render(self):
+        if self.render_mode is None:
+            return None
+        image = self.geometry.raster(64, self.position)
+        if self.render_mode == "ansi":
+            glyphs = {0: "@", 1: ".", 2: "G", 3: "R"}
+            return "\n".join("".join(glyphs[int(v)] for v in row) for row in image[::2]) + "\n"
+        palette = np.array([[40, 40, 40], [255, 255, 255], [40, 170, 60], [220, 40, 40]], np.uint8)
+        return palette[image]
+
+
+register_envs()
