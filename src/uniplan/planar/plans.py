@@ -1,0 +1,164 @@
+"""Planar plans: the scale-free plan, the dynamic step plan and a fixed step plan.
+
+Every plan reads base-4 digits alpha from a digit source starting at ``offset`` and maps
+digit 0, 1, 2, 3 to left, right, up, down (DESIGN conv. 2, y up). Step sizes are always
+s0 * 2^-e for an integer exponent e >= 0, so positions stay on the exact lattice
+x_I + (i, j) * s0 * 2^-M (see :mod:`uniplan.planar.run`).
+
+* :class:`ScaleFreePlan` (paper Section 4.2, DESIGN conv. 6): stage n uses the digit
+  alpha_n and the step s0 * 2^-phi(eta_w(n)); proven universal for GCGR regions.
+* :class:`DynamicStepPlan` (paper Section 6, Fig. 5f, DESIGN conv. 7): iteration k reads
+  alpha_(2k) for the direction and alpha_(2k+1) to update the size (0, 1, 2 double it up
+  to s0, 3 halves it). One iteration is one step. Not proven universal.
+* :class:`FixedStepPlan`: a rich plan at one resolution, step s.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from uniplan.errors import InputError
+from uniplan.planar.schedules import eta_w, phi, segment_table, validate_w
+
+__all__ = ["DynamicStepPlan", "FixedStepPlan", "PlanarPlan", "ScaleFreePlan", "resolve_source"]
+
+
+def resolve_source(source):
+    """A digit source object: a name is resolved with :func:`uniplan.digits.get_source`."""
+    if isinstance(source, str):
+        from uniplan.digits import get_source
+
+        return get_source(source)
+    if not hasattr(source, "digits"):
+        raise InputError(f"source: expected a digit source name or object, got {source!r}")
+    return source
+
+
+def _check_offset(offset) -> int:
+    if isinstance(offset, bool) or not isinstance(offset, int | np.integer) or offset < 0:
+        raise InputError(f"offset: expected an integer >= 0, got {offset!r}")
+    return int(offset)
+
+
+def _check_length(value, what: str) -> float | None:
+    if value is None:
+        return None
+    try:
+        out = float(value)
+    except (TypeError, ValueError):
+        raise InputError(f"{what}: expected a positive real, got {value!r}") from None
+    if not (math.isfinite(out) and out > 0):
+        raise InputError(f"{what}: expected a positive real ({what} > 0), got {value!r}")
+    return out
+
+
+def _source_name(source) -> str:
+    return source if isinstance(source, str) else str(getattr(source, "name", source))
+
+
+@dataclass(frozen=True)
+class PlanarPlan:
+    """Common part of the planar plans: the digit source, the offset, the unit step s0."""
+
+    source: object
+    offset: int = 0
+    s0: float | None = None
+
+    kind = "abstract"
+    digits_per_step = 1
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "offset", _check_offset(self.offset))
+        object.__setattr__(self, "s0", _check_length(self.s0, "s0"))
+
+    def unit_step(self, world) -> float:
+        """s0: the given unit step, else half the width of the world's bounding box."""
+        return self.s0 if self.s0 is not None else world.width / 2
+
+    def with_offset(self, offset: int) -> PlanarPlan:
+        """The same plan reading its digits from another offset."""
+        return replace(self, offset=offset)
+
+    @property
+    def name(self) -> str:
+        return f"{self.kind}({_source_name(self.source)}@{self.offset})"
+
+    def params(self) -> dict:
+        """JSON-ready parameters of the plan."""
+        return {"plan": self.kind, "source": _source_name(self.source), "s0": self.s0}
+
+
+@dataclass(frozen=True)
+class ScaleFreePlan(PlanarPlan):
+    """The scale-free plan gamma_{alpha,w}(n) = s0 * 2^-phi(eta_w(n)) * c(alpha_n).
+
+    Parameters
+    ----------
+    source : str or DigitSource
+        The digit sequence alpha (base 4).
+    offset : int
+        Digit position of alpha_1.
+    w : float
+        Segment weight w > 0 (the paper's simulations use w = 1).
+    s0 : float, optional
+        Unit step (step 2^0); default half the width of the world's box.
+    """
+
+    w: float = 1.0
+    kind = "scale-free"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        validate_w(self.w)
+        object.__setattr__(self, "w", float(self.w))
+
+    def exponent(self, n: int) -> int:
+        """Step exponent phi(eta_w(n)) of stage n >= 1."""
+        return phi(eta_w(n, self.w))
+
+    def schedule(self, max_steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """(first stage, exponent) of every segment up to stage max_steps."""
+        return segment_table(self.w, max(1, max_steps))
+
+    def params(self) -> dict:
+        return {**super().params(), "w": self.w}
+
+
+@dataclass(frozen=True)
+class FixedStepPlan(PlanarPlan):
+    """A rich plan at one resolution: every stage n moves s * c(alpha_n).
+
+    ``s`` is the step; when omitted it is s0 / 32 (s0 defaulting to half the box width).
+    """
+
+    s: float | None = None
+    kind = "fixed"
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        object.__setattr__(self, "s", _check_length(self.s, "s"))
+
+    def unit_step(self, world) -> float:
+        if self.s is not None:
+            return self.s
+        return super().unit_step(world) / 32
+
+    def exponent(self, n: int) -> int:
+        return 0
+
+    def schedule(self, max_steps: int) -> tuple[np.ndarray, np.ndarray]:
+        return np.ones(1, dtype=np.int64), np.zeros(1, dtype=np.int64)
+
+    def params(self) -> dict:
+        return {**super().params(), "s": self.s}
+
+
+@dataclass(frozen=True)
+class DynamicStepPlan(PlanarPlan):
+    """The dynamic step plan of Section 6 (two digits per step, DESIGN conv. 7)."""
+
+    kind = "dynamic"
+    digits_per_step = 2

@@ -1,0 +1,253 @@
+"""Runs and studies of planar plans on the exact lattice.
+
+Every position a plan can reach is x_I + (i, j) * h with h = s0 * 2^-M, integers i, j
+(int64) and the lattice depth M = 50 - ceil(log2(max(W, H) / s0)) (49 for the default
+s0 = W/2 on a square box), so |i|, |j| < 2^50 and the float point x_I + i * h used for
+collision tests is a function of (i, j) alone: no rounding error accumulates over a
+run. A plan that asks for a step finer than s0 * 2^-M stops with the outcome
+``DEPTH_LIMIT`` (the scale-free plan with w = 1 needs depth M only after more than
+2^(M(M+1)/2) stages; the dynamic plan after M consecutive halvings).
+
+Digits are read in chunks (4096 steps at first, doubling to 2^22), so memory stays
+bounded however long the run. Trials run on a pool of threads (the kernels release the
+GIL); each trial is independent, so results do not depend on the thread count.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections.abc import Callable, Sequence
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from uniplan.errors import InputError
+from uniplan.planar import _kernels as K
+from uniplan.planar.plans import DynamicStepPlan, PlanarPlan, resolve_source
+from uniplan.planar.problem import PlanarProblem
+from uniplan.planar.results import PlanarOutcome, PlanarRunResult, PlanarTrialSet
+
+__all__ = ["DEFAULT_MAX_STEPS", "lattice_depth", "planar_trials", "run_planar"]
+
+DEFAULT_MAX_STEPS = 10_000_000
+_FIRST_CHUNK = 1 << 12
+_MAX_CHUNK = 1 << 22
+_LATTICE_BITS = 50
+_OUTCOMES = {
+    K.REACHED: PlanarOutcome.REACHED,
+    K.BUDGET: PlanarOutcome.BUDGET_EXHAUSTED,
+    K.DEPTH: PlanarOutcome.DEPTH_LIMIT,
+}
+
+
+def lattice_depth(world, s0: float) -> int:
+    """Finest depth M such that x_I + (i, j) * s0 * 2^-M keeps |i|, |j| < 2^50."""
+    ratio = max(world.width, world.height) / s0
+    depth = _LATTICE_BITS - max(0, math.ceil(math.log2(ratio)))
+    if depth < 0:
+        raise InputError(f"s0 = {s0}: too small for a world of size {ratio * s0} (ratio > 2^50)")
+    return depth
+
+
+def _check_budget(max_steps) -> int:
+    if max_steps is None:
+        return DEFAULT_MAX_STEPS
+    if isinstance(max_steps, bool) or not isinstance(max_steps, int | np.integer) or max_steps < 1:
+        raise InputError(f"max_steps: expected an integer >= 1, got {max_steps!r}")
+    return int(max_steps)
+
+
+class _Setup:
+    """Arrays shared by all runs of one (problem, plan kind, budget)."""
+
+    def __init__(
+        self,
+        problem: PlanarProblem,
+        plan: PlanarPlan,
+        max_steps: int,
+        record: bool,
+        count_visited: bool,
+    ) -> None:
+        world = problem.world
+        self.s0 = plan.unit_step(world)
+        self.depth = lattice_depth(world, self.s0)
+        self.h = math.ldexp(self.s0, -self.depth)
+        (x_i, y_i), (x_g, y_g) = problem.start, problem.goal
+        r = problem.goal_radius
+        self.fp = np.array([x_i, y_i, self.h, x_g, y_g, r * r], dtype=np.float64)
+        mode = 0 if problem.collision == "endpoint" else 1
+        self.ip = np.array(
+            [self.depth, max_steps, mode, int(record), int(count_visited)], dtype=np.int64
+        )
+        self.dynamic = isinstance(plan, DynamicStepPlan)
+        if not self.dynamic:
+            self.seg_first, self.seg_exp = plan.schedule(max_steps)
+        self.geo = problem.compiled
+        self.start_in_goal = problem.in_goal(problem.start)
+
+
+def _advance(setup: _Setup, digits: np.ndarray, state, keys, traj):
+    if setup.dynamic:
+        return K.walk_dynamic(setup.geo, setup.fp, setup.ip, digits, state, keys, traj)
+    return K.walk_schedule(
+        setup.geo, setup.fp, setup.ip, digits, setup.seg_first, setup.seg_exp, state, keys, traj
+    )
+
+
+def _execute(setup: _Setup, plan: PlanarPlan, source, max_steps: int, record: bool):
+    state = np.zeros(8, dtype=np.int64)
+    keys, count = K.visit(K.new_visit_set(1024), 0, 0, 0)
+    state[6] = count
+    chunks: list[np.ndarray] = []
+    if setup.start_in_goal:
+        state[5] = K.REACHED
+    chunk = _FIRST_CHUNK
+    while state[5] == K.RUNNING:
+        n_steps = int(min(chunk, max_steps - state[2]))
+        digits = np.ascontiguousarray(
+            source.digits(plan.offset + int(state[7]), n_steps * plan.digits_per_step, base=4),
+            dtype=np.uint8,
+        )
+        traj = np.empty((n_steps if record else 0, 3), dtype=np.int64)
+        before = int(state[2])
+        keys = _advance(setup, digits, state, keys, traj)
+        if record:
+            chunks.append(traj[: int(state[2]) - before])
+        chunk = min(2 * chunk, _MAX_CHUNK)
+    return state, chunks
+
+
+def _result(setup: _Setup, plan: PlanarPlan, state, chunks, max_steps, record):
+    outcome = _OUTCOMES[int(state[5])]
+    reached = outcome is PlanarOutcome.REACHED
+    x_i, y_i, h = setup.fp[0], setup.fp[1], setup.h
+    final = (float(x_i + state[0] * h), float(y_i + state[1] * h))
+    positions = lattice = sizes = None
+    if record:
+        body = np.concatenate(chunks) if chunks else np.empty((0, 3), dtype=np.int64)
+        lattice = np.vstack([np.zeros((1, 2), dtype=np.int64), body[:, :2]])
+        positions = np.column_stack([x_i + lattice[:, 0] * h, y_i + lattice[:, 1] * h])
+        sizes = np.ldexp(setup.s0, -body[:, 2])
+    return PlanarRunResult(
+        steps=int(state[2]) if reached else None,
+        reached=reached,
+        visited=int(state[6]) if setup.ip[4] else -1,
+        offset=plan.offset,
+        max_steps=max_steps,
+        outcome=outcome,
+        plan=plan.kind,
+        steps_taken=int(state[2]),
+        final_position=final,
+        depth=setup.depth,
+        unit=setup.s0,
+        positions=positions,
+        lattice=lattice,
+        step_sizes=sizes,
+    )
+
+
+def run_planar(
+    problem: PlanarProblem,
+    plan: PlanarPlan,
+    max_steps: int | None = DEFAULT_MAX_STEPS,
+    record_trajectory: bool = False,
+    count_visited: bool = True,
+) -> PlanarRunResult:
+    """Execute a planar plan from x_I until x enters X_G = B_r(x_G) ∩ int X.
+
+    Parameters
+    ----------
+    problem : PlanarProblem
+    plan : ScaleFreePlan, DynamicStepPlan or FixedStepPlan
+    max_steps : int
+        Budget of actions (default 10^7); the run stops with ``BUDGET_EXHAUSTED``.
+    record_trajectory : bool
+        Keep positions, lattice coordinates and step sizes of every step.
+    count_visited : bool
+        Count distinct positions (a hash set; costs some speed).
+    """
+    if not isinstance(plan, PlanarPlan):
+        raise InputError(f"plan: expected a planar plan, got {type(plan).__name__}")
+    max_steps = _check_budget(max_steps)
+    setup = _Setup(problem, plan, max_steps, record_trajectory, count_visited)
+    state, chunks = _execute(setup, plan, resolve_source(plan.source), max_steps, record_trajectory)
+    return _result(setup, plan, state, chunks, max_steps, record_trajectory)
+
+
+class _LockedSource:
+    """Serialise digit reads: digit sources are not promised to be thread-safe."""
+
+    def __init__(self, source) -> None:
+        self._source = source
+        self._lock = threading.Lock()
+        self.name = getattr(source, "name", str(source))
+
+    def digits(self, offset: int, count: int, base: int = 4):
+        with self._lock:
+            return self._source.digits(offset, count, base=base)
+
+
+def planar_trials(
+    problem: PlanarProblem,
+    plan: PlanarPlan,
+    n: int = 1000,
+    spacing: int = 100_000,
+    max_steps: int | None = DEFAULT_MAX_STEPS,
+    offsets: Sequence[int] | None = None,
+    threads: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    count_visited: bool = True,
+) -> PlanarTrialSet:
+    """Run trial i = 1..n from digit offset plan.offset + (i - 1) * spacing (DESIGN conv. 5).
+
+    ``offsets`` overrides the offsets; ``threads`` defaults to the number of CPUs;
+    ``progress(done, total)`` is called from the calling thread as trials finish.
+    """
+    if not isinstance(plan, PlanarPlan):
+        raise InputError(f"plan: expected a planar plan, got {type(plan).__name__}")
+    max_steps = _check_budget(max_steps)
+    if offsets is None:
+        for value, what in ((n, "n"), (spacing, "spacing")):
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
+                raise InputError(f"{what}: expected an integer >= 1, got {value!r}")
+        offsets = [plan.offset + k * spacing for k in range(n)]
+    offsets = np.asarray(offsets, dtype=np.int64)
+    if offsets.ndim != 1 or offsets.size == 0 or (offsets < 0).any():
+        raise InputError("offsets: expected a non-empty list of integers >= 0")
+    setup = _Setup(problem, plan, max_steps, False, count_visited)
+    source = _LockedSource(resolve_source(plan.source))
+    steps = np.full(offsets.size, -1, dtype=np.int64)
+    reached = np.zeros(offsets.size, dtype=bool)
+    visited = np.zeros(offsets.size, dtype=np.int64)
+
+    def one(k: int) -> int:
+        state, _ = _execute(setup, plan.with_offset(int(offsets[k])), source, max_steps, False)
+        reached[k] = state[5] == K.REACHED
+        steps[k] = state[2] if reached[k] else -1
+        visited[k] = state[6] if count_visited else -1
+        return k
+
+    workers = threads or _cpu_count()
+    with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+        for done, _ in enumerate(pool.map(one, range(offsets.size)), start=1):
+            if progress is not None:
+                progress(done, offsets.size)
+    return PlanarTrialSet(
+        offsets=offsets,
+        steps=steps,
+        reached=reached,
+        visited=visited,
+        world=problem.world.name,
+        source=source.name,
+        plan=plan.params(),
+        spacing=int(spacing),
+        max_steps=max_steps,
+        meta={"collision": problem.collision, "threads": workers},
+    )
+
+
+def _cpu_count() -> int:
+    import os
+
+    return len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1
