@@ -22,7 +22,7 @@ import numpy as np
 
 from uniplan.errors import InputError
 from uniplan.planar.geometry import compile_world
-from uniplan.planar.world import Point, PlanarWorld
+from uniplan.planar.world import PlanarWorld, Point
 
 __all__ = [
     "GridDiscretization",

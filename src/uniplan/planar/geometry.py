@@ -75,7 +75,7 @@ def compile_world(world: PlanarWorld) -> CompiledWorld:
     """Build the kernels' arrays and the broadphase grid of a planar world."""
     n = world.n_obstacles
     gx, gy = _grid_shape(world, n)
-    xmin, ymin, xmax, ymax = world.bounds
+    xmin, ymin, _xmax, _ymax = world.bounds
     cw, ch = world.width / gx, world.height / gy
     margin = 1e-9 * max(world.width, world.height)
     boxes = _obstacle_boxes(world)
@@ -83,10 +83,10 @@ def compile_world(world: PlanarWorld) -> CompiledWorld:
     full = np.zeros(gx * gy, dtype=np.uint8)
     for k in range(n):
         bx0, by0, bx1, by1 = boxes[k]
-        c0 = max(0, int(math.floor((bx0 - margin - xmin) / cw)))
-        c1 = min(gx - 1, int(math.floor((bx1 + margin - xmin) / cw)))
-        r0 = max(0, int(math.floor((by0 - margin - ymin) / ch)))
-        r1 = min(gy - 1, int(math.floor((by1 + margin - ymin) / ch)))
+        c0 = max(0, math.floor((bx0 - margin - xmin) / cw))
+        c1 = min(gx - 1, math.floor((bx1 + margin - xmin) / cw))
+        r0 = max(0, math.floor((by0 - margin - ymin) / ch))
+        r1 = min(gy - 1, math.floor((by1 + margin - ymin) / ch))
         for row in range(r0, r1 + 1):
             for col in range(c0, c1 + 1):
                 x0, y0 = xmin + col * cw, ymin + row * ch

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from uniplan.errors import InputError
 from uniplan.planar.geometry import CompiledWorld, compile_world
-from uniplan.planar.world import Point, PlanarWorld
+from uniplan.planar.world import PlanarWorld, Point
 
 __all__ = ["COLLISION_MODES", "PlanarProblem"]
 

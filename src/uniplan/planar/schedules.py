@@ -60,7 +60,7 @@ def _segment_lengths(w: Fraction, until_sum: int | None = None, count: int | Non
             return
 
 
-def L_w(n: int, w: float = 1.0) -> int:  # noqa: N802 (paper symbol)
+def L_w(n: int, w: float = 1.0) -> int:
     """Length L_w(n) of the n-th step-size segment, paper eq. (Def. length of segment).
 
     Parameters
