@@ -171,12 +171,12 @@ def load_movingai(path: str | Path) -> GridWorld:
     path = Path(path)
     where = str(path)
     lines = [line.rstrip("\r") for line in _read(path).split("\n")]
+    while lines and not lines[-1].strip():
+        lines.pop()
     _header_value(lines, 0, "type", where)
     height = _header_int(lines, 1, "height", where)
     width = _header_int(lines, 2, "width", where)
     _header_value(lines, 3, "map", where)
-    while len(lines) > 4 and not lines[-1].strip():
-        lines.pop()
     body = lines[4:]
     if len(body) != height:
         raise MapFormatError(

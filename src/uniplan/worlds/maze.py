@@ -20,7 +20,6 @@ from __future__ import annotations
 import numpy as np
 
 from uniplan.errors import InputError
-from uniplan.worlds import _kernels
 from uniplan.worlds.grid import GridWorld
 
 __all__ = ["braid_passages", "make_maze", "maze_passages", "render_passages", "spanning_tree"]
@@ -49,6 +48,8 @@ def spanning_tree(width: int, height: int, seed: int = 0) -> np.ndarray:
     while True:
         # same seed, larger buffer: the prefix is identical, so retries are reproducible
         randoms = np.random.default_rng(walk_seq).random(size)
+        from uniplan.worlds import _kernels
+
         parent, used = _kernels.wilson_tree(width, height, root, order, randoms)
         if used >= 0:
             break
@@ -122,7 +123,7 @@ def render_passages(
     for a, b in np.asarray(edges, dtype=np.int64).reshape(-1, 2):
         ra, ca = divmod(int(a), width)
         y, x = wall + ra * pitch, wall + ca * pitch
-        if b == a + 1:  # passage to the right
+        if int(b) // width == ra:  # passage to the right (same row)
             free[y : y + corridor, x + corridor : x + pitch] = True
         else:  # passage down
             free[y + corridor : y + pitch, x : x + corridor] = True

@@ -2,7 +2,8 @@
 
 The robot of the paper cannot search; the library can, to tell at once whether a
 problem is solvable, how long the shortest plan is, and to give theory tools the
-optimal action words they compare against.
+optimal action words they compare against. The numba kernels (``_kernels``) are
+imported on first use, so loading a world stays light.
 """
 
 from __future__ import annotations
@@ -12,7 +13,6 @@ from collections.abc import Iterable
 import numpy as np
 
 from uniplan.errors import InputError
-from uniplan.worlds import _kernels
 from uniplan.worlds.base import DiscreteWorld
 
 __all__ = [
@@ -60,6 +60,8 @@ def bfs_distances(world: DiscreteWorld, sources: int | Iterable[int]) -> np.ndar
     numpy.ndarray
         int64 of length |X|; -1 where the state is not reachable from any source.
     """
+    from uniplan.worlds import _kernels
+
     return _kernels.bfs_forward(world.table, _state_array(world, sources, "sources"))
 
 
@@ -71,6 +73,8 @@ def bfs_distances_to(world: DiscreteWorld, targets: int | Iterable[int] | np.nda
     arr = np.asarray(targets) if not np.isscalar(targets) else targets
     if isinstance(arr, np.ndarray) and arr.dtype == bool:
         arr = np.flatnonzero(_mask(world, arr))
+    from uniplan.worlds import _kernels
+
     return _kernels.bfs_backward(world.table, _state_array(world, arr, "targets"))
 
 
@@ -91,6 +95,8 @@ def shortest_actions(
         reachable. Ties are broken by trying actions in increasing order.
     """
     start = int(_state_array(world, start_state, "start")[0])
+    from uniplan.worlds import _kernels
+
     word, found = _kernels.bfs_path(world.table, start, _mask(world, goal_mask))
     return word if found else None
 

@@ -20,9 +20,17 @@ from typing import Any
 
 from uniplan.errors import SpecError
 
-__all__ = ["DISCRETE_KINDS", "IMAGE_SUFFIXES", "PLANAR_SUFFIXES", "load_world", "parse_spec"]
+__all__ = [
+    "DISCRETE_KINDS",
+    "IMAGE_SUFFIXES",
+    "PLANAR_KINDS",
+    "PLANAR_SUFFIXES",
+    "load_world",
+    "parse_spec",
+]
 
 PLANAR_SUFFIXES = (".json", ".toml")
+PLANAR_KINDS = ("discs",)  # generator kinds delegated to uniplan.planar
 IMAGE_SUFFIXES = (".png", ".gif", ".bmp")
 _KIND = re.compile(r"^([a-z][a-z0-9_-]*):(.*)$")
 _SIZE = re.compile(r"^\d+(x\d+)*$")
@@ -114,10 +122,8 @@ def _load_planar(spec: str):
     try:
         from uniplan.planar import load_planar_world
     except ImportError:
-        kind = spec.split(":", 1)[0]
         raise SpecError(
-            f"world spec {spec!r}: kind {kind!r} is not a discrete world "
-            f"({', '.join(DISCRETE_KINDS)}) and planar worlds are not available "
+            f"world spec {spec!r}: planar worlds are not available "
             "(uniplan.planar.load_planar_world missing)"
         ) from None
     return load_planar_world(spec)
@@ -164,9 +170,14 @@ def load_world(spec: str | Path):
         return _generate(spec)
     if path.suffix.lower() in PLANAR_SUFFIXES + IMAGE_SUFFIXES + (".map", ".txt"):
         return _load_file(path)  # raises "no such file" naming it
-    if match and "/" not in spec and "\\" not in spec:
+    if spec in PLANAR_KINDS or (match and match.group(1) in PLANAR_KINDS):
         return _load_planar(spec)
+    kinds = ", ".join((*DISCRETE_KINDS, *PLANAR_KINDS))
+    if match and "/" not in spec and "\\" not in spec:
+        raise SpecError(
+            f"world spec {spec!r}: unknown kind {match.group(1)!r} (expected one of {kinds})"
+        )
     raise SpecError(
-        f"world {spec!r}: no such file, and not a spec (expected a path or one of "
-        f"{', '.join(DISCRETE_KINDS)}, discs followed by ':...')"
+        f"world {spec!r}: no such file, and not a spec (expected a path or a spec "
+        f"'<kind>:...' with kind one of {kinds})"
     )
