@@ -9,7 +9,7 @@ from naive_worlds import naive_components
 from uniplan.errors import InputError
 from uniplan.worlds import GridWorld, empty_grid, maze, random_world
 from uniplan.worlds.generators import PAPER_WORLD_B_SPEC, PAPER_WORLD_SPEC
-from uniplan.worlds.maze import maze_passages, render_passages, spanning_tree
+from uniplan.worlds.mazes import maze_passages, render_passages, spanning_tree
 
 
 def _edges_of(world: GridWorld) -> int:

@@ -108,7 +108,7 @@ def maze(
     *,
     name: str | None = None,
 ) -> GridWorld:
-    """A maze of ``width`` x ``height`` rooms (see :func:`uniplan.worlds.maze.make_maze`)."""
-    from uniplan.worlds.maze import make_maze
+    """A maze of ``width`` x ``height`` rooms (see :func:`uniplan.worlds.mazes.make_maze`)."""
+    from uniplan.worlds.mazes import make_maze
 
     return make_maze(width, height, seed, braid=braid, corridor=corridor, wall=wall, name=name)
