@@ -27,6 +27,7 @@ app = typer.Typer(
 
 # One module per command group; each defines register(app: typer.Typer) -> None.
 _COMMAND_MODULES = [
+    "digits_cmd",
 ]
 
 
