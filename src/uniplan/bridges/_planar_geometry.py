@@ -58,9 +58,20 @@ class PlanarGeometry:
         return self.segment_free(source, target)
 
     def segment_free(self, source: Any, target: Any) -> bool:
-        from uniplan.planar import segment_is_free
+        """The closed segment source -> target misses every closed obstacle (exact).
 
-        return bool(segment_is_free(self.world, tuple(source), tuple(target)))
+        ``source`` is the robot's (free) position, so a segment meets a rectangle or a
+        polygon exactly when it meets its boundary (or ends inside: ``target`` not free).
+        """
+        if not self.is_free(target):
+            return False
+        a = (float(source[0]), float(source[1]))
+        b = (float(target[0]), float(target[1]))
+        return (
+            not any(_disc_meets(d, a, b) for d in self.world.discs)
+            and not any(_rect_meets(r, a, b) for r in self.world.rects)
+            and not any(_polygon_meets(p, a, b) for p in self.world.polygons)
+        )
 
     def in_goal(self, point: Any) -> bool:
         """x in X_G = B_r(x_G) ∩ int X (the open ball)."""
@@ -76,16 +87,58 @@ class PlanarGeometry:
                 return point
         raise InputError(f"no free start point found in {tries} uniform samples")
 
-    def raster(self, n: int, robot: Any) -> np.ndarray:
-        """An n x n image (row 0 at the top): 0 obstacle, 1 free, 2 goal, 3 robot."""
+    def raster(self, rows: int, cols: int, robot: Any) -> np.ndarray:
+        """A rows x cols image (row 0 at the top): 0 obstacle, 1 free, 2 goal, 3 robot."""
         xmin, ymin, xmax, ymax = self.bounds
-        xs = xmin + (np.arange(n) + 0.5) * (xmax - xmin) / n
-        ys = ymax - (np.arange(n) + 0.5) * (ymax - ymin) / n
-        image = np.zeros((n, n), dtype=np.uint8)
+        xs = xmin + (np.arange(cols) + 0.5) * (xmax - xmin) / cols
+        ys = ymax - (np.arange(rows) + 0.5) * (ymax - ymin) / rows
+        image = np.zeros((rows, cols), dtype=np.uint8)
         for i, y in enumerate(ys):
             for j, x in enumerate(xs):
                 image[i, j] = 2 if self.in_goal((x, y)) else int(self.is_free((x, y)))
-        j = int((float(robot[0]) - xmin) / (xmax - xmin) * n)
-        i = int((ymax - float(robot[1])) / (ymax - ymin) * n)
-        image[min(max(i, 0), n - 1), min(max(j, 0), n - 1)] = 3
+        j = int((float(robot[0]) - xmin) / (xmax - xmin) * cols)
+        i = int((ymax - float(robot[1])) / (ymax - ymin) * rows)
+        image[min(max(i, 0), rows - 1), min(max(j, 0), cols - 1)] = 3
         return image
+
+
+def _disc_meets(disc: Any, a: tuple, b: tuple) -> bool:
+    cx, cy, r = disc
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    norm = dx * dx + dy * dy
+    t = 0.0 if norm == 0 else min(1.0, max(0.0, ((cx - a[0]) * dx + (cy - a[1]) * dy) / norm))
+    qx, qy = a[0] + t * dx - cx, a[1] + t * dy - cy
+    return qx * qx + qy * qy <= r * r
+
+
+def _rect_meets(rect: Any, a: tuple, b: tuple) -> bool:
+    x0, y0, x1, y1 = rect
+    corners = ((x0, y0), (x1, y0), (x1, y1), (x0, y1))
+    return any(_segments_meet(a, b, corners[k], corners[(k + 1) % 4]) for k in range(4))
+
+
+def _polygon_meets(poly: Any, a: tuple, b: tuple) -> bool:
+    n = len(poly)
+    return any(_segments_meet(a, b, poly[k], poly[(k + 1) % n]) for k in range(n))
+
+
+def _orient(p: tuple, q: tuple, r: tuple) -> int:
+    v = (q[0] - p[0]) * (r[1] - p[1]) - (q[1] - p[1]) * (r[0] - p[0])
+    return (v > 0) - (v < 0)
+
+
+def _between(p: tuple, q: tuple, r: tuple) -> bool:
+    return min(p[0], q[0]) <= r[0] <= max(p[0], q[0]) and min(p[1], q[1]) <= r[1] <= max(p[1], q[1])
+
+
+def _segments_meet(a: tuple, b: tuple, c: tuple, d: tuple) -> bool:
+    """The closed segments ab and cd share a point."""
+    o1, o2, o3, o4 = _orient(a, b, c), _orient(a, b, d), _orient(c, d, a), _orient(c, d, b)
+    if o1 != o2 and o3 != o4:
+        return True
+    return (
+        (o1 == 0 and _between(a, b, c))
+        or (o2 == 0 and _between(a, b, d))
+        or (o3 == 0 and _between(c, d, a))
+        or (o4 == 0 and _between(c, d, b))
+    )

@@ -241,10 +241,11 @@ class PlanarEnv(gym.Env):
     def render(self):
         if self.render_mode is None:
             return None
-        image = self.geometry.raster(64, self.position)
         if self.render_mode == "ansi":
-            glyphs = {0: "@", 1: ".", 2: "G", 3: "R"}
-            return "\n".join("".join(glyphs[int(v)] for v in row) for row in image[::2]) + "\n"
+            glyphs = np.array(["@", ".", "G", "R"])
+            image = glyphs[self.geometry.raster(24, 48, self.position)]
+            return "\n".join("".join(row) for row in image) + "\n"
+        image = self.geometry.raster(96, 96, self.position)
         palette = np.array([[40, 40, 40], [255, 255, 255], [40, 170, 60], [220, 40, 40]], np.uint8)
         return palette[image]
 

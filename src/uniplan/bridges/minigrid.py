@@ -29,12 +29,16 @@ from uniplan.errors import InputError, UniplanError
 __all__ = [
     "DEFAULT_ENV_IDS",
     "MiniGridLayout",
+    "MiniGridReport",
     "MiniGridSkip",
     "absolute_gridworld",
+    "bench_env",
     "make_env",
+    "median_steps",
     "native_automaton",
     "random_policy_steps",
     "read_layout",
+    "registered_env_ids",
     "run_native",
 ]
 
@@ -57,6 +61,23 @@ DEFAULT_ENV_IDS = (
 LEFT, RIGHT, FORWARD, TOGGLE = 0, 1, 2, 5
 _DIR_TO_VEC = ((1, 0), (0, 1), (-1, 0), (0, -1))  # heading 0 east, 1 south, 2 west, 3 north
 _MAX_DOORS = 12
+
+
+def registered_env_ids() -> list[str]:
+    """Every ``MiniGrid-*`` id registered with Gymnasium (after importing minigrid)."""
+    import gymnasium as gym
+
+    try:
+        import minigrid  # noqa: F401
+    except ImportError as exc:
+        raise InputError(f"minigrid is not installed (pip install 'uniplan[gym]'): {exc}") from None
+    return sorted(k for k in gym.registry if k.startswith("MiniGrid-"))
+
+
+def median_steps(steps: Any) -> float | None:
+    """Median of step counts, a run that did not reach the goal counting as inf."""
+    values = [np.inf if s is None else float(s) for s in steps]
+    return float(np.median(values)) if values else None
 
 
 class MiniGridSkip(UniplanError):
@@ -236,23 +257,29 @@ def run_native(env: Any, actions: np.ndarray, native: tuple[int, ...], seed: int
 
 
 def random_policy_steps(
-    env: Any, seed: int, max_steps: int, native: tuple[int, ...] | None = None
+    env: Any,
+    seed: int,
+    max_steps: int,
+    native: tuple[int, ...] | None = None,
+    action_seed: int | None = None,
 ) -> int | None:
     """Steps to the goal of a seeded uniform random policy in the real env, or None.
 
-    ``native=None`` samples MiniGrid's full ``action_space`` (its usual random agent,
-    seeded with ``seed``); otherwise uniform over the given native actions.
+    The env is reset with ``seed`` (the layout); actions are drawn with ``action_seed``
+    (default ``seed``): ``native=None`` samples MiniGrid's full ``action_space`` (its
+    usual random agent), otherwise uniform over the given native actions.
     """
     if int(max_steps) < 1:
         raise InputError(f"max_steps: expected >= 1, got {max_steps}")
     base = env.unwrapped
     env.reset(seed=seed)
     base.max_steps = int(max_steps) + 1
+    action_seed = seed if action_seed is None else int(action_seed)
     if native is None:
-        env.action_space.seed(seed)
+        env.action_space.seed(action_seed)
         draw = (int(env.action_space.sample()) for _ in range(int(max_steps)))
     else:
-        rng = np.random.default_rng(seed)
+        rng = np.random.default_rng(action_seed)
         draw = iter(np.asarray(native)[rng.integers(0, len(native), int(max_steps))].tolist())
     for t, action in enumerate(draw, start=1):
         _, reward, terminated, truncated, _ = base.step(action)
@@ -261,3 +288,107 @@ def random_policy_steps(
         if truncated:
             return None
     return None
+
+
+@dataclass(frozen=True)
+class MiniGridReport:
+    """Steps to the goal on one MiniGrid env (one list entry per trial; None: not reached).
+
+    ``plan_native``: the universal plan through MiniGrid's own step (gym), which must
+    equal ``plan_native_engine`` (the same digits on the compiled automaton);
+    ``random_native`` / ``random_full``: seeded uniform random actions over the same
+    native actions / over MiniGrid's whole ``Discrete(7)``; ``plan_absolute``: the
+    universal plan on the ``GridWorld`` with absolute moves.
+    """
+
+    env_id: str
+    status: str  # "ok" or "skipped"
+    reason: str = ""
+    n_actions: int = 0
+    n_states: int = 0
+    optimal_native: int | None = None
+    optimal_absolute: int | None = None
+    plan_native: tuple = ()
+    plan_native_engine: tuple = ()
+    random_native: tuple = ()
+    random_full: tuple = ()
+    plan_absolute: tuple = ()
+    gym_steps_per_s: float | None = None
+    engine_steps_per_s: float | None = None
+
+    @property
+    def agree(self) -> bool:
+        return self.plan_native == self.plan_native_engine
+
+    def to_json(self) -> dict[str, Any]:
+        out = dict(self.__dict__)
+        out.update({k: list(v) for k, v in out.items() if isinstance(v, tuple)})
+        out["agree"] = self.agree if self.status == "ok" else None
+        return out
+
+
+def _engine_steps(problem: Any, source: Any, offsets: list[int], max_steps: int):
+    import time
+
+    from uniplan.engine import trials
+
+    began = time.perf_counter()
+    result = trials(problem, source, n=len(offsets), max_steps=max_steps, offsets=offsets)
+    wall = time.perf_counter() - began
+    steps = tuple(None if s < 0 else int(s) for s in np.asarray(result.steps))
+    taken = sum(max_steps if s is None else s for s in steps)
+    return steps, taken, wall
+
+
+def bench_env(
+    env_id: str,
+    source: Any = "pi",
+    n_offsets: int = 3,
+    spacing: int = 100_000,
+    seed: int = 0,
+    max_steps: int = 200_000,
+) -> MiniGridReport:
+    """All five measurements of :class:`MiniGridReport` on one MiniGrid id."""
+    import time
+
+    from uniplan.plans import RichPlan
+
+    try:
+        env = make_env(env_id, seed=seed, max_steps=max_steps)
+        layout = read_layout(env, env_id)
+        native_problem, native = native_automaton(layout)
+    except (MiniGridSkip, UniplanError) as exc:
+        return MiniGridReport(env_id, "skipped", str(exc))
+    offsets = [i * int(spacing) for i in range(int(n_offsets))]
+    engine, taken, engine_wall = _engine_steps(native_problem, source, offsets, max_steps)
+    gym_steps, gym_taken, gym_wall = [], 0, 0.0
+    for offset, expected in zip(offsets, engine, strict=True):
+        length = max_steps if expected is None else expected
+        actions = RichPlan(source, offset=offset).actions(0, length, len(native))
+        began = time.perf_counter()
+        gym_steps.append(run_native(env, actions, native, seed))
+        gym_wall += time.perf_counter() - began
+        gym_taken += length
+    absolute_problem = absolute_gridworld(layout)
+    absolute, _, _ = _engine_steps(absolute_problem, source, offsets, max_steps)
+    trial_seeds = [seed + i for i in range(len(offsets))]
+    return MiniGridReport(
+        env_id,
+        "ok",
+        n_actions=len(native),
+        n_states=int(native_problem.world.n_states),
+        optimal_native=native_problem.distance,
+        optimal_absolute=absolute_problem.distance,
+        plan_native=tuple(gym_steps),
+        plan_native_engine=engine,
+        random_native=tuple(_random_runs(env, seed, trial_seeds, max_steps, native)),
+        random_full=tuple(_random_runs(env, seed, trial_seeds, max_steps, None)),
+        plan_absolute=absolute,
+        gym_steps_per_s=gym_taken / gym_wall if gym_wall > 0 else None,
+        engine_steps_per_s=taken / engine_wall if engine_wall > 0 else None,
+    )
+
+
+def _random_runs(env, seed, trial_seeds, max_steps, native):
+    # the layout is fixed by `seed` (as for the plan); the actions by each trial's seed
+    return [random_policy_steps(env, seed, max_steps, native, action_seed=s) for s in trial_seeds]

@@ -28,6 +28,8 @@ app = typer.Typer(
 # One module per command group; each defines register(app: typer.Typer) -> None.
 _COMMAND_MODULES = [
     "digits_cmd",
+    "bench_cmd",
+    "study_cmd",
 ]
 
 

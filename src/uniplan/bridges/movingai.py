@@ -1,0 +1,314 @@
+"""The Moving AI pathfinding benchmark (Sturtevant 2012) for universal plans.
+
+Every ``.scen`` file of a folder names its ``.map``; each scenario row gives a bucket,
+a start, a goal and an *8-connected* optimal length (sqrt 2 diagonals). The robot of the
+paper moves 4-connected, so the reference here is the 4-connected shortest path length
+d_4 computed by BFS (``Problem.distance``), which is >= the 8-connected one. For each
+scenario the universal plan runs at several offsets (trial i at ``(i - 1) * spacing``)
+and the ratio steps / d_4 is reported by map and bucket.
+
+Scenarios whose goal is not 4-connected to the start (room-64-64-16 has two regions)
+are reported as unsolvable and not run: the robot could not tell, the library can.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uniplan.errors import InputError, MapFormatError
+
+__all__ = [
+    "BucketSummary",
+    "MovingAIBench",
+    "Scenario",
+    "ScenarioResult",
+    "find_scenario_files",
+    "read_scen",
+    "run_bench",
+    "select_scenarios",
+]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """One row of a ``.scen`` file (cells are ``(x, y)``, row 0 at the top)."""
+
+    scen_file: str
+    line: int
+    bucket: int
+    map_name: str
+    width: int
+    height: int
+    start: tuple[int, int]
+    goal: tuple[int, int]
+    optimal8: float
+
+
+def read_scen(path: str | Path) -> list[Scenario]:
+    """Parse a Moving AI ``.scen`` file (``version 1`` header, 9 tab-separated fields)."""
+    path = Path(path)
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except OSError as exc:
+        raise MapFormatError(f"{path}: cannot read scenario file ({exc.strerror})") from None
+    if not lines or not lines[0].strip().lower().startswith("version"):
+        got = lines[0].strip() if lines else "an empty file"
+        raise MapFormatError(f"{path}, line 1: expected 'version 1', got {got!r}")
+    out = []
+    for number, text in enumerate(lines[1:], start=2):
+        if not text.strip():
+            continue
+        fields = text.split("\t") if "\t" in text else text.split()
+        if len(fields) != 9:
+            raise MapFormatError(f"{path}, line {number}: expected 9 fields, got {len(fields)}")
+        try:
+            bucket, width, height, sx, sy, gx, gy = (int(fields[i]) for i in (0, 2, 3, 4, 5, 6, 7))
+            optimal = float(fields[8])
+        except ValueError:
+            raise MapFormatError(f"{path}, line {number}: expected numbers, got {text!r}") from None
+        out.append(
+            Scenario(
+                path.name, number, bucket, fields[1], width, height, (sx, sy), (gx, gy), optimal
+            )
+        )
+    return out
+
+
+def find_scenario_files(folder: str | Path) -> list[Path]:
+    """All ``*.scen`` files of ``folder`` (sorted), or an error if there are none."""
+    folder = Path(folder)
+    if not folder.is_dir():
+        raise InputError(f"{folder}: expected a folder of Moving AI .map/.scen files")
+    files = sorted(folder.glob("*.scen"))
+    if not files:
+        raise InputError(f"{folder}: no .scen files found")
+    return files
+
+
+def select_scenarios(scenarios: Sequence[Scenario], per_bucket: int | None) -> list[Scenario]:
+    """The first ``per_bucket`` scenarios of each bucket (all if None), in file order."""
+    if per_bucket is None:
+        return list(scenarios)
+    if int(per_bucket) < 1:
+        raise InputError(f"per_bucket: expected at least 1, got {per_bucket}")
+    taken: dict[int, int] = {}
+    out = []
+    for scenario in scenarios:
+        if taken.get(scenario.bucket, 0) < per_bucket:
+            taken[scenario.bucket] = taken.get(scenario.bucket, 0) + 1
+            out.append(scenario)
+    return out
+
+
+@dataclass(frozen=True)
+class ScenarioResult:
+    """The universal plan on one scenario: d_4 and steps at each offset (-1: not reached)."""
+
+    scenario: Scenario
+    optimal4: int | None
+    offsets: tuple[int, ...]
+    steps: tuple[int, ...]
+
+    @property
+    def solvable(self) -> bool:
+        return self.optimal4 is not None
+
+    def ratios(self) -> list[float]:
+        """steps / d_4 per offset; inf where the budget ran out (d_4 = 0 gives 1.0)."""
+        if self.optimal4 is None:
+            return []
+        d = max(self.optimal4, 1)
+        return [math.inf if s < 0 else (1.0 if self.optimal4 == 0 else s / d) for s in self.steps]
+
+    def to_json(self) -> dict[str, Any]:
+        s = self.scenario
+        return {
+            "map": s.map_name,
+            "scen": s.scen_file,
+            "line": s.line,
+            "bucket": s.bucket,
+            "start": list(s.start),
+            "goal": list(s.goal),
+            "optimal8": s.optimal8,
+            "optimal4": self.optimal4,
+            "runs": [
+                {"offset": o, "steps": None if t < 0 else t, "reached": t >= 0}
+                for o, t in zip(self.offsets, self.steps, strict=True)
+            ],
+        }
+
+
+@dataclass(frozen=True)
+class BucketSummary:
+    """steps / d_4 over the runs of one (map, bucket); medians count failures as inf."""
+
+    map_name: str
+    bucket: int
+    n_scenarios: int
+    n_runs: int
+    n_reached: int
+    median_ratio: float
+    mean_ratio_reached: float | None
+    mean_optimal4: float
+
+    def to_json(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+@dataclass(frozen=True)
+class MovingAIBench:
+    """All results of one ``uniplan bench movingai`` run."""
+
+    folder: str
+    source: str
+    spacing: int
+    max_steps: int
+    results: tuple[ScenarioResult, ...]
+    unsolvable: int
+    interrupted: bool = False
+    wall_time: float = 0.0
+    params: dict = field(default_factory=dict)
+
+    def by_bucket(self) -> list[BucketSummary]:
+        """One summary per (map, bucket), maps in name order, buckets ascending."""
+        groups: dict[tuple[str, int], list[ScenarioResult]] = {}
+        for r in self.results:
+            if r.solvable:
+                groups.setdefault((r.scenario.map_name, r.scenario.bucket), []).append(r)
+        return [_summarise(key, groups[key]) for key in sorted(groups)]
+
+    def by_map(self) -> list[BucketSummary]:
+        """One summary per map (bucket -1 meaning all buckets)."""
+        groups: dict[str, list[ScenarioResult]] = {}
+        for r in self.results:
+            if r.solvable:
+                groups.setdefault(r.scenario.map_name, []).append(r)
+        return [_summarise((name, -1), groups[name]) for name in sorted(groups)]
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "folder": self.folder,
+            "source": self.source,
+            "spacing": self.spacing,
+            "max_steps": self.max_steps,
+            "interrupted": self.interrupted,
+            "wall_time": self.wall_time,
+            "unsolvable_scenarios": self.unsolvable,
+            "params": self.params,
+            "by_map": [s.to_json() for s in self.by_map()],
+            "by_bucket": [s.to_json() for s in self.by_bucket()],
+            "scenarios": [r.to_json() for r in self.results],
+        }
+
+
+def _summarise(key: tuple[str, int], results: list[ScenarioResult]) -> BucketSummary:
+    ratios = np.array([q for r in results for q in r.ratios()], dtype=np.float64)
+    finite = ratios[np.isfinite(ratios)]
+    return BucketSummary(
+        key[0],
+        key[1],
+        len(results),
+        int(ratios.size),
+        int(finite.size),
+        float(np.median(ratios)) if ratios.size else math.nan,
+        float(finite.mean()) if finite.size else None,
+        float(np.mean([r.optimal4 for r in results])),
+    )
+
+
+def _run_scenario(world: Any, scenario: Scenario, source: Any, offsets, max_steps: int):
+    from uniplan.engine import trials
+    from uniplan.problem import Problem
+
+    if (world.width, world.height) != (scenario.width, scenario.height):
+        raise MapFormatError(
+            f"{scenario.scen_file}, line {scenario.line}: expected a {world.width}x"
+            f"{world.height} map for {scenario.map_name}, got {scenario.width}x{scenario.height}"
+        )
+    where = f"{scenario.scen_file}, line {scenario.line}"
+    for what, cell in (("start", scenario.start), ("goal", scenario.goal)):
+        if not world.is_free(cell):
+            raise MapFormatError(f"{where}: {what} {cell} is not a passable cell")
+    problem = Problem(world, scenario.start, scenario.goal)
+    if problem.distance is None:
+        return ScenarioResult(scenario, None, tuple(offsets), ())
+    trial_set = trials(problem, source, n=len(offsets), max_steps=max_steps, offsets=list(offsets))
+    steps = tuple(int(s) for s in np.asarray(trial_set.steps))
+    return ScenarioResult(scenario, int(problem.distance), tuple(offsets), steps)
+
+
+def run_bench(
+    folder: str | Path,
+    source: Any = "pi",
+    n_offsets: int = 3,
+    spacing: int = 100_000,
+    max_steps: int = 10_000_000,
+    per_bucket: int | None = 1,
+    maps: Sequence[str] | None = None,
+    progress: Callable[[int, int, str], None] | None = None,
+) -> MovingAIBench:
+    """Run the universal plan on the scenarios of every ``.map``/``.scen`` pair in ``folder``.
+
+    Parameters
+    ----------
+    n_offsets, spacing : trial i (i = 1..n_offsets) reads the digits from (i - 1) * spacing.
+    max_steps : budget per run (a run over budget counts as inf in the medians).
+    per_bucket : scenarios taken per (scen file, bucket), None for all.
+    maps : map names (``"room-32-32-4"`` or ``"room-32-32-4.map"``) to keep; all if None.
+    progress : called as ``progress(done, total, label)`` after each scenario.
+
+    A KeyboardInterrupt stops early and returns what has been computed
+    (``interrupted=True``).
+    """
+    import time
+
+    from uniplan.plans.rich import resolve_source, source_name
+    from uniplan.worlds import GridWorld
+
+    if int(n_offsets) < 1:
+        raise InputError(f"n_offsets: expected at least 1, got {n_offsets}")
+    folder = Path(folder)
+    wanted = None if maps is None else {m.removesuffix(".map") + ".map" for m in maps}
+    jobs = []
+    for scen in find_scenario_files(folder):
+        for s in select_scenarios(read_scen(scen), per_bucket):
+            if wanted is None or s.map_name in wanted:
+                jobs.append(s)
+    if not jobs:
+        raise InputError(f"{folder}: no scenarios selected (maps={list(maps or [])})")
+    src = resolve_source(source)
+    offsets = tuple(i * int(spacing) for i in range(int(n_offsets)))
+    worlds: dict[str, Any] = {}
+    results, began, interrupted = [], time.perf_counter(), False
+    try:
+        for done, scenario in enumerate(jobs, start=1):
+            if scenario.map_name not in worlds:
+                map_path = folder / scenario.map_name
+                if not map_path.is_file():
+                    raise InputError(
+                        f"{scenario.scen_file}, line {scenario.line}: map {map_path} not found"
+                    )
+                worlds[scenario.map_name] = GridWorld.from_movingai(map_path)
+            world = worlds[scenario.map_name]
+            results.append(_run_scenario(world, scenario, src, offsets, int(max_steps)))
+            if progress is not None:
+                progress(done, len(jobs), scenario.map_name)
+    except KeyboardInterrupt:
+        interrupted = True
+    return MovingAIBench(
+        str(folder),
+        source_name(src),
+        int(spacing),
+        int(max_steps),
+        tuple(results),
+        sum(not r.solvable for r in results),
+        interrupted,
+        time.perf_counter() - began,
+        {"n_offsets": int(n_offsets), "per_bucket": per_bucket},
+    )

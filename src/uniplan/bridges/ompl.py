@@ -1,0 +1,315 @@
+"""Blind universal plans side by side with OMPL's RRT and RRTConnect on planar worlds.
+
+The two kinds of method are measured in the same units where that is honest:
+
+* OMPL's planners see the map: every call of the state validity checker (sampled states
+  and the discretised motion checks, at OMPL's default resolution of 1% of the space's
+  extent) is counted, until the first solution reaches the goal ball;
+* uniplan's plans are blind: one step applies one action and asks the world one question
+  (is the endpoint, or with ``collision="segment"`` the whole segment, free?), so steps
+  are its validity checks.
+
+Both report success within a budget, wall time and the length of the path actually
+travelled (for uniplan: the moves that were not blocked). OMPL runs are seeded with
+``ompl.util.RNG.setSeed`` before each planner is built, which makes them reproducible
+in one process; uniplan trial i reads the digits from offset ``(i - 1) * spacing``.
+``ompl`` is imported inside the functions that need it.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from uniplan.errors import InputError
+
+__all__ = [
+    "OMPL_PLANNERS",
+    "UNIPLAN_PLANS",
+    "ComparisonRow",
+    "MethodRun",
+    "compare",
+    "compare_worlds",
+    "ompl_available",
+    "run_ompl",
+    "run_uniplan",
+    "summarise",
+]
+
+OMPL_PLANNERS = ("RRT", "RRTConnect")
+UNIPLAN_PLANS = ("scale-free", "dynamic")
+
+
+@dataclass(frozen=True)
+class MethodRun:
+    """One run of one method on one planar problem.
+
+    ``checks``: validity checks (OMPL) or steps (uniplan) until the goal ball was
+    reached, None if it was not within the budget.
+    """
+
+    method: str
+    solved: bool
+    checks: int | None
+    wall_time: float
+    path_length: float | None
+    seed: int
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "method": self.method,
+            "solved": self.solved,
+            "checks": self.checks,
+            "wall_time": self.wall_time,
+            "path_length": self.path_length,
+            "seed": self.seed,
+        }
+
+
+def ompl_available() -> bool:
+    """True if the ``ompl`` Python bindings import."""
+    try:
+        import ompl.geometric  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def _require_ompl():
+    try:
+        from ompl import base as ob
+        from ompl import geometric as og
+        from ompl import util as ou
+    except ImportError as exc:
+        raise InputError(f"OMPL is not installed (pip install 'uniplan[ompl]'): {exc}") from None
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)  # setSeed before each run would log an error line
+    return ob, og, ou
+
+
+def _space(ob: Any, bounds: Sequence[float]):
+    space = ob.RealVectorStateSpace(2)
+    box = ob.RealVectorBounds(2)
+    box.setLow(0, float(bounds[0]))
+    box.setLow(1, float(bounds[1]))
+    box.setHigh(0, float(bounds[2]))
+    box.setHigh(1, float(bounds[3]))
+    space.setBounds(box)
+    return space
+
+
+def run_ompl(
+    geometry: Any,
+    start: Sequence[float],
+    planner: str = "RRTConnect",
+    seed: int = 1,
+    time_limit: float = 1.0,
+) -> MethodRun:
+    """Solve one problem with OMPL's ``planner``; count validity checks until solved.
+
+    ``geometry`` is a :class:`uniplan.bridges._planar_geometry.PlanarGeometry` (the
+    world's free set and the goal ball). The goal is OMPL's ``GoalState`` at x_G with
+    threshold r (the ball B_r(x_G)); ``seed`` (>= 1) goes to ``RNG.setSeed``.
+    """
+    if planner not in OMPL_PLANNERS:
+        raise InputError(f"planner: expected one of {', '.join(OMPL_PLANNERS)}, got {planner!r}")
+    if int(seed) < 1:
+        raise InputError(f"seed: OMPL seeds must be >= 1, got {seed}")
+    ob, og, ou = _require_ompl()
+    ou.RNG.setSeed(int(seed))
+    space = _space(ob, geometry.bounds)
+    setup = og.SimpleSetup(space)
+    calls = [0]
+
+    def valid(state: Any) -> bool:
+        calls[0] += 1
+        return geometry.is_free((state[0], state[1]))
+
+    setup.setStateValidityChecker(valid)
+    start_state, goal_state = space.allocState(), space.allocState()
+    start_state[0], start_state[1] = float(start[0]), float(start[1])
+    goal_state[0], goal_state[1] = geometry.goal
+    setup.setStartAndGoalStates(start_state, goal_state, geometry.goal_radius)
+    setup.setPlanner(getattr(og, planner)(setup.getSpaceInformation()))
+    began = time.perf_counter()
+    setup.solve(float(time_limit))
+    wall = time.perf_counter() - began
+    solved = bool(setup.haveExactSolutionPath())
+    length = float(setup.getSolutionPath().length()) if solved else None
+    return MethodRun(planner, solved, calls[0] if solved else None, wall, length, int(seed))
+
+
+def _make_plan(kind: str, source: Any, offset: int):
+    from uniplan.planar import DynamicStepPlan, ScaleFreePlan
+
+    if kind == "scale-free":
+        return ScaleFreePlan(source, offset=offset)
+    if kind == "dynamic":
+        return DynamicStepPlan(source, offset=offset)
+    raise InputError(f"plan: expected one of {', '.join(UNIPLAN_PLANS)}, got {kind!r}")
+
+
+def _travelled(trajectory: Any) -> float | None:
+    if trajectory is None:
+        return None
+    points = np.asarray(trajectory, dtype=np.float64).reshape(-1, 2)
+    return float(np.hypot(*np.diff(points, axis=0).T).sum()) if len(points) > 1 else 0.0
+
+
+def run_uniplan(
+    problem: Any, kind: str, source: Any = "pi", offset: int = 0, max_steps: int = 100_000
+) -> MethodRun:
+    """Run uniplan's blind ``kind`` plan (``"scale-free"`` or ``"dynamic"``) once."""
+    from uniplan.planar import run_planar
+
+    plan = _make_plan(kind, source, int(offset))
+    began = time.perf_counter()
+    result = run_planar(problem, plan, int(max_steps), record_trajectory=True)
+    wall = time.perf_counter() - began
+    label = f"{kind} ({problem.collision})"
+    length = _travelled(result.positions) if result.reached else None
+    return MethodRun(label, bool(result.reached), result.steps, wall, length, int(offset))
+
+
+@dataclass(frozen=True)
+class ComparisonRow:
+    """Summary of one method over n runs."""
+
+    method: str
+    n: int
+    success_rate: float
+    median_checks: float | None
+    mean_checks: float | None
+    median_wall_ms: float
+    median_path_length: float | None
+
+    def to_json(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+def summarise(runs: Sequence[MethodRun]) -> list[ComparisonRow]:
+    """One :class:`ComparisonRow` per method, in first-seen order."""
+    rows = []
+    for method in dict.fromkeys(r.method for r in runs):
+        mine = [r for r in runs if r.method == method]
+        ok = [r for r in mine if r.solved]
+        checks = [r.checks for r in ok]
+        lengths = [r.path_length for r in ok if r.path_length is not None]
+        rows.append(
+            ComparisonRow(
+                method,
+                len(mine),
+                len(ok) / len(mine),
+                float(np.median(checks)) if checks else None,
+                float(np.mean(checks)) if checks else None,
+                float(np.median([r.wall_time for r in mine]) * 1e3),
+                float(np.median(lengths)) if lengths else None,
+            )
+        )
+    return rows
+
+
+def compare(
+    world: Any,
+    n: int = 20,
+    source: Any = "pi",
+    spacing: int = 100_000,
+    max_steps: int = 100_000,
+    time_limit: float = 1.0,
+    planners: Sequence[str] = OMPL_PLANNERS,
+    plans: Sequence[str] = UNIPLAN_PLANS,
+    collisions: Sequence[str] = ("endpoint", "segment"),
+    progress: Any = None,
+) -> list[MethodRun]:
+    """All methods on one planar world (its default start, goal and goal radius), n runs each.
+
+    OMPL planner runs use seeds 1..n; uniplan runs use offsets ``(i - 1) * spacing``.
+    ``progress``, if given, is called with ``(done, total)`` after each run.
+    """
+    from uniplan.bridges._planar_geometry import PlanarGeometry
+    from uniplan.planar import PlanarProblem
+
+    if int(n) < 1:
+        raise InputError(f"n: expected at least one run, got {n}")
+    geometry = PlanarGeometry.of(world)
+    start = geometry.check_start(world.default_start())
+    jobs: list[Any] = [
+        (run_ompl, (geometry, start, p, i + 1, time_limit)) for p in planners for i in range(n)
+    ]
+    for collision in collisions:
+        problem = PlanarProblem(
+            world, start, geometry.goal, geometry.goal_radius, collision=collision
+        )
+        jobs += [
+            (run_uniplan, (problem, kind, source, i * int(spacing), max_steps))
+            for kind in plans
+            for i in range(n)
+        ]
+    _warm_up(jobs)
+    runs = []
+    for done, (func, args) in enumerate(jobs, start=1):
+        runs.append(func(*args))
+        if progress is not None:
+            progress(done, len(jobs))
+    return runs
+
+
+def _warm_up(jobs: list) -> None:
+    """Run the first job of each method once, untimed (numba compiles, OMPL loads)."""
+    seen = set()
+    for func, args in jobs:
+        key = (func, args[2] if func is run_ompl else (args[1], args[0].collision))
+        if key not in seen:
+            seen.add(key)
+            func(*args)
+
+
+def compare_worlds(
+    specs: Sequence[Any],
+    n: int = 20,
+    source: Any = "pi",
+    spacing: int = 100_000,
+    max_steps: int = 100_000,
+    time_limit: float = 1.0,
+    progress: Any = None,
+) -> dict[str, Any]:
+    """:func:`compare` on several worlds (specs, paths or ``PlanarWorld``) as one JSON dict.
+
+    ``progress(done, total, label)`` is called after each run.
+    """
+    from uniplan.bridges._planar_geometry import PlanarGeometry
+    from uniplan.planar import load_planar_world
+
+    worlds = [w if hasattr(w, "is_free") else load_planar_world(w) for w in specs]
+    out = []
+    for k, world in enumerate(worlds):
+        label = f"{world.name} ({k + 1}/{len(worlds)})"
+
+        def tick(done: int, total: int, label: str = label) -> None:
+            if progress is not None:
+                progress(done, total, label)
+
+        runs = compare(world, n, source, spacing, max_steps, time_limit, progress=tick)
+        geometry = PlanarGeometry.of(world)
+        out.append(
+            {
+                "world": world.name,
+                "start": list(world.default_start()),
+                "goal": list(geometry.goal),
+                "goal_radius": geometry.goal_radius,
+                "rows": [row.to_json() for row in summarise(runs)],
+                "runs": [run.to_json() for run in runs],
+            }
+        )
+    return {
+        "n": int(n),
+        "source": str(source),
+        "spacing": int(spacing),
+        "max_steps": int(max_steps),
+        "time_limit": float(time_limit),
+        "ompl_validity_resolution": "OMPL default (1% of the space's maximum extent)",
+        "worlds": out,
+    }

@@ -1,0 +1,241 @@
+"""``uniplan bench movingai DIR``, ``uniplan bench minigrid``, ``uniplan bench ompl``.
+
+Side-by-side benchmarks against the ecosystem (see docs/bridges.md). Only typer/rich/
+stdlib are imported here; the bridges (and gymnasium, minigrid, ompl) load inside the
+commands.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from uniplan.cli._common import JsonOption, handle_errors, print_json, stderr_console
+
+bench_app = typer.Typer(
+    help="Benchmarks side by side: Moving AI maps, MiniGrid, OMPL.", no_args_is_help=True
+)
+
+SourceOption = Annotated[
+    str, typer.Option("--source", help="Digit source (pi, e, random:seed=7...).")
+]
+OffsetsOption = Annotated[
+    int, typer.Option("--offsets", min=1, help="Trials per problem (offsets 0, D, 2D, ...).")
+]
+SpacingOption = Annotated[int, typer.Option("--spacing", min=0, help="Offset spacing D.")]
+
+
+def _progress(label: str):
+    """A rich progress bar on stderr; returns (bar, callback(done, total, *_))."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    bar = Progress(
+        "[progress.description]{task.description}",
+        BarColumn(),
+        MofNCompleteColumn(),
+        TimeElapsedColumn(),
+        console=stderr_console(),
+        transient=True,
+    )
+    task = bar.add_task(label, total=None)
+
+    def update(done: int, total: int, *rest: object) -> None:
+        bar.update(
+            task, completed=done, total=total, description=f"{label} {rest[0] if rest else ''}"
+        )
+
+    return bar, update
+
+
+def _fmt(value: object, digits: int = 1) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        if value != value or value in (float("inf"), float("-inf")):
+            return "inf" if value == float("inf") else "-"
+        return f"{value:,.{digits}f}"
+    return f"{value:,}" if isinstance(value, int) else str(value)
+
+
+def _table(title: str, columns: list[str], rows: list[list[object]]) -> None:
+    from rich.table import Table
+
+    from uniplan.cli._common import stdout_console
+
+    table = Table(title=title)
+    for i, column in enumerate(columns):
+        table.add_column(column, justify="left" if i == 0 else "right")
+    for row in rows:
+        table.add_row(*(_fmt(v) for v in row))
+    stdout_console().print(table)
+
+
+@bench_app.command("movingai")
+@handle_errors
+def movingai(
+    folder: Annotated[Path, typer.Argument(help="Folder of Moving AI .map/.scen files.")],
+    source: SourceOption = "pi",
+    offsets: OffsetsOption = 3,
+    spacing: SpacingOption = 100_000,
+    max_steps: Annotated[int, typer.Option("--max-steps", min=1)] = 10_000_000,
+    per_bucket: Annotated[
+        int, typer.Option("--per-bucket", min=0, help="Scenarios per bucket and .scen (0: all).")
+    ] = 1,
+    maps: Annotated[list[str] | None, typer.Option("--map", help="Only these maps.")] = None,
+    figure: Annotated[
+        Path | None, typer.Option("--figure", help="Write a figure (PNG/PDF/SVG).")
+    ] = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Universal plan on every .map/.scen pair: steps / 4-connected optimum by map, bucket."""
+    from uniplan.bridges.movingai import run_bench
+
+    bar, update = _progress("movingai")
+    with bar:
+        bench = run_bench(
+            folder, source, offsets, spacing, max_steps, per_bucket or None, maps, update
+        )
+    if bench.interrupted:
+        stderr_console().print("[yellow]interrupted: partial results[/yellow]")
+    if figure is not None:
+        from uniplan.figures.bridges import movingai_figure
+
+        movingai_figure(bench, figure)
+    if as_json:
+        print_json(bench.to_json())
+        return
+    rows = [
+        [
+            s.map_name,
+            s.n_scenarios,
+            s.n_runs,
+            s.n_reached,
+            s.mean_optimal4,
+            s.median_ratio,
+            s.mean_ratio_reached,
+        ]
+        for s in bench.by_map()
+    ]
+    cols = ["map", "scenarios", "runs", "reached", "mean d4", "median steps/d4", "mean (reached)"]
+    _table(f"Moving AI, {bench.source}, {offsets} offsets", cols, rows)
+    if bench.unsolvable:
+        stderr_console().print(f"{bench.unsolvable} scenario(s) not 4-connected: not run")
+
+
+@bench_app.command("minigrid")
+@handle_errors
+def minigrid(
+    env_ids: Annotated[list[str] | None, typer.Option("--env", help="MiniGrid ids.")] = None,
+    all_envs: Annotated[bool, typer.Option("--all", help="Every registered MiniGrid id.")] = False,
+    source: SourceOption = "pi",
+    offsets: OffsetsOption = 3,
+    spacing: SpacingOption = 100_000,
+    seed: Annotated[int, typer.Option("--seed", help="Layout seed (env.reset).")] = 0,
+    max_steps: Annotated[int, typer.Option("--max-steps", min=1)] = 200_000,
+    as_json: JsonOption = False,
+) -> None:
+    """Universal plan on MiniGrid: native actions vs random policy vs absolute moves."""
+    from uniplan.bridges.minigrid import DEFAULT_ENV_IDS, bench_env, registered_env_ids
+
+    ids = list(env_ids or (registered_env_ids() if all_envs else DEFAULT_ENV_IDS))
+    bar, update = _progress("minigrid")
+    reports = []
+    with bar:
+        for done, env_id in enumerate(ids, start=1):
+            reports.append(bench_env(env_id, source, offsets, spacing, seed, max_steps))
+            update(done, len(ids), env_id)
+    err = stderr_console()
+    for r in reports:
+        if r.status != "ok":
+            err.print(f"[yellow]skipped[/yellow] {r.reason}", markup=True, highlight=False)
+    if as_json:
+        print_json(
+            {
+                "source": source,
+                "seed": seed,
+                "max_steps": max_steps,
+                "envs": [r.to_json() for r in reports],
+            }
+        )
+        return
+    from uniplan.bridges.minigrid import median_steps
+
+    rows = [
+        [
+            r.env_id.removeprefix("MiniGrid-"),
+            r.n_actions,
+            r.optimal_native,
+            median_steps(r.plan_native),
+            median_steps(r.random_native),
+            median_steps(r.random_full),
+            r.optimal_absolute,
+            median_steps(r.plan_absolute),
+            r.gym_steps_per_s,
+            r.engine_steps_per_s,
+        ]
+        for r in reports
+        if r.status == "ok"
+    ]
+    cols = [
+        "env",
+        "k",
+        "d native",
+        "plan",
+        "random (k)",
+        "random (7)",
+        "d abs",
+        "plan abs",
+        "gym steps/s",
+        "engine steps/s",
+    ]
+    _table(f"MiniGrid, median steps to goal over {offsets} trials ({source})", cols, rows)
+
+
+@bench_app.command("ompl")
+@handle_errors
+def ompl(
+    worlds: Annotated[list[str] | None, typer.Option("--world", help="Planar worlds.")] = None,
+    n: Annotated[int, typer.Option("--n", min=1, help="Runs per method.")] = 20,
+    source: SourceOption = "pi",
+    spacing: SpacingOption = 100_000,
+    max_steps: Annotated[int, typer.Option("--max-steps", min=1)] = 100_000,
+    time_limit: Annotated[float, typer.Option("--time-limit", min=0.001)] = 1.0,
+    figure: Annotated[Path | None, typer.Option("--figure", help="Write a figure.")] = None,
+    as_json: JsonOption = False,
+) -> None:
+    """uniplan's blind scale-free/dynamic plans vs OMPL's RRT and RRTConnect."""
+    from uniplan.bridges.ompl import compare_worlds
+
+    specs = list(worlds or ["discs:n=4:seed=1", "discs:n=20:seed=1"])
+    bar, update = _progress("ompl")
+    with bar:
+        table = compare_worlds(specs, n, source, spacing, max_steps, time_limit, update)
+    if figure is not None:
+        from uniplan.figures.bridges import ompl_figure
+
+        ompl_figure(table, figure)
+    if as_json:
+        print_json(table)
+        return
+    for world in table["worlds"]:
+        rows = [
+            [
+                r["method"],
+                r["n"],
+                r["success_rate"],
+                r["median_checks"],
+                r["mean_checks"],
+                r["median_wall_ms"],
+                r["median_path_length"],
+            ]
+            for r in world["rows"]
+        ]
+        cols = ["method", "n", "success", "median checks/steps", "mean", "median ms", "path len"]
+        _table(f"{world['world']} (r = {world['goal_radius']:g})", cols, rows)
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``uniplan bench ...`` to the main app."""
+    app.add_typer(bench_app, name="bench")
