@@ -23,6 +23,7 @@ __all__ = [
     "TaskResult",
     "is_planar",
     "make_tasks",
+    "planar_plan",
     "problem_for",
     "run_task",
     "source_for",
@@ -118,16 +119,7 @@ def source_for(name: str):
     """A DigitSource from a study's source string, e.g. ``pi`` or ``random:seed=7``."""
     from uniplan.digits import get_source
 
-    base, _, rest = name.partition(":")
-    if not rest:
-        return get_source(base)
-    kwargs: dict[str, Any] = {}
-    for part in rest.split(":"):
-        key, eq, value = part.partition("=")
-        if not eq:
-            return get_source(name)  # e.g. file:path/to/digits.txt
-        kwargs[key] = int(value) if value.lstrip("-").isdigit() else value
-    return get_source(base, **kwargs)
+    return get_source(name)
 
 
 @functools.lru_cache(maxsize=16)
@@ -151,12 +143,9 @@ def problem_for(world: WorldSpec, collision: str = "endpoint"):
     if is_planar(world):
         from uniplan.planar import PlanarProblem
 
-        start = world.start if world.start is not None else loaded.start
-        goal = world.goal if world.goal is not None else loaded.goal
-        radius = world.goal_radius if world.goal_radius is not None else loaded.goal_radius
-        if isinstance(start, str) or isinstance(goal, str):
+        if isinstance(world.start, str) or isinstance(world.goal, str):
             raise SpecError(f"world {world.name!r}: planar start/goal must be [x, y] points")
-        return PlanarProblem(loaded, start, goal, radius, collision=collision)
+        return PlanarProblem(loaded, world.start, world.goal, world.goal_radius, collision)
     from uniplan.problem import Problem
 
     start = _cell(loaded, world.start, getattr(loaded, "start_cell", None), world, "start")
@@ -221,8 +210,6 @@ def _action_map(digits: tuple[int, ...]):
 
 
 def _planar_trials(task: Task):
-    import numpy as np
-
     from uniplan.planar import planar_trials
 
     if task.plan.kind == "rich":
@@ -230,24 +217,21 @@ def _planar_trials(task: Task):
     problem = problem_for(task.world, task.plan.collision)
     return planar_trials(
         problem,
-        task.plan.kind,
-        source_for(task.source),
-        n=len(task.offsets),
+        planar_plan(task.plan, source_for(task.source), task.offsets[0]),
         max_steps=task.max_steps,
-        offsets=np.asarray(task.offsets, dtype=np.int64),
-        **_planar_params(task.plan),
+        offsets=list(task.offsets),
     )
 
 
-def _planar_params(plan: PlanSpec) -> dict[str, float]:
-    params: dict[str, float] = {}
+def planar_plan(plan: PlanSpec, source, offset: int):
+    """The planar plan object of a plan spec (ScaleFreePlan, DynamicStepPlan, FixedStepPlan)."""
+    from uniplan import planar
+
     if plan.kind == "scale-free":
-        params["w"] = plan.w
-    if plan.s0 is not None:
-        params["s0"] = plan.s0
-    if plan.kind == "fixed":
-        params["s"] = plan.s
-    return params
+        return planar.ScaleFreePlan(source, offset=offset, w=plan.w, s0=plan.s0)
+    if plan.kind == "dynamic":
+        return planar.DynamicStepPlan(source, offset=offset, s0=plan.s0)
+    return planar.FixedStepPlan(source, offset=offset, s0=plan.s0, s=plan.s)
 
 
 def typical_run(cond: Condition, offset: int, max_steps: int):
@@ -259,15 +243,10 @@ def typical_run(cond: Condition, offset: int, max_steps: int):
     problem = problem_for(cond.world, cond.plan.collision)
     source = source_for(cond.source)
     if is_planar(cond.world):
-        from uniplan import planar
+        from uniplan.planar import run_planar
 
-        factory = {"scale-free": planar.ScaleFreePlan, "dynamic": planar.DynamicStepPlan}
-        if cond.plan.kind == "fixed":
-            plan = planar.FixedStepPlan(source, offset=offset, s=cond.plan.s)
-        else:
-            params = {"w": cond.plan.w} if cond.plan.kind == "scale-free" else {}
-            plan = factory[cond.plan.kind](source, offset=offset, s0=cond.plan.s0, **params)
-        return problem, planar.run_planar(problem, plan, max_steps, record_trajectory=True)
+        plan = planar_plan(cond.plan, source, offset)
+        return problem, run_planar(problem, plan, max_steps, record_trajectory=True)
     from uniplan.engine import run
     from uniplan.plans import RichPlan
 

@@ -1,0 +1,177 @@
+"""``uniplan study run|validate|report|export``, ``uniplan reproduce`` and ``uniplan demo``.
+
+Imports only typer/rich/stdlib at import time; the study machinery is imported inside
+the commands so ``uniplan --help`` stays instant.
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+from uniplan.cli._common import JsonOption, handle_errors, print_json, stderr_console
+
+study_app = typer.Typer(
+    help="Studies: worlds x sources x plans x trials, stored in SQLite, resumable.",
+    no_args_is_help=True,
+)
+
+SpecArg = Annotated[Path, typer.Argument(help="Study spec file (TOML), see docs/studies.md.")]
+DbArg = Annotated[Path, typer.Argument(help="Results database written by 'study run'.")]
+SchedulerOption = Annotated[
+    str | None,
+    typer.Option("--scheduler", help="Dask scheduler address (e.g. tcp://host:8786)."),
+]
+OutOption = Annotated[Path | None, typer.Option("--out", help="Output folder.")]
+NoProgress = Annotated[bool, typer.Option("--no-progress", help="Hide the progress bar.")]
+
+
+def _interrupted(run, as_json: bool) -> typer.Exit:
+    msg = (
+        f"interrupted: {run.n_done} of {run.n_total} trials are stored in {run.db}; "
+        "run the same command again to resume"
+    )
+    if as_json:
+        print_json({"error": msg, **run.to_json()})
+    sys.stderr.write(msg + "\n")
+    return typer.Exit(code=130)
+
+
+@study_app.command("run")
+@handle_errors
+def run_cmd(
+    spec_path: SpecArg,
+    db: Annotated[
+        Path | None, typer.Option("--db", help="Results database (default ./NAME.sqlite).")
+    ] = None,
+    scheduler: SchedulerOption = None,
+    workers: Annotated[int, typer.Option("--workers", min=1, help="Local processes.")] = 1,
+    quick: Annotated[bool, typer.Option("--quick", help="Use the spec's [quick] table.")] = False,
+    no_progress: NoProgress = False,
+    as_json: JsonOption = False,
+) -> None:
+    """Run (or resume) a study; every finished batch of trials is committed at once."""
+    from uniplan.study import RunOutcome, load_spec, run_study
+
+    spec = load_spec(spec_path)
+    if quick:
+        spec = spec.quick()
+    db = db or Path(f"{spec.name}{'-quick' if quick else ''}.sqlite")
+    run = run_study(spec, db, scheduler=scheduler, workers=workers, progress=not no_progress)
+    if run.outcome is not RunOutcome.COMPLETE:
+        raise _interrupted(run, as_json)
+    if as_json:
+        print_json(run.to_json())
+    else:
+        stderr_console().print(run.summary())
+
+
+@study_app.command("validate")
+@handle_errors
+def validate_cmd(spec_path: SpecArg, as_json: JsonOption = False) -> None:
+    """Check a spec (keys, types, world files) without running anything."""
+    from uniplan.study import load_spec
+
+    spec = load_spec(spec_path)
+    conditions = [c.key for c in spec.conditions]
+    if as_json:
+        print_json({**spec.to_json(), "conditions": conditions})
+        return
+    print(f"{spec_path}: valid study {spec.name!r} (spec hash {spec.spec_hash})")
+    print(f"{len(conditions)} conditions x {spec.trials} trials, budget {spec.max_steps:,}:")
+    for key in conditions:
+        print(f"  {key}")
+
+
+@study_app.command("report")
+@handle_errors
+def report_cmd(
+    db: DbArg, out: OutOption = None, no_figures: bool = False, as_json: JsonOption = False
+) -> None:
+    """Render a stored study as HTML, Markdown and CSV (figures embedded in the HTML)."""
+    from uniplan.study.report import write_report
+    from uniplan.study.reproduce import study_result
+    from uniplan.study.store import ResultStore
+
+    with ResultStore.open_existing(db) as store:
+        result = study_result(store, figures=not no_figures)
+        table = store.table()
+        title = f"Study {store.spec.name}" + (f": {store.spec.title}" if store.spec.title else "")
+    folder = out or Path(f"{store.spec.name}-report")
+    paths = write_report(folder, [result], trial_tables=[table], title=title)
+    if as_json:
+        print_json({"report": paths.to_json(), "stats": [s.to_json() for s in result.stats]})
+    else:
+        print(f"report written to {paths.folder}/ ({paths.html.name}, {paths.markdown.name})")
+
+
+@study_app.command("export")
+@handle_errors
+def export_cmd(
+    db: DbArg,
+    out: Annotated[Path, typer.Option("--out", help="File to write (.csv or .parquet).")],
+    as_json: JsonOption = False,
+) -> None:
+    """Export every stored trial as CSV or Parquet (chosen by the file's suffix)."""
+    from uniplan.errors import InputError
+    from uniplan.study.store import ResultStore
+
+    suffix = out.suffix.lower()
+    if suffix not in (".csv", ".parquet"):
+        raise InputError(f"--out {out}: expected a .csv or .parquet file name")
+    with ResultStore.open_existing(db) as store:
+        path = store.export_csv(out) if suffix == ".csv" else store.export_parquet(out)
+        n = store.count()
+    if as_json:
+        print_json({"path": str(path), "rows": n})
+    else:
+        print(f"{n} trials written to {path}")
+
+
+def _reproduce(out: Path, quick: bool, only, scheduler, progress: bool, as_json: bool) -> None:
+    from uniplan.study.reproduce import reproduce
+
+    result = reproduce(out, quick=quick, only=only, scheduler=scheduler, progress=progress)
+    if result.report is None:
+        run = result.runs[-1]
+        raise _interrupted(run, as_json)
+    if as_json:
+        print_json(result.to_json())
+        return
+    stderr_console().print(result.summary())
+    print(f"report: {result.report.html}")
+
+
+def reproduce_cmd(
+    quick: Annotated[
+        bool, typer.Option("--quick", help="Fewer trials, capped budgets (minutes).")
+    ] = False,
+    out: OutOption = None,
+    only: Annotated[
+        list[str] | None, typer.Option("--only", help="Run only this built-in study (repeat).")
+    ] = None,
+    scheduler: SchedulerOption = None,
+    no_progress: NoProgress = False,
+    as_json: JsonOption = False,
+) -> None:
+    """Re-run every study of the paper's Section 6 and write a report beside its numbers."""
+    folder = out or Path("uniplan-reproduction-quick" if quick else "uniplan-reproduction")
+    _reproduce(folder, quick, tuple(only) if only else None, scheduler, not no_progress, as_json)
+
+
+def demo_cmd(out: OutOption = None, no_progress: NoProgress = False, as_json: JsonOption = False):
+    """The main job in a few minutes: 'reproduce --quick', report in ./uniplan-demo."""
+    _reproduce(out or Path("uniplan-demo"), True, None, None, not no_progress, as_json)
+
+
+def register(app: typer.Typer) -> None:
+    """Add the study commands to the ``uniplan`` app."""
+    app.add_typer(study_app, name="study")
+    app.command("reproduce")(handle_errors(reproduce_cmd))
+    app.command("demo")(handle_errors(demo_cmd))
+
+
+__all__ = ["register"]

@@ -1,0 +1,103 @@
+"""Figures of study reports: a typical run drawn as in the paper's Figure 5, and the
+distribution of steps to the goal of each condition beside the paper's mean.
+
+Only :mod:`uniplan.figures` imports matplotlib; this module uses the non-interactive
+Agg backend and returns PNG bytes so reports can embed them.
+"""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.patches import Circle, Polygon, Rectangle
+
+__all__ = ["grid_run_png", "planar_run_png", "png_bytes", "steps_ecdf_png"]
+
+
+def png_bytes(fig, dpi: int = 110) -> bytes:
+    """Render a figure to PNG bytes and close it."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight")
+    plt.close(fig)
+    return buf.getvalue()
+
+
+def grid_run_png(world, problem, trajectory: np.ndarray, title: str) -> bytes:
+    """A grid run as in Figure 5a-d: blocked cells dark, visited cells shaded, the path,
+    the start x_I red and the goal X_G green."""
+    height, width = world.free.shape
+    image = np.where(world.free, 1.0, 0.15)[..., None].repeat(3, axis=2)
+    cells = world.cells()
+    visited = cells[np.unique(trajectory)]
+    image[visited[:, 1], visited[:, 0]] = (0.70, 0.82, 0.95)
+    size = 5.0 * max(width, height) / max(width, height, 1)
+    fig, ax = plt.subplots(figsize=(size, size * height / width))
+    ax.imshow(image, interpolation="nearest")
+    path = cells[trajectory]
+    ax.plot(path[:, 0], path[:, 1], color="#1f4e9c", lw=0.35, alpha=0.6)
+    sx, sy = problem.start_cell
+    ax.add_patch(Rectangle((sx - 0.5, sy - 0.5), 1, 1, color="red"))
+    for gx, gy in problem.goal_cells:
+        ax.add_patch(Rectangle((gx - 0.5, gy - 0.5), 1, 1, color="#1a9e3a"))
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(title, fontsize=8)
+    return png_bytes(fig)
+
+
+def planar_run_png(problem, positions: np.ndarray, title: str) -> bytes:
+    """A planar run as in Figure 5e-f: obstacles, the goal ball, the path of the robot."""
+    world = problem.world
+    xmin, ymin, xmax, ymax = world.bounds
+    fig, ax = plt.subplots(figsize=(5.0, 5.0 * (ymax - ymin) / (xmax - xmin)))
+    ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=1.0))
+    for cx, cy, r in world.discs:
+        ax.add_patch(Circle((cx, cy), r, color="0.35"))
+    for x0, y0, x1, y1 in world.rects:
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, color="0.35"))
+    for poly in world.polygons:
+        ax.add_patch(Polygon(poly, closed=True, color="0.35"))
+    ax.add_patch(Circle(problem.goal, problem.goal_radius, color="#1a9e3a", alpha=0.6))
+    ax.plot(positions[:, 0], positions[:, 1], color="#1f4e9c", lw=0.6, alpha=0.8)
+    ax.plot(*problem.start, "o", color="red", ms=5)
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
+    ax.set_aspect("equal")
+    ax.set_xticks([])
+    ax.set_yticks([])
+    ax.set_title(title, fontsize=8)
+    return png_bytes(fig)
+
+
+def steps_ecdf_png(
+    groups: Sequence[tuple[str, np.ndarray, int]],
+    paper_mean: float | None = None,
+    title: str = "",
+) -> bytes:
+    """Empirical CDF of steps to the goal per condition (log x).
+
+    ``groups``: (label, steps of reached trials, number of trials) per condition; the share of
+    trials that reached the goal is where each curve ends.
+    """
+    fig, ax = plt.subplots(figsize=(6.0, 3.4))
+    for label, steps, n_total in groups:
+        steps = np.sort(np.asarray(steps, dtype=np.float64))
+        if steps.size:
+            frac = np.arange(1, steps.size + 1) / float(n_total)
+            ax.step(steps, frac, where="post", label=f"{label} ({steps.size}/{n_total})")
+    if paper_mean:
+        ax.axvline(paper_mean, color="k", ls="--", lw=0.8, label="paper's mean")
+    ax.set_xscale("log")
+    ax.set_ylim(0, 1.02)
+    ax.set_xlabel("steps to the goal")
+    ax.set_ylabel("fraction of trials")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, loc="lower right")
+    ax.set_title(title, fontsize=9)
+    return png_bytes(fig)

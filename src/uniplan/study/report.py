@@ -1,0 +1,362 @@
+"""Study reports: self-contained HTML (figures embedded as base64), Markdown and CSV.
+
+For each study the report puts the paper's numbers (when it has them) beside ours
+(n, reached, mean with a 95% bootstrap CI, median, min, max), draws a typical run as in
+the paper's Figure 5 with its caption, and judges each qualitative claim of Section 6
+on our data. It says plainly that the paper's environments are not published and ours
+are re-creations of the same kind and size.
+"""
+
+from __future__ import annotations
+
+import base64
+import csv
+import datetime as _dt
+import html
+import platform
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from uniplan import __version__
+from uniplan.study.paper import CHAMPERNOWNE_NOTE, CLAIMS, PAPER
+from uniplan.study.spec import StudySpec
+from uniplan.study.stats import ConditionStats, compare
+
+__all__ = ["ReportPaths", "StudyResult", "claim_rows", "write_report"]
+
+DISCLAIMER = (
+    "The paper's environments (its grid worlds, maze and disc field) are not published. "
+    "Ours are re-creations of the same kind and size (100x100 random grids with the same "
+    "number of free cells, a perfect maze, 20 random discs in the unit square), so the "
+    "numbers cannot match exactly; what must match is the protocol (1000 trials, trial i "
+    "at digit offset 100000(i-1), steps counted until the robot first stands in the goal) "
+    "and the qualitative findings."
+)
+
+
+@dataclass(frozen=True)
+class Figure:
+    """A PNG figure with its file stem and caption."""
+
+    stem: str
+    png: bytes
+    caption: str
+
+
+@dataclass
+class StudyResult:
+    """One study's spec, statistics, timing and figures, ready to render."""
+
+    spec: StudySpec
+    stats: list[ConditionStats]
+    timing: dict[str, float]
+    db: str
+    figures: list[Figure] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class ReportPaths:
+    folder: Path
+    html: Path
+    markdown: Path
+    summary_csv: Path
+    trials_csv: Path | None
+
+    def to_json(self) -> dict[str, str]:
+        return {k: str(v) for k, v in self.__dict__.items() if v is not None}
+
+
+def _fmt(x: float | None, digits: int = 0) -> str:
+    if x is None:
+        return "-"
+    return f"{x:,.{digits}f}" if digits else f"{round(x):,}"
+
+
+def _prec(spec: StudySpec) -> int:
+    return 1 if spec.paper.startswith("discs") else 0
+
+
+def _summary_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
+    rows = []
+    for st in studies:
+        paper = PAPER.get(st.spec.paper)
+        d = _prec(st.spec)
+        for s in st.stats:
+            lb = "≥ " if s.censored else ""
+            rows.append(
+                {
+                    "study": st.spec.name,
+                    "source": s.source,
+                    "plan": s.plan,
+                    "paper mean / min / max": paper.printed if paper else "-",
+                    "n (reached)": f"{s.n} ({s.n_reached})",
+                    "mean [95% CI]": f"{lb}{_fmt(s.mean, d)} [{_fmt(s.ci_low, d)}, "
+                    f"{_fmt(s.ci_high, d)}]",
+                    "median": lb + _fmt(s.median),
+                    "min": _fmt(s.min),
+                    "max": (f"> {_fmt(s.max_steps)}" if s.censored else _fmt(s.max)),
+                }
+            )
+    return rows
+
+
+def claim_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
+    """Each claim of Section 6 judged on our data (claims whose studies ran)."""
+    index = {(st.spec.name, s.source): s for st in studies for s in st.stats}
+    rows = []
+    for claim in CLAIMS:
+        a, b = index.get(claim.a), index.get(claim.b)
+        if a is None or b is None:
+            continue
+        c = compare(a, b)
+        note = " (A censored: its mean is a lower bound)" if a.censored else ""
+        rows.append(
+            {
+                "claim": claim.text,
+                "A vs B": f"{a.source} ({a.study}) vs {b.source} ({b.study})",
+                "means differ by": f"{c.diff_percent:+.1f}%",
+                "median ratio": f"{c.median_ratio:.2f}",
+                "CI overlap": "yes" if c.ci_overlap else "no",
+                "verdict": c.verdict(claim.relation) + note,
+            }
+        )
+    return rows
+
+
+def _paper_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
+    """Our mean against the paper's, per study with paper numbers."""
+    rows = []
+    for st in studies:
+        paper = PAPER.get(st.spec.paper)
+        if paper is None or paper.mean is None or not st.stats:
+            continue
+        s = st.stats[0]
+        inside = s.ci_low <= paper.mean <= s.ci_high
+        rows.append(
+            {
+                "study": st.spec.name,
+                "paper mean": _fmt(paper.mean, _prec(st.spec)),
+                "our mean": ("≥ " if s.censored else "") + _fmt(s.mean, _prec(st.spec)),
+                "ours / paper": f"{s.mean / paper.mean:.2f}",
+                "paper's mean in our CI": "yes" if inside else "no",
+            }
+        )
+    return rows
+
+
+def _md_table(rows: list[dict[str, str]]) -> str:
+    if not rows:
+        return "_(no data)_\n"
+    keys = list(rows[0])
+    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
+    lines += ["| " + " | ".join(r[k].replace("|", "/") for k in keys) + " |" for r in rows]
+    return "\n".join(lines) + "\n"
+
+
+def _html_table(rows: list[dict[str, str]]) -> str:
+    if not rows:
+        return "<p><em>(no data)</em></p>"
+    keys = list(rows[0])
+    head = "".join(f"<th>{html.escape(k)}</th>" for k in keys)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(r[k])}</td>" for k in keys) + "</tr>" for r in rows
+    )
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
+
+
+def _timing_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
+    rows = []
+    for st in studies:
+        t = st.timing
+        rate = t["steps_executed"] / t["seconds"] if t["seconds"] > 0 else 0.0
+        rows.append(
+            {
+                "study": st.spec.name,
+                "trials": f"{sum(s.n for s in st.stats):,}",
+                "steps executed": f"{t['steps_executed']:,}",
+                "compute seconds": f"{t['seconds']:.1f}",
+                "M steps/s": f"{rate / 1e6:,.2f}",
+            }
+        )
+    return rows
+
+
+def _sections(
+    studies: list[StudyResult], quick: bool, wall_seconds: float | None, title: str | None
+):
+    """The report as a list of (kind, payload) blocks shared by Markdown and HTML.
+
+    ``title=None`` is the reproduction of Section 6 (paper comparison, claims); a title
+    gives a plain study report (the paper's numbers only for studies that name them).
+    """
+    mode = "quick (reduced trials and budgets)" if quick else "full (the paper's protocol)"
+    total = sum(st.timing["seconds"] for st in studies)
+    when = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
+    machine = f"{platform.machine()}, {platform.python_implementation()} "
+    machine += platform.python_version()
+    intro = (
+        f"uniplan {__version__}, generated {when}; mode: {mode}. Compute time of the "
+        f"stored trials: {total:,.1f} s"
+        + (f"; wall time of this run: {wall_seconds:,.1f} s" if wall_seconds else "")
+        + f" ({machine})."
+    )
+    if title is not None:
+        blocks: list[tuple[str, object]] = [
+            ("h1", title), ("p", intro), ("h2", "Steps to the goal"),
+            ("table", _summary_rows(studies)),
+        ]  # fmt: skip
+        return blocks + _study_blocks(studies)
+    blocks = [
+        ("h1", "Reproduction of Section 6 of “Universal Plans: One Action Sequence to Solve "
+               "Them All!”"),
+        ("p", intro),
+        ("p", DISCLAIMER),
+        ("h2", "Steps to the goal: the paper and us"),
+        ("table", _summary_rows(studies)),
+        ("p", "“≥” marks conditions where some trials hit the budget: those trials count "
+              "at the budget, so the mean and median are lower bounds and the true maximum "
+              "is above the budget."),
+        ("h2", "Our means against the paper's"),
+        ("table", _paper_rows(studies)),
+        ("h2", "The paper's claims on our data"),
+        ("table", claim_rows(studies)),
+        ("p", "“comparable” claims are judged consistent when the 95% bootstrap CIs of the "
+              "two means overlap; “worse/better” claims are supported when the CIs are "
+              "apart in the claimed direction."),
+        ("h2", "The Champernowne mean"),
+        ("p", CHAMPERNOWNE_NOTE),
+    ]  # fmt: skip
+    return blocks + _study_blocks(studies)
+
+
+def _study_blocks(studies: list[StudyResult]) -> list[tuple[str, object]]:
+    blocks: list[tuple[str, object]] = []
+    for st in studies:
+        paper = PAPER.get(st.spec.paper)
+        blocks.append(("h2", st.spec.title or st.spec.name))
+        if st.spec.description:
+            blocks.append(("p", st.spec.description))
+        worlds = ", ".join(f"{w.name} = {w.spec}" for w in st.spec.worlds)
+        blocks.append(
+            ("p", f"World: {worlds}. Trials: {st.spec.trials} at offsets "
+                  f"{st.spec.spacing}(i-1), budget {st.spec.max_steps:,} steps per trial.")
+        )  # fmt: skip
+        if paper is not None:
+            blocks.append(("p", f"Paper (Figure {paper.figure}): {paper.caption}"))
+        for fig in st.figures:
+            blocks.append(("figure", fig))
+    blocks += [("h2", "Compute time"), ("table", _timing_rows(studies))]
+    return blocks
+
+
+def write_report(
+    folder: str | Path,
+    studies: list[StudyResult],
+    quick: bool = False,
+    wall_seconds: float | None = None,
+    trial_tables: list[list[dict]] | None = None,
+    title: str | None = None,
+) -> ReportPaths:
+    """Write report.html, report.md, summary.csv (and trials.csv) into ``folder``.
+
+    ``title=None`` writes the reproduction report of Section 6; otherwise a study report.
+    """
+    folder = Path(folder)
+    (folder / "figures").mkdir(parents=True, exist_ok=True)
+    blocks = _sections(studies, quick, wall_seconds, title)
+    for kind, payload in blocks:
+        if kind == "figure":
+            (folder / "figures" / f"{payload.stem}.png").write_bytes(payload.png)
+    md = folder / "report.md"
+    md.write_text(_markdown(blocks), encoding="utf-8")
+    page = folder / "report.html"
+    page.write_text(_html(blocks), encoding="utf-8")
+    summary = folder / "summary.csv"
+    _write_summary_csv(summary, studies)
+    trials_csv = None
+    if trial_tables is not None:
+        trials_csv = folder / "trials.csv"
+        _write_trials_csv(trials_csv, studies, trial_tables)
+    return ReportPaths(folder, page, md, summary, trials_csv)
+
+
+def _markdown(blocks) -> str:
+    out = []
+    for kind, payload in blocks:
+        if kind == "h1":
+            out.append(f"# {payload}\n")
+        elif kind == "h2":
+            out.append(f"## {payload}\n")
+        elif kind == "p":
+            out.append(f"{payload}\n")
+        elif kind == "table":
+            out.append(_md_table(payload))
+        elif kind == "figure":
+            out.append(f"![{payload.caption}](figures/{payload.stem}.png)\n\n*{payload.caption}*\n")
+    return "\n".join(out)
+
+
+_CSS = """
+body{font-family:system-ui,sans-serif;max-width:70em;margin:2em auto;padding:0 1em;
+line-height:1.45;color:#222}table{border-collapse:collapse;margin:1em 0;font-size:.9em}
+td,th{border:1px solid #ccc;padding:.3em .6em;text-align:right}th{background:#f2f2f2}
+td:first-child,th:first-child{text-align:left}figure{margin:1em 0}
+figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}
+"""
+
+
+def _html(blocks) -> str:
+    out = []
+    for kind, payload in blocks:
+        if kind in ("h1", "h2"):
+            out.append(f"<{kind}>{html.escape(payload)}</{kind}>")
+        elif kind == "p":
+            out.append(f"<p>{html.escape(payload)}</p>")
+        elif kind == "table":
+            out.append(_html_table(payload))
+        elif kind == "figure":
+            data = base64.b64encode(payload.png).decode("ascii")
+            alt = html.escape(payload.caption)
+            out.append(
+                f'<figure><img alt="{alt}" src="data:image/png;base64,{data}">'
+                f"<figcaption>{alt}</figcaption></figure>"
+            )
+    title = html.escape(next((p for k, p in blocks if k == "h1"), "uniplan report"))
+    return (
+        f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>{title}</title>'
+        f"<style>{_CSS}</style></head><body>{''.join(out)}</body></html>\n"
+    )
+
+
+_SUMMARY_FIELDS = (
+    "study", "world", "source", "plan", "n", "n_reached", "max_steps", "mean", "ci_low",
+    "ci_high", "median", "min", "max", "censored", "mean_visited", "paper_mean",
+    "paper_min", "paper_max", "compute_seconds",
+)  # fmt: skip
+
+
+def _write_summary_csv(path: Path, studies: list[StudyResult]) -> None:
+    with path.open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=_SUMMARY_FIELDS)
+        writer.writeheader()
+        for st in studies:
+            paper = PAPER.get(st.spec.paper)
+            for s in st.stats:
+                row = {k: v for k, v in s.to_json().items() if k in _SUMMARY_FIELDS}
+                row["paper_mean"] = "" if paper is None or paper.mean is None else paper.mean
+                row["paper_min"] = "" if paper is None or paper.min is None else paper.min
+                row["paper_max"] = "" if paper is None or paper.max is None else paper.max
+                row["compute_seconds"] = round(st.timing["seconds"], 3)
+                writer.writerow(row)
+
+
+def _write_trials_csv(path: Path, studies: list[StudyResult], tables: list[list[dict]]) -> None:
+    fields = ("study", "world", "source", "plan", "trial", "offset", "steps", "reached",
+              "visited")  # fmt: skip
+    with path.open("w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=fields)
+        writer.writeheader()
+        for st, table in zip(studies, tables, strict=True):
+            for row in table:
+                steps = "" if row["steps"] is None else row["steps"]
+                writer.writerow({"study": st.spec.name, **row, "steps": steps})

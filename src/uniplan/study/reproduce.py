@@ -1,0 +1,179 @@
+"""``uniplan reproduce``: every study of the paper's Section 6, run and reported.
+
+The built-in specs live in ``uniplan/study/specs/*.toml`` (one per study of Section 6).
+Each runs into its own results database under ``OUT/results/`` (so an interrupted
+reproduction resumes where it stopped), then one report (HTML, Markdown, CSV) is written
+to ``OUT``. ``quick=True`` uses each spec's ``[quick]`` table (fewer trials, capped
+budgets): a few minutes on a 2-core machine.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uniplan.errors import InputError
+from uniplan.study.execute import RunOutcome, StudyRun, run_study
+from uniplan.study.report import Figure, ReportPaths, StudyResult, write_report
+from uniplan.study.spec import StudySpec, parse_spec
+from uniplan.study.stats import condition_stats
+from uniplan.study.store import ResultStore
+
+__all__ = ["BUILTIN_ORDER", "Reproduction", "builtin_specs", "reproduce", "study_result"]
+
+BUILTIN_ORDER = (
+    "grid-a-pi", "grid-b-pi", "grid-a-random", "grid-a-champernowne", "grid-a-constants",
+    "maze-pi", "discs-scale-free", "discs-dynamic",
+)  # fmt: skip
+TRAJECTORY_CAP = 1_000_000  # longer typical runs are drawn as their first PREFIX steps
+PREFIX = 50_000  # as the paper's Figure 5c: "the progress after 50000 steps is shown"
+
+
+@dataclass(frozen=True)
+class Reproduction:
+    """What ``reproduce`` did: the runs of each study and the report's files."""
+
+    runs: tuple[StudyRun, ...]
+    report: ReportPaths | None
+    seconds: float
+    quick: bool
+
+    @property
+    def complete(self) -> bool:
+        return all(r.outcome is RunOutcome.COMPLETE for r in self.runs)
+
+    def summary(self) -> str:
+        if self.report is None:
+            return "interrupted: run the same command again to resume (finished trials are kept)"
+        r = self.report
+        return (
+            f"report written to {r.folder} ({r.html.name}, {r.markdown.name}, "
+            f"{r.summary_csv.name}) in {self.seconds:.0f} s"
+        )
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "complete": self.complete,
+            "quick": self.quick,
+            "seconds": self.seconds,
+            "runs": [r.to_json() for r in self.runs],
+            "report": None if self.report is None else self.report.to_json(),
+        }
+
+
+def builtin_specs(only: tuple[str, ...] | None = None) -> list[StudySpec]:
+    """The built-in specs of Section 6, in the paper's order (``only``: a subset)."""
+    folder = resources.files("uniplan.study") / "specs"
+    specs = {}
+    for name in BUILTIN_ORDER:
+        text = (folder / f"{name}.toml").read_text(encoding="utf-8")
+        specs[name] = parse_spec(text, origin=f"uniplan/study/specs/{name}.toml")
+    if only:
+        unknown = [n for n in only if n not in specs]
+        if unknown:
+            raise InputError(f"unknown study {unknown[0]!r}: expected one of {BUILTIN_ORDER}")
+        return [specs[n] for n in only]
+    return [specs[n] for n in BUILTIN_ORDER]
+
+
+def reproduce(
+    out: str | Path,
+    quick: bool = False,
+    only: tuple[str, ...] | None = None,
+    scheduler: str | None = None,
+    client: Any = None,
+    progress: bool = True,
+) -> Reproduction:
+    """Run the built-in studies (resuming stored results) and write the report to ``out``."""
+    out = Path(out)
+    t0 = time.perf_counter()
+    specs = [s.quick() if quick else s for s in builtin_specs(only)]
+    runs, results = [], []
+    for spec in specs:
+        db = out / "results" / f"{spec.name}{'-quick' if quick else ''}.sqlite"
+        run = run_study(spec, db, scheduler=scheduler, client=client, progress=progress)
+        runs.append(run)
+        if run.outcome is not RunOutcome.COMPLETE:
+            return Reproduction(tuple(runs), None, time.perf_counter() - t0, quick)
+    tables = []
+    for spec, run in zip(specs, runs, strict=True):
+        with ResultStore(run.db, spec) as store:
+            results.append(study_result(store))
+            tables.append(store.table())
+    wall = time.perf_counter() - t0
+    paths = write_report(out, results, quick=quick, wall_seconds=wall, trial_tables=tables)
+    return Reproduction(tuple(runs), paths, time.perf_counter() - t0, quick)
+
+
+def study_result(store: ResultStore, figures: bool = True) -> StudyResult:
+    """Statistics, timing and figures (typical run, ECDF) of a stored study."""
+    spec = store.spec
+    stats = condition_stats(store)
+    result = StudyResult(spec, stats, store.timing(), str(store.path))
+    if figures and stats:
+        fig = typical_run_figure(store)
+        if fig is not None:
+            result.figures.append(fig)
+        result.figures.append(_ecdf_figure(store))
+    return result
+
+
+def _ecdf_figure(store: ResultStore) -> Figure:
+    from uniplan.figures.study import steps_ecdf_png
+    from uniplan.study.paper import PAPER
+
+    spec = store.spec
+    groups = []
+    for cond in spec.conditions:
+        rows = store.rows(cond.index)
+        if rows:
+            steps = np.array([r.steps for r in rows if r.reached])
+            groups.append((f"{cond.source}, {cond.plan.label}", steps, len(rows)))
+    paper = PAPER.get(spec.paper)
+    png = steps_ecdf_png(groups, paper.mean if paper else None, spec.title or spec.name)
+    caption = (
+        f"{spec.title or spec.name}: empirical distribution of steps to the goal over the "
+        "trials (log scale); in parentheses the trials that reached the goal within budget."
+    )
+    return Figure(f"{spec.name}-ecdf", png, caption)
+
+
+def typical_run_figure(store: ResultStore) -> Figure | None:
+    """Re-run the median trial of the first condition with its trajectory, and draw it."""
+    from uniplan.study.tasks import is_planar, typical_run
+
+    spec = store.spec
+    cond = spec.conditions[0]
+    rows = [r for r in store.rows(cond.index) if r.reached]
+    if not rows:
+        return None
+    rows.sort(key=lambda r: (r.steps, r.trial))
+    row = rows[(len(rows) - 1) // 2]
+    drawn = row.steps if row.steps <= TRAJECTORY_CAP else PREFIX
+    problem, result = typical_run(cond, row.offset, drawn)
+    shown = "" if drawn == row.steps else f"; the progress after the first {drawn:,} is shown"
+    head = (
+        f"{spec.title or spec.name}, median trial {row.trial} ({cond.source} digits from "
+        f"offset {row.offset:,})"
+    )
+    if is_planar(cond.world):
+        from uniplan.figures.study import planar_run_png
+
+        caption = f"{head}: reached the goal ball in {row.steps:,} steps{shown}."
+        png = planar_run_png(problem, result.positions, f"{cond.source}, {row.steps:,} steps")
+    else:
+        from uniplan.figures.study import grid_run_png
+
+        n_states = problem.world.n_states
+        caption = (
+            f"{head}: {row.visited:,} of {n_states:,} states were visited in "
+            f"{row.steps:,} steps{shown}; start red (top left), goal green (bottom right)."
+        )
+        title = f"{cond.source}: {row.visited:,} of {n_states:,} visited, {row.steps:,} steps"
+        png = grid_run_png(problem.world, problem, np.asarray(result.trajectory), title)
+    return Figure(f"{spec.name}-typical", png, caption)
