@@ -1,0 +1,273 @@
+"""Private numba kernels of the discrete engine (array in, array out, no validation).
+
+All kernels work on a *compiled* table (see :mod:`uniplan.engine._compile`):
+
+* states are renumbered so that state 0 is a parking state (every action leads back to
+  it; never a goal), then the non-goal states, then the goal states last;
+* the table is flat and holds *rows*, ``row = state << sh`` with ``2**sh >= b`` columns
+  (b = digit base), so one step is ``row = table[row + digit]``: one add and one
+  dependent load, no multiply;
+* a row is a goal iff ``row >= goal_row`` (no goal-mask load on the hot path).
+
+All indices on the hot paths are unsigned (``uint64``) so numba emits no negative-index
+wraparound code. ``seen`` arrays are flat byte maps, ``seen[base + state] = 1``; column 0
+(the parking state) is scratch and never counted.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit, prange
+
+U0 = np.uint64(0)
+U1 = np.uint64(1)
+
+
+@njit(cache=True)
+def walk(table, sh, goal_row, digits, row, seen):
+    """Advance one walker over ``digits`` until it first stands in the goal.
+
+    Returns ``(row, consumed)``: the final row and the number of digits applied.
+    """
+    n = np.uint64(digits.size)
+    r = np.uint64(row)
+    g = np.uint64(goal_row)
+    s = np.uint64(sh)
+    j = U0
+    while j < n:
+        r = np.uint64(table[r + np.uint64(digits[j])])
+        seen[r >> s] = 1
+        j += U1
+        if r >= g:
+            break
+    return r, j
+
+
+@njit(cache=True)
+def walk_record(table, sh, goal_row, digits, row, seen, traj, counts, record_traj, record_counts):
+    """:func:`walk` that also writes the states occupied (``traj[j]`` after step j+1)
+    and/or increments ``counts[state]`` per stage. Returns ``(row, consumed)``."""
+    n = np.uint64(digits.size)
+    r = np.uint64(row)
+    g = np.uint64(goal_row)
+    s = np.uint64(sh)
+    j = U0
+    while j < n:
+        r = np.uint64(table[r + np.uint64(digits[j])])
+        x = r >> s
+        seen[x] = 1
+        if record_traj:
+            traj[j] = x
+        if record_counts:
+            counts[x] += 1
+        j += U1
+        if r >= g:
+            break
+    return r, j
+
+
+@njit(cache=True)
+def _fill_slot(k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s_lim):
+    """Put the next runnable trial of ``queue`` (from index nxt) into slot k; park if none."""
+    while nxt < queue.size:
+        t = queue[nxt]
+        nxt += 1
+        if status[t] == 0 and w0 <= pos[t] < wend:
+            s_t[k] = t
+            s_r[k] = np.uint64(rows[t])
+            s_q[k] = np.uint64(pos[t] - w0)
+            s_lim[k] = np.uint64(min(end[t], wend) - w0)
+            return nxt
+    s_t[k] = -1
+    s_r[k] = U0
+    s_q[k] = U0
+    s_lim[k] = np.uint64(0xFFFFFFFFFFFFFFFF)
+    return nxt
+
+
+@njit(cache=True)
+def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, stride, queue):
+    """Run the trials of ``queue`` through the digit window, four walkers in lockstep.
+
+    The four walkers are independent trials (each reads its own digit position); a slot
+    whose trial finishes or leaves the window is refilled from the queue at once.
+    """
+    if queue.size == 0:
+        return
+    g = np.uint64(goal_row)
+    s = np.uint64(sh)
+    wend = w0 + digits.size
+    s_t = np.full(4, -1, np.int64)
+    s_r = np.zeros(4, np.uint64)
+    s_q = np.zeros(4, np.uint64)
+    s_lim = np.zeros(4, np.uint64)
+    park = np.uint64(queue[0]) * np.uint64(stride)
+    nxt = 0
+    for k in range(4):
+        nxt = _fill_slot(k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s_lim)
+    while s_t[0] >= 0 or s_t[1] >= 0 or s_t[2] >= 0 or s_t[3] >= 0:
+        n = min(
+            min(s_lim[0] - s_q[0], s_lim[1] - s_q[1]), min(s_lim[2] - s_q[2], s_lim[3] - s_q[3])
+        )
+        r0, r1, r2, r3 = s_r[0], s_r[1], s_r[2], s_r[3]
+        q0, q1, q2, q3 = s_q[0], s_q[1], s_q[2], s_q[3]
+        b0 = np.uint64(s_t[0]) * np.uint64(stride) if s_t[0] >= 0 else park
+        b1 = np.uint64(s_t[1]) * np.uint64(stride) if s_t[1] >= 0 else park
+        b2 = np.uint64(s_t[2]) * np.uint64(stride) if s_t[2] >= 0 else park
+        b3 = np.uint64(s_t[3]) * np.uint64(stride) if s_t[3] >= 0 else park
+        j = U0
+        while j < n:
+            r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
+            r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
+            r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
+            r3 = np.uint64(table[r3 + np.uint64(digits[q3 + j])])
+            seen[b0 + (r0 >> s)] = 1
+            seen[b1 + (r1 >> s)] = 1
+            seen[b2 + (r2 >> s)] = 1
+            seen[b3 + (r3 >> s)] = 1
+            j += U1
+            if r0 >= g or r1 >= g or r2 >= g or r3 >= g:
+                break
+        s_r[0], s_r[1], s_r[2], s_r[3] = r0, r1, r2, r3
+        for k in range(4):
+            t = s_t[k]
+            if t < 0:
+                continue
+            s_q[k] += j
+            p = w0 + np.int64(s_q[k])
+            done = False
+            if s_r[k] >= g:
+                status[t] = 1
+                done = True
+            elif s_q[k] == s_lim[k]:
+                done = True
+                if p == end[t]:
+                    status[t] = 2
+            if done:
+                rows[t] = s_r[k]
+                pos[t] = p
+                nxt = _fill_slot(
+                    k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s_lim
+                )
+
+
+@njit(parallel=True, cache=True)
+def advance_trials(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, stride, tasks):
+    """Advance independent trials through the digit window ``[w0, w0 + digits.size)``.
+
+    Trial t is at absolute digit position ``pos[t]`` on row ``rows[t]`` and may read up to
+    position ``end[t]`` (its budget). ``status``: 0 running, 1 reached, 2 budget spent.
+    ``tasks`` lists trial indices per parallel task (rows of -1 padding ignored); the
+    result does not depend on how trials are split into tasks or threads.
+    """
+    for i in prange(tasks.shape[0]):
+        row = tasks[i]
+        m = 0
+        while m < row.size and row[m] >= 0:
+            m += 1
+        _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, stride, row[:m])
+
+
+@njit(cache=True)
+def path_union_sizes(node_ptr, node_states, parent, leaf, last, n_states):
+    """|union of the state sets of the nodes on the path leaf[t] -> ... -> last[t]|.
+
+    Nodes form a forest (``parent[v]`` = -1 at a root); ``last[t]`` is an ancestor of
+    ``leaf[t]`` (or the same node). Node v holds the states
+    ``node_states[node_ptr[v]:node_ptr[v+1]]``.
+    """
+    n = leaf.size
+    out = np.zeros(n, np.int64)
+    stamp = np.full(n_states, -1, np.int64)
+    for t in range(n):
+        v = leaf[t]
+        count = 0
+        while v >= 0:
+            for i in range(node_ptr[v], node_ptr[v + 1]):
+                x = node_states[i]
+                if stamp[x] != t:
+                    stamp[x] = t
+                    count += 1
+            if v == last[t]:
+                break
+            v = parent[v]
+        out[t] = count
+    return out
+
+
+@njit(cache=True)
+def _sweep_block(table, s, g, digits, j0, j1, rows, seen, stride, slots, hit, lo, hi, park):
+    """Walkers ``slots[lo:hi]`` (at most four) over digit indices [j0, j1), lockstep."""
+    m = hi - lo
+    r = np.zeros(4, np.uint64)
+    b = np.full(4, park, np.uint64)
+    w = np.full(4, -1, np.int64)
+    for k in range(m):
+        w[k] = slots[lo + k]
+        if hit[w[k]] < 0:
+            r[k] = np.uint64(rows[w[k]])
+            b[k] = np.uint64(w[k]) * np.uint64(stride)
+    r0, r1, r2, r3 = r[0], r[1], r[2], r[3]
+    b0, b1, b2, b3 = b[0], b[1], b[2], b[3]
+    j = np.uint64(j0)
+    e = np.uint64(j1)
+    while j < e:
+        d = np.uint64(digits[j])
+        r0 = np.uint64(table[r0 + d])
+        r1 = np.uint64(table[r1 + d])
+        r2 = np.uint64(table[r2 + d])
+        r3 = np.uint64(table[r3 + d])
+        seen[b0 + (r0 >> s)] = 1
+        seen[b1 + (r1 >> s)] = 1
+        seen[b2 + (r2 >> s)] = 1
+        seen[b3 + (r3 >> s)] = 1
+        j += U1
+        if r0 >= g or r1 >= g or r2 >= g or r3 >= g:
+            r[0], r[1], r[2], r[3] = r0, r1, r2, r3
+            for k in range(4):
+                if r[k] >= g:
+                    hit[w[k]] = np.int64(j)
+                    rows[w[k]] = r[k]
+                    r[k] = U0
+                    b[k] = park
+            r0, r1, r2, r3 = r[0], r[1], r[2], r[3]
+            b0, b1, b2, b3 = b[0], b[1], b[2], b[3]
+    r[0], r[1], r[2], r[3] = r0, r1, r2, r3
+    for k in range(m):
+        if hit[w[k]] < 0:
+            rows[w[k]] = r[k]
+
+
+@njit(cache=True)
+def coalesced_sweep(
+    table, sh, goal_row, digits, q_start, q_end, rows, seen, stride, slots, hit, stamp, check
+):
+    """Advance walkers standing at the same digit index ``q_start`` towards ``q_end``.
+
+    Every ``check`` digits the walkers still running are compared; when two stand on the
+    same state the sweep stops there (they have identical futures: the caller merges
+    them). A walker reaching the goal stops: ``hit[w]`` = digit index after its last
+    action. Returns the digit index where the sweep stopped.
+    """
+    s = np.uint64(sh)
+    g = np.uint64(goal_row)
+    park = np.uint64(slots[0]) * np.uint64(stride)
+    m = slots.size
+    j = q_start
+    tag = stamp.max() + 1
+    while j < q_end:
+        j1 = min(q_end, j + check)
+        for lo in range(0, m, 4):
+            _sweep_block(
+                table, s, g, digits, j, j1, rows, seen, stride, slots, hit, lo, min(lo + 4, m), park
+            )
+        j = j1
+        tag += 1
+        for k in range(m):
+            w = slots[k]
+            if hit[w] < 0:
+                x = np.uint64(rows[w]) >> s
+                if stamp[x] == tag:
+                    return j
+                stamp[x] = tag
+    return j

@@ -1,0 +1,190 @@
+"""Result objects of the discrete engine: one run, and a set of trials."""
+
+from __future__ import annotations
+
+import csv
+import enum
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from uniplan.engine.stats import TrialSummary, summarize
+from uniplan.errors import InputError
+
+__all__ = ["Outcome", "RunResult", "TrialSet"]
+
+
+class Outcome(enum.Enum):
+    """How a run ended."""
+
+    REACHED = "reached"
+    BUDGET_EXHAUSTED = "budget_exhausted"
+
+
+@dataclass(frozen=True, eq=False)
+class RunResult:
+    """One execution of a plan until the goal detector fires (or the budget ends).
+
+    Attributes
+    ----------
+    steps : int or None
+        Actions applied until the robot first stood in X_G (DESIGN convention 4);
+        None when the goal was not reached within ``max_steps``.
+    reached : bool
+    visited : int
+        Distinct states occupied, x_I included.
+    offset : int
+        Digit position of u_1.
+    max_steps : int
+    outcome : Outcome
+    trajectory : numpy.ndarray or None
+        States x_0 = x_I, x_1, ..., x_steps (world state numbers), when recorded.
+    visit_counts : numpy.ndarray or None
+        ``visit_counts[x]`` = number of stages n with x_n = x (sums to steps + 1).
+    visited_mask : numpy.ndarray or None
+        Boolean mask of the visited states (always recorded by :func:`run`).
+    """
+
+    steps: int | None
+    reached: bool
+    visited: int
+    offset: int
+    max_steps: int
+    outcome: Outcome
+    trajectory: np.ndarray | None = None
+    visit_counts: np.ndarray | None = None
+    visited_mask: np.ndarray | None = None
+    world: str = ""
+    source: str = ""
+    n_states: int = 0
+    applied: int = 0
+
+    def summary(self) -> str:
+        where = f"{self.visited} of {self.n_states} states visited"
+        if self.reached:
+            return f"reached the goal in {self.steps:,} steps; {where}"
+        return f"goal not reached within {self.max_steps:,} steps; {where}"
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "steps": self.steps,
+            "reached": self.reached,
+            "visited": self.visited,
+            "offset": self.offset,
+            "max_steps": self.max_steps,
+            "outcome": self.outcome.value,
+            "world": self.world,
+            "source": self.source,
+            "n_states": self.n_states,
+        }
+
+
+@dataclass(frozen=True, eq=False)
+class TrialSet:
+    """A study: trial i read the digits from ``offsets[i]`` (DESIGN convention 5).
+
+    Attributes
+    ----------
+    offsets, steps, reached, visited : numpy.ndarray
+        Per trial; ``steps`` is ``int64`` with -1 where the goal was not reached.
+    world, source : str
+    spacing : int or None
+        The offset spacing D (None when explicit offsets were given).
+    max_steps : int
+    complete : bool
+        False when the study was interrupted: the arrays then hold only finished trials.
+    executed_steps : int
+        Steps the engine actually simulated (less than ``steps.sum()`` with coalescing).
+    coalesced : bool
+    """
+
+    offsets: np.ndarray
+    steps: np.ndarray
+    reached: np.ndarray
+    visited: np.ndarray
+    world: str = ""
+    source: str = ""
+    spacing: int | None = None
+    max_steps: int = 0
+    complete: bool = True
+    executed_steps: int = 0
+    coalesced: bool = False
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return int(self.offsets.size)
+
+    @property
+    def total_steps(self) -> int:
+        """Sum of the trials' step counts (budgets for those not reached)."""
+        spent = np.where(self.reached, self.steps, self.max_steps)
+        return int(spent.sum())
+
+    def summary(self) -> TrialSummary:
+        return summarize(self.steps, self.reached)
+
+    def records(self) -> list[dict[str, Any]]:
+        return [
+            {
+                "offset": int(o),
+                "steps": int(s) if r else None,
+                "reached": bool(r),
+                "visited": int(v),
+            }
+            for o, s, r, v in zip(self.offsets, self.steps, self.reached, self.visited, strict=True)
+        ]
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "trials": self.records(),
+            "summary": self.summary().to_json(),
+            "world": self.world,
+            "source": self.source,
+            "spacing": self.spacing,
+            "max_steps": self.max_steps,
+            "n": len(self),
+            "complete": self.complete,
+            "executed_steps": self.executed_steps,
+            "coalesced": self.coalesced,
+            **self.extra,
+        }
+
+    def to_csv(self, path: str | Path) -> Path:
+        """Write ``offset,steps,reached,visited`` (steps empty where not reached)."""
+        path = Path(path)
+        with _open_for_write(path) as fh:
+            writer = csv.writer(fh)
+            writer.writerow(["offset", "steps", "reached", "visited"])
+            for rec in self.records():
+                steps = "" if rec["steps"] is None else rec["steps"]
+                writer.writerow([rec["offset"], steps, int(rec["reached"]), rec["visited"]])
+        return path
+
+    def to_parquet(self, path: str | Path) -> Path:
+        """Write the per-trial table as Parquet (needs pyarrow)."""
+        try:
+            import pyarrow as pa
+            import pyarrow.parquet as pq
+        except ImportError:
+            raise InputError("parquet output needs pyarrow: pip install uniplan[parquet]") from None
+        path = Path(path)
+        table = pa.table(
+            {
+                "offset": pa.array(self.offsets, pa.int64()),
+                "steps": pa.array(self.steps, pa.int64(), mask=~self.reached),
+                "reached": pa.array(self.reached, pa.bool_()),
+                "visited": pa.array(self.visited, pa.int64()),
+            },
+            metadata={"world": self.world, "source": self.source},
+        )
+        pq.write_table(table, path)
+        return path
+
+
+def _open_for_write(path: Path):
+    try:
+        return path.open("w", newline="", encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{path}: cannot write ({exc.strerror})") from None

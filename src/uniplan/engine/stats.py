@@ -1,0 +1,128 @@
+"""Summary statistics of a study: the numbers the paper reports, with uncertainty.
+
+The paper reports mean, min and max of the steps over 1000 trials. We add the median,
+quantiles and a percentile-bootstrap confidence interval of the mean (fixed seed, so
+a summary is reproducible). Statistics are over the trials that reached the goal;
+trials stopped by the budget are counted in ``n - n_reached`` and make the mean a
+lower bound (``censored``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+from typing import Any
+
+import numpy as np
+
+__all__ = ["QUANTILES", "TrialSummary", "summarize"]
+
+QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
+BOOTSTRAP_RESAMPLES = 10_000
+BOOTSTRAP_SEED = 20240601
+
+
+@dataclass(frozen=True)
+class TrialSummary:
+    """Summary of trial step counts.
+
+    Attributes
+    ----------
+    n, n_reached : int
+        Number of trials, and of those that reached the goal within the budget.
+    mean, median, min, max : float or int or None
+        Over the reached trials (None when none reached).
+    quantiles : dict
+        ``{"q05": ..., "q25": ..., "q50": ..., "q75": ..., "q95": ...}`` (linear
+        interpolation), over the reached trials.
+    ci_low, ci_high : float or None
+        Percentile bootstrap confidence interval of the mean at level ``ci_level``.
+    censored : bool
+        True when some trials did not reach the goal (the mean is then a lower bound).
+    """
+
+    n: int
+    n_reached: int
+    mean: float | None
+    median: float | None
+    min: int | None
+    max: int | None
+    quantiles: dict[str, float] = field(default_factory=dict)
+    ci_low: float | None = None
+    ci_high: float | None = None
+    ci_level: float = 0.95
+    bootstrap_resamples: int = BOOTSTRAP_RESAMPLES
+    bootstrap_seed: int = BOOTSTRAP_SEED
+    censored: bool = False
+
+    def to_json(self) -> dict[str, Any]:
+        return asdict(self)
+
+    def __str__(self) -> str:
+        if self.n_reached == 0:
+            return f"0 of {self.n} trials reached the goal"
+        text = (
+            f"{self.n_reached} of {self.n} trials reached the goal; steps mean "
+            f"{self.mean:,.1f} (95% CI {self.ci_low:,.1f}..{self.ci_high:,.1f}), "
+            f"median {self.median:,.1f}, min {self.min:,}, max {self.max:,}"
+        )
+        return text + (" (censored: mean is a lower bound)" if self.censored else "")
+
+
+def _bootstrap_mean_ci(values: np.ndarray, level: float, resamples: int, seed: int):
+    rng = np.random.default_rng(seed)
+    n = values.size
+    means = np.empty(resamples)
+    block = max(1, 2_000_000 // max(n, 1))
+    for lo in range(0, resamples, block):
+        hi = min(resamples, lo + block)
+        idx = rng.integers(0, n, size=(hi - lo, n))
+        means[lo:hi] = values[idx].mean(axis=1)
+    alpha = (1.0 - level) / 2.0
+    low, high = np.quantile(means, [alpha, 1.0 - alpha])
+    return float(low), float(high)
+
+
+def summarize(
+    steps: np.ndarray,
+    reached: np.ndarray,
+    level: float = 0.95,
+    resamples: int = BOOTSTRAP_RESAMPLES,
+    seed: int = BOOTSTRAP_SEED,
+) -> TrialSummary:
+    """The :class:`TrialSummary` of per-trial ``steps`` (ignored where not ``reached``)."""
+    steps = np.asarray(steps, dtype=np.int64)
+    reached = np.asarray(reached, dtype=bool)
+    n = int(steps.size)
+    done = steps[reached].astype(np.float64)
+    k = int(done.size)
+    if k == 0:
+        return TrialSummary(
+            n=n,
+            n_reached=0,
+            mean=None,
+            median=None,
+            min=None,
+            max=None,
+            censored=n > 0,
+            ci_level=level,
+            bootstrap_resamples=resamples,
+            bootstrap_seed=seed,
+        )
+    qs = np.quantile(done, QUANTILES)
+    quantiles = {f"q{round(q * 100):02d}": float(v) for q, v in zip(QUANTILES, qs, strict=True)}
+    low, high = _bootstrap_mean_ci(done, level, resamples, seed)
+    return TrialSummary(
+        n=n,
+        n_reached=k,
+        mean=float(done.mean()),
+        median=float(np.median(done)),
+        min=int(done.min()),
+        max=int(done.max()),
+        quantiles=quantiles,
+        ci_low=low,
+        ci_high=high,
+        ci_level=level,
+        bootstrap_resamples=resamples,
+        bootstrap_seed=seed,
+        censored=k < n,
+    )

@@ -1,0 +1,176 @@
+"""Studies: n trials of one rich plan, trial i reading the digits from (i-1) * spacing."""
+
+from __future__ import annotations
+
+import contextlib
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import numpy as np
+
+from uniplan.engine._coalesced import Sweep
+from uniplan.engine._common import DEFAULT_MAX_STEPS, check_max_steps, check_problem, world_name
+from uniplan.engine._compile import compile_problem
+from uniplan.engine._independent import REACHED, RUNNING, run_independent, visited_counts
+from uniplan.engine.results import TrialSet
+from uniplan.errors import InputError
+from uniplan.plans.action_map import ActionMap
+from uniplan.plans.rich import resolve_source, source_name
+
+__all__ = ["TrialsInterrupted", "trials"]
+
+Progress = Callable[[int, int], None]
+
+
+class TrialsInterrupted(KeyboardInterrupt):
+    """Ctrl-C during :func:`trials`; ``partial`` holds the trials that had finished."""
+
+    def __init__(self, partial: TrialSet):
+        super().__init__(f"interrupted after {len(partial)} finished trials")
+        self.partial = partial
+
+
+def _check_offsets(offsets: Any, n: Any, spacing: Any) -> tuple[np.ndarray, int | None]:
+    if offsets is not None:
+        arr = np.asarray(offsets)
+        if arr.ndim != 1 or arr.size == 0 or not np.issubdtype(arr.dtype, np.integer):
+            raise InputError(f"offsets: expected a non-empty list of integers, got {offsets!r}")
+        if (arr < 0).any():
+            raise InputError(f"offsets: expected non-negative integers, got {int(arr.min())}")
+        return arr.astype(np.int64), None
+    for name, value, low in (("n", n, 1), ("spacing", spacing, 0)):
+        if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
+            raise InputError(f"{name}: expected an integer >= {low}, got {value!r}")
+    return np.arange(int(n), dtype=np.int64) * int(spacing), int(spacing)
+
+
+@contextlib.contextmanager
+def _numba_threads(threads: int | None):
+    import numba
+
+    if threads is None:
+        yield numba.get_num_threads()
+        return
+    limit = numba.config.NUMBA_NUM_THREADS
+    if isinstance(threads, bool) or not isinstance(threads, int) or not 1 <= threads <= limit:
+        raise InputError(f"threads: expected an integer in 1..{limit}, got {threads!r}")
+    old = numba.get_num_threads()
+    numba.set_num_threads(threads)
+    try:
+        yield threads
+    finally:
+        numba.set_num_threads(old)
+
+
+def trials(
+    problem: Any,
+    source: Any,
+    n: int = 1000,
+    spacing: int = 100_000,
+    max_steps: int = DEFAULT_MAX_STEPS,
+    action_map: ActionMap | Sequence[int] | None = None,
+    offsets: Sequence[int] | np.ndarray | None = None,
+    threads: int | None = None,
+    progress: Progress | None = None,
+    coalesce: bool = False,
+) -> TrialSet:
+    """Run a study: trial i applies the rich plan read from digit ``offsets[i]``.
+
+    Parameters
+    ----------
+    problem : Problem
+        P = (X, U, f, x_I, X_G); an unreachable goal raises at once.
+    source : DigitSource or str
+        alpha.
+    n, spacing : int
+        Trial i = 1..n reads from (i-1) * spacing (DESIGN convention 5), unless
+        ``offsets`` is given.
+    max_steps : int
+        Budget per trial.
+    action_map : ActionMap, optional
+        c; default digit d -> action d in base k.
+    threads : int, optional
+        Numba threads (default: all). Results are identical for any thread count.
+    progress : callable(finished, n), optional
+        Called as trials finish.
+    coalesce : bool
+        Merge trials that stand on the same state at the same digit position (exact:
+        identical results, fewer executed steps; single-threaded). See docs/engine.md.
+
+    Returns
+    -------
+    TrialSet
+        On Ctrl-C, :class:`TrialsInterrupted` is raised carrying the finished trials.
+    """
+    max_steps = check_max_steps(max_steps)
+    offs, spacing_used = _check_offsets(offsets, n, spacing)
+    check_problem(problem)
+    src = resolve_source(source)
+    if action_map is None:
+        amap = ActionMap.identity(problem.world.n_actions)
+    else:
+        amap = action_map if isinstance(action_map, ActionMap) else ActionMap(action_map)
+    cp = compile_problem(problem, amap)
+
+    def read(position: int, count: int) -> np.ndarray:
+        return np.asarray(src.digits(position, count, base=cp.base), dtype=np.uint8)
+
+    def tick(status: np.ndarray) -> None:
+        if progress is not None:
+            progress(int((status != RUNNING).sum()), int(status.size))
+
+    meta = {
+        "world": world_name(problem),
+        "source": source_name(src),
+        "spacing": spacing_used,
+        "max_steps": max_steps,
+        "coalesced": bool(coalesce),
+    }
+    with _numba_threads(threads) as n_threads:
+        try:
+            if coalesce:
+                sweep = Sweep(cp, read, offs, max_steps)
+                try:
+                    sweep.run(tick)
+                finally:
+                    pos, status, executed = sweep.final_pos, sweep.status, sweep.executed
+                visited = sweep.visited()
+            else:
+                pos, status, seen, executed = run_independent(
+                    cp, read, offs, max_steps, n_threads, tick
+                )
+                visited = visited_counts(seen, offs.size, cp.stride)
+        except KeyboardInterrupt as exc:
+            raise _interrupted(exc, offs, meta, coalesce, locals()) from None
+    return _trial_set(offs, pos, status, visited, executed, meta, complete=True)
+
+
+def _interrupted(exc, offs, meta, coalesce, scope) -> TrialsInterrupted:
+    if coalesce:
+        sweep = scope["sweep"]
+        pos, status, executed, visited = (
+            sweep.final_pos,
+            sweep.status,
+            sweep.executed,
+            sweep.visited(),
+        )
+    else:
+        pos, status, seen, executed = exc.engine_state
+        visited = visited_counts(seen, offs.size, len(seen) // max(offs.size, 1))
+    done = status != RUNNING
+    part = _trial_set(offs[done], pos[done], status[done], visited[done], executed, meta, False)
+    return TrialsInterrupted(part)
+
+
+def _trial_set(offs, pos, status, visited, executed, meta, complete) -> TrialSet:
+    reached = status == REACHED
+    steps = np.where(reached, pos - offs, -1).astype(np.int64)
+    return TrialSet(
+        offsets=offs.copy(),
+        steps=steps,
+        reached=reached,
+        visited=np.asarray(visited, dtype=np.int64),
+        complete=complete,
+        executed_steps=int(executed),
+        **meta,
+    )

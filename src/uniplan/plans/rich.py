@@ -1,0 +1,127 @@
+"""Rich plans: the action sequence u~ = c(alpha_1) c(alpha_2) ... (Section 3).
+
+A rich plan applies, at stage n, the action c(alpha_(offset + n)) where alpha is the
+digit sequence of a number written in base b (positions per DESIGN convention 1) and c
+is an :class:`~uniplan.plans.action_map.ActionMap`. A world with k actions reads base-k
+digits unless the map says otherwise.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from uniplan.errors import InputError
+from uniplan.plans.action_map import ActionMap
+
+__all__ = ["RichPlan", "resolve_source"]
+
+
+def resolve_source(source: Any) -> Any:
+    """A digit source object from a name (``"pi"``, ``"random:seed=7"``, ...) or a source.
+
+    Any object with ``name`` and ``digits(offset, count, base)`` is accepted as is.
+    """
+    if isinstance(source, str):
+        from uniplan.digits import get_source
+
+        return get_source(source)
+    if not callable(getattr(source, "digits", None)):
+        raise InputError(
+            f"digit source: expected a source name or a DigitSource, got {type(source).__name__}"
+        )
+    return source
+
+
+def source_name(source: Any) -> str:
+    """The canonical name of a digit source (falls back to its type name)."""
+    return str(getattr(source, "name", type(source).__name__))
+
+
+class RichPlan:
+    """The plan u~ read from a digit source.
+
+    Parameters
+    ----------
+    source : DigitSource or str
+        alpha, the digit sequence (e.g. ``"pi"``).
+    offset : int
+        Position of the digit giving the first action u_1 (positions count from 0).
+    action_map : ActionMap or sequence of int, optional
+        c : B -> U. Default: digit d -> action d, base = number of actions.
+    """
+
+    __slots__ = ("_action_map", "_offset", "_source")
+
+    def __init__(self, source: Any, offset: int = 0, action_map: Any = None):
+        self._source = resolve_source(source)
+        self._offset = _check_offset(offset)
+        if action_map is not None and not isinstance(action_map, ActionMap):
+            action_map = ActionMap(action_map)
+        self._action_map = action_map
+
+    @property
+    def source(self) -> Any:
+        return self._source
+
+    @property
+    def source_name(self) -> str:
+        return source_name(self._source)
+
+    @property
+    def offset(self) -> int:
+        return self._offset
+
+    @property
+    def action_map(self) -> ActionMap | None:
+        """The explicit map c, or None for the default identity map."""
+        return self._action_map
+
+    def map_for(self, n_actions: int) -> ActionMap:
+        """The map c used for a world with ``n_actions`` actions (validated)."""
+        if self._action_map is None:
+            return ActionMap.identity(n_actions)
+        self._action_map.check_world(n_actions)
+        return self._action_map
+
+    def digits(self, start: int, count: int, base: int) -> np.ndarray:
+        """Digits alpha at positions ``offset + start .. offset + start + count - 1``."""
+        start, count = _check_range(start, count)
+        return np.asarray(
+            self._source.digits(self._offset + start, count, base=base), dtype=np.uint8
+        )
+
+    def actions(self, start: int, count: int, n_actions: int) -> np.ndarray:
+        """The actions u_(start+1) .. u_(start+count) as ``uint8`` in 0..n_actions-1."""
+        amap = self.map_for(n_actions)
+        digits = self.digits(start, count, amap.base)
+        return digits if amap.is_identity else amap.apply(digits)
+
+    def to_json(self) -> dict[str, Any]:
+        amap = None if self._action_map is None else self._action_map.to_json()
+        return {
+            "plan": "rich",
+            "source": self.source_name,
+            "offset": self._offset,
+            "action_map": amap,
+        }
+
+    def __repr__(self) -> str:
+        extra = "" if self._action_map is None else f", action_map={self._action_map!r}"
+        return f"RichPlan({self.source_name!r}, offset={self._offset}{extra})"
+
+
+def _check_offset(offset: Any) -> int:
+    if isinstance(offset, bool) or not isinstance(offset, int | np.integer):
+        raise InputError(f"offset: expected a non-negative integer, got {offset!r}")
+    if offset < 0:
+        raise InputError(f"offset: expected a non-negative integer, got {offset}")
+    return int(offset)
+
+
+def _check_range(start: Any, count: Any) -> tuple[int, int]:
+    start = _check_offset(start)
+    if isinstance(count, bool) or not isinstance(count, int | np.integer) or count < 0:
+        raise InputError(f"count: expected a non-negative integer, got {count!r}")
+    return start, int(count)

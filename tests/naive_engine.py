@@ -1,0 +1,50 @@
+"""Slow, obviously correct references for the discrete engine (tests only)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+class ArraySource:
+    """A digit source backed by one in-memory array of base-b digits (tests only)."""
+
+    def __init__(self, digits, base: int, name: str = "array"):
+        self._digits = np.asarray(digits, dtype=np.uint8)
+        self._base = base
+        self.name = name
+
+    def digits(self, offset: int, count: int, base: int = 4) -> np.ndarray:
+        assert base == self._base, f"ArraySource holds base {self._base}, asked {base}"
+        # like a finite digit file: a read past the end returns fewer digits
+        return self._digits[offset : offset + count].copy()
+
+
+def naive_run(table, start, goal_states, digits, offset, max_steps, lut=None):
+    """Apply c(alpha_offset), c(alpha_offset+1), ... until the goal (DESIGN conv. 4).
+
+    Returns (steps or None, visited, trajectory list, visit-count dict).
+    """
+    goal = set(int(g) for g in goal_states)
+    x = int(start)
+    traj = [x]
+    n = 0
+    while x not in goal and n < max_steps:
+        d = int(digits[offset + n])
+        u = d if lut is None else int(lut[d])
+        x = int(table[x][u])
+        traj.append(x)
+        n += 1
+    counts: dict[int, int] = {}
+    for s in traj:
+        counts[s] = counts.get(s, 0) + 1
+    steps = n if x in goal else None
+    return steps, len(set(traj)), traj, counts
+
+
+def naive_trials(table, start, goal_states, digits, offsets, max_steps, lut=None):
+    """(steps or None, visited) per offset, each trial run on its own."""
+    out = []
+    for o in offsets:
+        steps, visited, _, _ = naive_run(table, start, goal_states, digits, o, max_steps, lut)
+        out.append((steps, visited))
+    return out
