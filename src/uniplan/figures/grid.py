@@ -1,0 +1,415 @@
+"""Figures of discrete worlds, runs and trials (the paper's Figure 5a-d and beyond).
+
+* :func:`plot_world`: free and blocked cells, start x_I red, goal X_G green;
+* :func:`plot_run`: a run as in Figure 5: visited cells shaded, the path, the caption
+  "N of M states visited in K steps";
+* :func:`plot_steps_hist`, :func:`plot_steps_ecdf`: the distribution of steps of a
+  study; :func:`compare_sources`: several digit sources on one plot;
+* :func:`animate_walk`: an animated GIF of a walk (matplotlib ``PillowWriter``).
+
+Inputs are a world (or a :class:`~uniplan.problem.Problem`) and either the engine's
+result objects (``RunResult``: ``trajectory``, ``visit_counts``, ``steps``; ``TrialSet``:
+``steps`` with -1 where not reached) or plain arrays. Every function returns the
+matplotlib ``Figure`` and saves it when ``out`` is given. The backend is left to
+matplotlib (Agg when there is no display); close figures you no longer need.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import matplotlib.pyplot as plt
+import numpy as np
+from matplotlib.collections import LineCollection
+from matplotlib.patches import Rectangle
+
+from uniplan.errors import InputError
+
+__all__ = [
+    "animate_walk",
+    "compare_sources",
+    "plot_run",
+    "plot_steps_ecdf",
+    "plot_steps_hist",
+    "plot_world",
+    "world_image",
+]
+
+FREE = (1.0, 1.0, 1.0)
+BLOCKED = (0.15, 0.15, 0.15)
+VISITED = (0.70, 0.82, 0.95)
+PATH = "#1f4e9c"
+START = "red"
+GOAL = "#1a9e3a"
+
+
+# -- inputs ------------------------------------------------------------------------
+def _world_and_marks(world: Any, start: Any, goal: Any):
+    """Unpack a Problem or a world; goal becomes a tuple of cells (or empty)."""
+    if hasattr(world, "world") and hasattr(world, "goal_mask"):  # a Problem
+        problem = world
+        world = problem.world
+        start = problem.start_cell if start is None else start
+        goal = problem.goal_cells if goal is None else goal
+    if getattr(world, "ndim", None) != 2:
+        raise InputError(f"{getattr(world, 'name', 'world')}: only 2-D grid worlds can be drawn")
+    start = getattr(world, "start_cell", None) if start is None else start
+    goal = getattr(world, "goal_cells", None) if goal is None else goal
+    if goal is not None and len(goal) and np.isscalar(goal[0]):
+        goal = (tuple(goal),)
+    start = None if start is None else tuple(int(c) for c in start)
+    goals = tuple(tuple(int(c) for c in g) for g in (goal or ()))
+    if start is not None:
+        world.state_of(start, "start")  # InputError naming the cell
+    for cell in goals:
+        world.state_of(cell, "goal")
+    return world, start, goals
+
+
+def _trajectory(run: Any) -> np.ndarray:
+    traj = getattr(run, "trajectory", run)
+    if traj is None:
+        raise InputError("run: no trajectory recorded (run with record_trajectory=True)")
+    traj = np.asarray(traj, dtype=np.int64).ravel()
+    if traj.size == 0:
+        raise InputError("run: empty trajectory (expected at least the start state)")
+    return traj
+
+
+def _steps_array(trials: Any) -> np.ndarray:
+    """int64 steps with -1 where not reached, from a TrialSet or an array."""
+    steps = np.asarray(getattr(trials, "steps", trials), dtype=np.int64).ravel()
+    reached = getattr(trials, "reached", None)
+    if reached is not None:
+        steps = np.where(np.asarray(reached, dtype=bool), steps, -1)
+    return steps
+
+
+def _label_of(trials: Any, default: str) -> str:
+    return str(getattr(trials, "source", "") or default)
+
+
+def _save(fig, out: str | Path | None, dpi: int = 150):
+    if out is not None:
+        fig.savefig(out, dpi=dpi, bbox_inches="tight")
+    return fig
+
+
+def _new_axes(ax, world=None, size: float = 5.0):
+    if ax is not None:
+        return ax.figure, ax
+    if world is None:
+        return plt.subplots(figsize=(6.0, 4.0))
+    h, w = world.free.shape
+    scale = size / max(h, w)
+    return plt.subplots(figsize=(max(2.0, w * scale), max(2.0, h * scale) + 0.4))
+
+
+# -- worlds and runs -----------------------------------------------------------------
+def world_image(world: Any, visited: np.ndarray | None = None) -> np.ndarray:
+    """RGB float image ``(rows, cols, 3)``: free white, blocked dark, visited shaded."""
+    image = np.empty((*world.free.shape, 3))
+    image[:] = BLOCKED
+    image[world.free] = FREE
+    if visited is not None:
+        cells = world.cells()[np.asarray(visited, dtype=bool)]
+        image[cells[:, 1], cells[:, 0]] = VISITED
+    return image
+
+
+def _draw_marks(ax, start, goals) -> None:
+    for gx, gy in goals:
+        ax.add_patch(Rectangle((gx - 0.5, gy - 0.5), 1, 1, color=GOAL, zorder=3))
+    if start is not None:
+        sx, sy = start
+        ax.add_patch(Rectangle((sx - 0.5, sy - 0.5), 1, 1, color=START, zorder=4))
+
+
+def _finish_axes(ax, title: str | None) -> None:
+    ax.set_xticks([])
+    ax.set_yticks([])
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def plot_world(
+    world: Any,
+    start: Any = None,
+    goal: Any = None,
+    *,
+    ax=None,
+    title: str | None = None,
+    out: str | Path | None = None,
+):
+    """Draw a 2-D grid world: free cells white, blocked dark, start red, goal green.
+
+    ``world`` may be a Problem (its start/goal are drawn); otherwise the world's own
+    S/G marks are drawn unless ``start``/``goal`` are given.
+    """
+    world, start, goals = _world_and_marks(world, start, goal)
+    fig, ax = _new_axes(ax, world)
+    ax.imshow(world_image(world), interpolation="nearest")
+    _draw_marks(ax, start, goals)
+    size = "x".join(str(s) for s in world.size)
+    _finish_axes(
+        ax, title if title is not None else f"{world.name} ({size}, {world.n_states} free)"
+    )
+    return _save(fig, out)
+
+
+def _path_segments(world: Any, traj: np.ndarray) -> np.ndarray:
+    """Distinct undirected moves of the trajectory, as ((x0, y0), (x1, y1)) segments.
+
+    A long walk crosses the same edges over and over; drawing each distinct edge once
+    gives the same picture with at most 2|X| segments.
+    """
+    a, b = traj[:-1], traj[1:]
+    moved = a != b
+    lo, hi = np.minimum(a[moved], b[moved]), np.maximum(a[moved], b[moved])
+    edges = np.unique(lo * world.n_states + hi)
+    cells = world.cells()
+    return np.stack([cells[edges // world.n_states], cells[edges % world.n_states]], axis=1)
+
+
+def run_caption(visited: int, n_states: int, steps: int, reached: bool) -> str:
+    """'N of M states visited in K steps' (Figure 5's caption), or 'goal not reached'."""
+    text = f"{visited:,} of {n_states:,} states visited in {steps:,} steps"
+    return text if reached else text + " (goal not reached)"
+
+
+def plot_run(
+    world: Any,
+    run: Any,
+    start: Any = None,
+    goal: Any = None,
+    *,
+    steps: int | None = None,
+    path: bool = True,
+    ax=None,
+    title: str | None = None,
+    out: str | Path | None = None,
+):
+    """Draw a run as in the paper's Figure 5a-d.
+
+    Parameters
+    ----------
+    world : GridWorld or Problem
+    run : RunResult or array_like of int
+        A ``RunResult`` recorded with its trajectory, or the trajectory itself
+        (states x_0 = x_I, x_1, ..., start included).
+    start, goal : cells, optional
+        Default: the problem's (or the world's marks); start defaults to x_0.
+    steps : int, optional
+        Steps for the caption; default ``run.steps`` or ``len(trajectory) - 1``.
+    path : bool
+        Draw the path (each distinct move once) over the shaded visited cells.
+    """
+    world, start, goals = _world_and_marks(world, start, goal)
+    traj = _trajectory(run)
+    if traj.min() < 0 or traj.max() >= world.n_states:
+        raise InputError(f"run: trajectory states must lie in 0..{world.n_states - 1}")
+    start = world.cell_of(int(traj[0])) if start is None else start
+    counts = getattr(run, "visit_counts", None)
+    visited = (
+        np.asarray(counts) > 0
+        if counts is not None
+        else np.bincount(traj, minlength=world.n_states) > 0
+    )
+    run_steps = getattr(run, "steps", None)
+    steps = steps if steps is not None else run_steps if run_steps is not None else traj.size - 1
+    reached = bool(getattr(run, "reached", True))
+    if goals and not hasattr(run, "reached"):
+        reached = any(world.state_of(g) == int(traj[-1]) for g in goals)
+    fig, ax = _new_axes(ax, world)
+    ax.imshow(world_image(world, visited), interpolation="nearest")
+    if path and traj.size > 1:
+        segments = _path_segments(world, traj)
+        ax.add_collection(
+            LineCollection(segments, colors=PATH, linewidths=0.5, alpha=0.7, zorder=2)
+        )
+    _draw_marks(ax, start, goals)
+    _finish_axes(ax, title)
+    ax.set_xlabel(run_caption(int(visited.sum()), world.n_states, int(steps), reached), fontsize=9)
+    return _save(fig, out)
+
+
+# -- studies --------------------------------------------------------------------------
+def _reached_steps(trials: Any) -> tuple[np.ndarray, int]:
+    steps = _steps_array(trials)
+    if steps.size == 0:
+        raise InputError("trials: expected at least one trial")
+    return steps[steps >= 0], int(np.count_nonzero(steps < 0))
+
+
+def _log_bins(values: np.ndarray, bins: int) -> np.ndarray:
+    lo = max(1.0, float(values.min()))
+    hi = max(lo * 1.0001, float(values.max()) + 1.0)
+    return np.geomspace(lo, hi, bins + 1)
+
+
+def plot_steps_hist(
+    trials: Any,
+    *,
+    bins: int = 40,
+    log: bool = True,
+    label: str | None = None,
+    ax=None,
+    title: str | None = None,
+    out: str | Path | None = None,
+):
+    """Histogram of the steps to the goal of a study (log-spaced bins by default).
+
+    Trials that did not reach the goal (steps -1) are not binned; their number is
+    given in the legend. The mean of the reached trials is marked.
+    """
+    reached, missed = _reached_steps(trials)
+    fig, ax = _new_axes(ax)
+    name = label or _label_of(trials, "steps")
+    if reached.size:
+        edges = _log_bins(reached, bins) if log else bins
+        ax.hist(reached, bins=edges, color=PATH, alpha=0.75, label=f"{name} (n={reached.size})")
+        ax.axvline(
+            reached.mean(), color="black", lw=1, ls="--", label=f"mean {reached.mean():,.0f}"
+        )
+    if missed:
+        ax.plot([], [], " ", label=f"{missed} not reached")
+    if log:
+        ax.set_xscale("log")
+    ax.set_xlabel("steps to the goal")
+    ax.set_ylabel("trials")
+    ax.legend(fontsize=8)
+    if title:
+        ax.set_title(title, fontsize=9)
+    return _save(fig, out)
+
+
+def _ecdf_line(ax, trials: Any, label: str, **style) -> None:
+    steps = _steps_array(trials)
+    reached = np.sort(steps[steps >= 0])
+    n = steps.size
+    if reached.size == 0:
+        ax.plot([], [], label=f"{label}: none of {n} reached", **style)
+        return
+    y = np.arange(1, reached.size + 1) / n  # tops out below 1 when trials were missed
+    mean = f"mean {reached.mean():,.0f}" + (
+        "" if reached.size == n else f", {n - reached.size} missed"
+    )
+    ax.step(reached, y, where="post", label=f"{label} ({mean})", **style)
+
+
+def plot_steps_ecdf(
+    trials: Any,
+    *,
+    label: str | None = None,
+    log: bool = True,
+    ax=None,
+    title: str | None = None,
+    out: str | Path | None = None,
+):
+    """Empirical CDF of the steps to the goal (fraction of all trials reached by k steps)."""
+    fig, ax = _new_axes(ax)
+    _ecdf_line(ax, trials, label or _label_of(trials, "trials"), color=PATH)
+    _style_ecdf(ax, log, title)
+    return _save(fig, out)
+
+
+def _style_ecdf(ax, log: bool, title: str | None) -> None:
+    if log:
+        ax.set_xscale("log")
+    ax.set_ylim(0, 1.02)
+    ax.set_xlabel("steps to the goal")
+    ax.set_ylabel("fraction of trials reached")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    if title:
+        ax.set_title(title, fontsize=9)
+
+
+def compare_sources(
+    studies: Mapping[str, Any] | Sequence[Any],
+    *,
+    log: bool = True,
+    ax=None,
+    title: str | None = None,
+    out: str | Path | None = None,
+):
+    """Several digit sources on one plot: one ECDF of steps per source.
+
+    ``studies`` maps a label (e.g. ``"pi"``, ``"champernowne"``) to a TrialSet or a
+    steps array, or is a sequence of TrialSets labelled by their ``source``.
+    """
+    if isinstance(studies, Mapping):
+        items = list(studies.items())
+    else:
+        items = [(_label_of(t, f"study {i + 1}"), t) for i, t in enumerate(studies)]
+    if not items:
+        raise InputError("compare_sources: expected at least one study")
+    fig, ax = _new_axes(ax)
+    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    for i, (label, trials) in enumerate(items):
+        _ecdf_line(ax, trials, str(label), color=colours[i % len(colours)])
+    _style_ecdf(ax, log, title)
+    return _save(fig, out)
+
+
+# -- animation ------------------------------------------------------------------------
+def _frame_times(n_steps: int, frames: int) -> np.ndarray:
+    return np.unique(
+        np.linspace(0, n_steps, max(2, min(frames, n_steps + 1))).round().astype(np.int64)
+    )
+
+
+def animate_walk(
+    world: Any,
+    run: Any,
+    out: str | Path,
+    start: Any = None,
+    goal: Any = None,
+    *,
+    frames: int = 120,
+    fps: int = 12,
+    dpi: int = 80,
+) -> Path:
+    """Write an animated GIF of a walk: visited cells fill in, the robot is a dot.
+
+    ``frames`` snapshots are taken at evenly spaced steps of the trajectory (the last
+    one at the end), so long walks give short GIFs. Returns the path written.
+    """
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    world, start, goals = _world_and_marks(world, start, goal)
+    traj = _trajectory(run)
+    if traj.max() >= world.n_states or traj.min() < 0:
+        raise InputError(f"run: trajectory states must lie in 0..{world.n_states - 1}")
+    if frames < 1 or fps < 1:
+        raise InputError(f"animate_walk: expected frames >= 1 and fps >= 1, got {frames}, {fps}")
+    first = np.full(world.n_states, np.iinfo(np.int64).max)
+    np.minimum.at(first, traj, np.arange(traj.size))
+    times = _frame_times(traj.size - 1, frames)
+    cells = world.cells()
+    fig, ax = _new_axes(None, world, size=4.0)
+    image = ax.imshow(world_image(world, first <= 0), interpolation="nearest")
+    _draw_marks(ax, start if start is not None else tuple(cells[traj[0]]), goals)
+    (robot,) = ax.plot([], [], "o", color="black", ms=4, zorder=5)
+    _finish_axes(ax, world.name)
+
+    def draw(t):
+        image.set_data(world_image(world, first <= t))
+        x, y = cells[traj[t]]
+        robot.set_data([x], [y])
+        visited = int(np.count_nonzero(first <= t))
+        ax.set_xlabel(run_caption(visited, world.n_states, int(t), True), fontsize=8)
+        return image, robot
+
+    anim = FuncAnimation(fig, draw, frames=times, blit=False)
+    out = Path(out)
+    anim.save(out, writer=PillowWriter(fps=fps), dpi=dpi)
+    plt.close(fig)
+    return out
+
+
+def close(fig) -> None:
+    """Close a figure returned by this module (frees its memory)."""
+    plt.close(fig)
