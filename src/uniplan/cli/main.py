@@ -30,6 +30,7 @@ _COMMAND_MODULES = [
     "digits_cmd",
     "bench_cmd",
     "study_cmd",
+    "world_cmd",
 ]
 
 

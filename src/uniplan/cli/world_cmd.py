@@ -1,0 +1,178 @@
+"""``uniplan world show W`` (render a world to PNG) and ``uniplan world info W``.
+
+A world W is a file path (``.map``, text map, ``.png``, planar ``.json``/``.toml``) or a
+generator spec such as ``random:100x100:density=0.28:seed=226`` or ``maze:25x25:seed=3``
+(see docs/worlds.md). Imports only typer/stdlib at import time.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from uniplan.cli._common import JsonOption, handle_errors, parse_cell, print_json, stdout_console
+
+world_app = typer.Typer(
+    help="Inspect and render worlds (files or generator specs).", no_args_is_help=True
+)
+
+WorldArg = Annotated[
+    str,
+    typer.Argument(
+        metavar="WORLD",
+        help="A map file (.map, .txt, .png, planar .json/.toml) or a spec like maze:25x25:seed=3.",
+    ),
+]
+StartOption = Annotated[
+    str | None, typer.Option("--start", help="Start cell x,y (default: the map's S mark).")
+]
+GoalOption = Annotated[
+    str | None, typer.Option("--goal", help="Goal cell x,y (default: the map's G marks).")
+]
+
+
+_FILE_SUFFIXES = (".map", ".txt", ".png", ".gif", ".bmp", ".json", ".toml")
+
+
+def _slug(name: str) -> str:
+    """A file-name-safe form of a world name (``maze:5x5:seed=1`` -> ``maze_5x5_seed_1``)."""
+    if Path(name).suffix.lower() in _FILE_SUFFIXES:
+        name = Path(name).stem
+    return re.sub(r"[^A-Za-z0-9.-]+", "_", name).strip("_")
+
+
+def _marks(world: Any, start: str | None, goal: str | None) -> tuple[Any, Any]:
+    """Validated start and goal cells (options first, then the map's marks)."""
+    start_cell = parse_cell(start, "start") if start else getattr(world, "start_cell", None)
+    goal_cells = [parse_cell(goal, "goal")] if goal else getattr(world, "goal_cells", None)
+    if start_cell is not None:
+        world.state_of(start_cell, "start")
+    for cell in goal_cells or ():
+        world.state_of(cell, "goal")
+    return start_cell, goal_cells
+
+
+def _grid_info(world: Any, start: str | None, goal: str | None) -> dict[str, Any]:
+    from uniplan.problem import Problem
+
+    start_cell, goal_cells = _marks(world, start, goal)
+    info = world.info()
+    info["start"] = None if start_cell is None else list(start_cell)
+    info["goal"] = None if goal_cells is None else [list(c) for c in goal_cells]
+    if start_cell is not None and goal_cells:
+        problem = Problem(world, start_cell, goal_cells)
+        info["reachable"] = problem.reachable
+        info["distance"] = problem.distance
+    return info
+
+
+def _planar_info(world: Any) -> dict[str, Any]:
+    info = {"name": getattr(world, "name", ""), "kind": "planar"}
+    info.update(world.to_dict())
+    info.update(width=world.width, height=world.height, n_obstacles=world.n_obstacles)
+    return info
+
+
+def _load(spec: str):
+    from uniplan.worlds import is_discrete_world, load_world
+
+    world = load_world(spec)
+    return world, is_discrete_world(world)
+
+
+def _print_info(info: dict[str, Any]) -> None:
+    from rich.table import Table
+
+    table = Table(show_header=False, box=None)
+    for key, value in info.items():
+        if isinstance(value, list) and len(value) > 8:
+            value = f"[{len(value)} items]"
+        table.add_row(f"[bold]{key}[/bold]", "-" if value is None else str(value))
+    stdout_console().print(table)
+
+
+@world_app.command("info")
+@handle_errors
+def info_cmd(
+    world: WorldArg,
+    start: StartOption = None,
+    goal: GoalOption = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Describe a world: size, free cells, actions, connected components, marks.
+
+    With a start and a goal (given or from S/G marks), also tells whether the goal is
+    reachable and the shortest path length.
+    """
+    loaded, discrete = _load(world)
+    info = _grid_info(loaded, start, goal) if discrete else _planar_info(loaded)
+    if as_json:
+        print_json(info)
+    else:
+        _print_info(info)
+
+
+def _render(loaded: Any, discrete: bool, out: Path, start, goal, title: str | None) -> None:
+    if discrete:
+        from uniplan.figures.grid import close, plot_world
+
+        start_cell, goal_cells = _marks(loaded, start, goal)
+        fig = plot_world(loaded, start_cell, goal_cells, title=title, out=out)
+        close(fig)
+        return
+    try:
+        from uniplan.figures.planar import plot_world as plot_planar
+    except ImportError:
+        from uniplan.errors import InputError
+
+        raise InputError(
+            f"{loaded.name}: drawing planar worlds needs uniplan.figures.planar.plot_world"
+        ) from None
+    import matplotlib.pyplot as plt
+
+    fig = plot_planar(loaded, title=title)
+    fig.savefig(out, dpi=150, bbox_inches="tight")
+    plt.close(fig)
+
+
+@world_app.command("show")
+@handle_errors
+def show_cmd(
+    world: WorldArg,
+    out: Annotated[
+        Path | None, typer.Option("--out", "-o", help="PNG to write (default ./<world>.png).")
+    ] = None,
+    start: StartOption = None,
+    goal: GoalOption = None,
+    title: Annotated[str | None, typer.Option("--title", help="Figure title.")] = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Render a world to PNG: free cells white, blocked dark, start red, goal green."""
+    from uniplan.errors import InputError
+
+    loaded, discrete = _load(world)
+    if discrete and getattr(loaded, "ndim", None) != 2:
+        raise InputError(f"{loaded.name}: only 2-D grid worlds can be drawn (use 'world info')")
+    out = out or Path(f"{_slug(loaded.name) or 'world'}.png")
+    if out.suffix.lower() != ".png":
+        raise InputError(f"--out {out}: expected a .png file name")
+    info = _grid_info(loaded, start, goal) if discrete else _planar_info(loaded)
+    try:
+        _render(loaded, discrete, out, start, goal, title)
+    except OSError as exc:
+        raise InputError(f"--out {out}: cannot write ({exc.strerror or exc})") from None
+    info["path"] = str(out)
+    if as_json:
+        print_json(info)
+        return
+    size = f"{info['width']}x{info['height']}"
+    free = f", {info['free']} free cells" if "free" in info else ""
+    typer.echo(f"wrote {out} ({loaded.name}: {size}{free})")
+
+
+def register(app: typer.Typer) -> None:
+    """Add the ``world`` command group to the main app."""
+    app.add_typer(world_app, name="world")
