@@ -89,3 +89,42 @@ def naive_components(free_rows):
                             seen.add((nx, ny))
                             stack.append((nx, ny))
     return count
+
+
+def naive_wilson(width, height, root, order, randoms):
+    """Wilson's algorithm, written plainly; same use of ``randoms`` as the kernel.
+
+    Neighbours are listed left, right, up, down; a walk step from a room with d
+    neighbours takes neighbour floor(r * d). Returns (parent list, numbers used) or
+    (None, -1) if the random numbers ran out.
+    """
+    in_tree = {root}
+    nxt = {}
+    used = 0
+    for s in order:
+        u = s
+        while u not in in_tree:
+            if used >= len(randoms):
+                return None, -1
+            r, c = divmod(u, width)
+            nbrs = []
+            if c > 0:
+                nbrs.append(u - 1)
+            if c < width - 1:
+                nbrs.append(u + 1)
+            if r > 0:
+                nbrs.append(u - width)
+            if r < height - 1:
+                nbrs.append(u + width)
+            nxt[u] = nbrs[min(int(randoms[used] * len(nbrs)), len(nbrs) - 1)]
+            used += 1
+            u = nxt[u]
+        u = s
+        while u not in in_tree:  # keep the loop-erased path: the last exits taken
+            in_tree.add(u)
+            u = nxt[u]
+    parent = [-1] * (width * height)
+    for u in range(width * height):
+        if u != root:
+            parent[u] = nxt[u]
+    return parent, used

@@ -64,3 +64,14 @@ def test_automaton_components_and_problem():
     assert p.reachable and p.distance == 2
     assert not Problem(a, 2, 0).reachable
     assert not Problem(a, 0, 3).reachable
+
+
+def test_automaton_goal_sets():
+    a = Automaton([[1], [2], [3], [3]], names=["a", "b", "c", "d"])
+    assert Problem(a, 0, [2, 3]).goal_states.tolist() == [2, 3]
+    assert Problem(a, 0, np.array([1, 3])).goal_states.tolist() == [1, 3]
+    assert Problem(a, 0, [(2,), (3,)]).distance == 2
+    assert Problem(a, "a", "d").distance == 3
+    assert Problem(a, (0,), (1,)).distance == 1
+    with pytest.raises(InputError, match="goal 7"):
+        Problem(a, 0, [1, 7])

@@ -144,3 +144,22 @@ def test_empty_grid_nd():
     world = empty_grid(4, 3, 2)
     assert world.shape == (2, 3, 4) and world.n_states == 24 and world.n_actions == 6
     assert world.start_cell == (0, 0, 0) and world.goal_cells == ((3, 2, 1),)
+
+
+@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize(("width", "height"), [(1, 1), (1, 5), (4, 1), (3, 4), (7, 6)])
+def test_wilson_kernel_matches_naive(width, height, seed):
+    from naive_worlds import naive_wilson
+    from uniplan.worlds import _kernels
+
+    rng = np.random.default_rng(seed)
+    n = width * height
+    root = int(rng.integers(n))
+    order = rng.permutation(n).astype(np.int64)
+    randoms = rng.random(20_000)
+    parent, used = _kernels.wilson_tree(width, height, root, order, randoms)
+    expected, expected_used = naive_wilson(width, height, root, order.tolist(), randoms.tolist())
+    assert used == expected_used
+    assert parent.tolist() == expected
+    if used > 1:
+        assert _kernels.wilson_tree(width, height, root, order, randoms[: used - 1])[1] == -1

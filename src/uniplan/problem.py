@@ -27,10 +27,17 @@ def _fmt_cell(cell: Any) -> str:
     return str(cell)
 
 
-def _is_single_cell(goal: Any) -> bool:
-    """A cell is a scalar/str (automaton) or a flat sequence of integers (grid)."""
+def _is_single_cell(goal: Any, cell_dims: int | None) -> bool:
+    """Tell one cell from a set of cells.
+
+    In a grid (``cell_dims`` = n) a cell is a flat sequence of n integers; in an
+    automaton (``cell_dims`` None) a cell is an index, a name or a 1-tuple, so a list of
+    integers is a set of states.
+    """
     if isinstance(goal, str | int | np.integer):
         return True
+    if cell_dims is None:
+        return isinstance(goal, tuple) and len(goal) == 1
     if isinstance(goal, np.ndarray):
         return goal.ndim <= 1
     if isinstance(goal, tuple | list):
@@ -75,7 +82,7 @@ class Problem:
             if goal is None:
                 raise InputError(f"{world.name}: no goal given and the map has no G mark")
         self.start_state = int(world.state_of(start, "start"))
-        cells = [goal] if _is_single_cell(goal) else list(goal)
+        cells = [goal] if _is_single_cell(goal, getattr(world, "ndim", None)) else list(goal)
         if not cells:
             raise InputError("goal: expected at least one goal cell, got an empty set")
         states = [int(world.state_of(c, "goal")) for c in cells]
