@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis.extra.numpy import array_shapes, arrays
 
 from naive_worlds import naive_components, naive_free_cells, naive_step, naive_step_nd
 from uniplan.errors import InputError
@@ -130,3 +132,17 @@ def test_info_keys():
     assert info["free"] == info["n_states"] == 5
     assert info["start"] == [0, 0] and info["goal"] == [[2, 1]]
     assert info["components"] == 1 and info["n_actions"] == 4
+
+
+@settings(max_examples=60, deadline=None)
+@given(arrays(np.bool_, array_shapes(min_dims=1, max_dims=3, min_side=1, max_side=5)))
+def test_table_matches_naive_step_any_shape(free):
+    assume(free.any())
+    world = GridWorld(free)
+    cells = naive_free_cells(free)
+    assert [world.cell_of(s) for s in range(world.n_states)] == cells
+    for state, cell in enumerate(cells):
+        for action in range(world.n_actions):
+            assert world.cell_of(int(world.table[state, action])) == naive_step_nd(
+                free, cell, action
+            )
