@@ -24,7 +24,7 @@ from typing import Any
 
 from uniplan.study.spec import StudySpec
 from uniplan.study.store import ResultStore
-from uniplan.study.tasks import Task, TaskResult, make_tasks, run_task
+from uniplan.study.tasks import Task, TaskInterrupted, TaskResult, make_tasks, run_task
 
 __all__ = ["RunOutcome", "StudyRun", "run_study"]
 
@@ -117,6 +117,9 @@ def run_study(
             with bar, _sigterm_as_interrupt():
                 for result in _execute(tasks, scheduler, client, workers):
                     finished(result)
+        except TaskInterrupted as exc:  # keep the trials of the batch that had finished
+            finished(exc.result)
+            outcome = RunOutcome.INTERRUPTED
         except KeyboardInterrupt:
             outcome = RunOutcome.INTERRUPTED
         n_done = store.count()

@@ -86,6 +86,7 @@ def _summary_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
             rows.append(
                 {
                     "study": st.spec.name,
+                    "world": s.world,
                     "source": s.source,
                     "plan": s.plan,
                     "paper mean / min / max": paper.printed if paper else "-",

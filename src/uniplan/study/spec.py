@@ -11,6 +11,7 @@ with a budget of ``max_steps`` steps. Example::
     spacing = 100_000
     max_steps = 10_000_000
     batch = 50                       # trials per task; does not change results
+    coalesce = false                 # engine's exact coalescing; does not change results
     sources = ["pi", "random:seed=7"]
 
     [[worlds]]
@@ -127,6 +128,7 @@ class StudySpec:
     first_offset: int = 0
     max_steps: int = 10_000_000
     batch: int = 50
+    coalesce: bool = False
     title: str = ""
     description: str = ""
     paper: str = ""
@@ -180,6 +182,7 @@ class StudySpec:
             "title": self.title,
             "spec_hash": self.spec_hash,
             "batch": self.batch,
+            "coalesce": self.coalesce,
             "paper": self.paper,
             **self.identity(),
         }
@@ -228,6 +231,7 @@ def spec_from_json(data: dict[str, Any]) -> StudySpec:
         first_offset=data["first_offset"],
         max_steps=data["max_steps"],
         batch=data.get("batch", 50),
+        coalesce=data.get("coalesce", False),
         title=data.get("title", ""),
         paper=data.get("paper", ""),
     )
@@ -237,7 +241,7 @@ def spec_from_json(data: dict[str, Any]) -> StudySpec:
 
 _TOP_KEYS = {
     "name", "title", "description", "paper", "figure", "trials", "spacing",
-    "first_offset", "max_steps", "batch", "sources", "worlds", "plans", "quick",
+    "first_offset", "max_steps", "batch", "coalesce", "sources", "worlds", "plans", "quick",
 }  # fmt: skip
 _WORLD_KEYS = {"name", "spec", "start", "goal", "goal_radius"}
 _PLAN_KEYS = {"kind", "name", "action_map", "w", "s0", "s", "collision"}
@@ -342,10 +346,11 @@ class _Validator:
             sources=sources,
             plans=plans,
             trials=self.positive_int(data, "trials", top("trials"), 1000),
-            spacing=self.positive_int(data, "spacing", top("spacing"), 100_000, minimum=0),
+            spacing=self.positive_int(data, "spacing", top("spacing"), 100_000),
             first_offset=self.positive_int(data, "first_offset", top("first_offset"), 0, 0),
             max_steps=self.positive_int(data, "max_steps", top("max_steps"), 10_000_000),
             batch=self.positive_int(data, "batch", top("batch"), 50),
+            coalesce=self.get(data, "coalesce", (bool,), top("coalesce"), False),
             title=self.get(data, "title", (str,), top("title"), ""),
             description=self.get(data, "description", (str,), top("description"), ""),
             paper=self.get(data, "paper", (str,), top("paper"), ""),

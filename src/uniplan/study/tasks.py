@@ -20,6 +20,7 @@ from uniplan.study.store import TrialRow
 
 __all__ = [
     "Task",
+    "TaskInterrupted",
     "TaskResult",
     "is_planar",
     "make_tasks",
@@ -42,6 +43,7 @@ class Task:
     trials: tuple[int, ...]
     offsets: tuple[int, ...]
     max_steps: int
+    coalesce: bool = False
 
     @property
     def key(self) -> str:
@@ -76,30 +78,51 @@ def _task(spec: StudySpec, cond: Condition, trials: tuple[int, ...]) -> Task:
         trials=trials,
         offsets=tuple(spec.offset_of(i) for i in trials),
         max_steps=spec.max_steps,
+        coalesce=spec.coalesce,
     )
 
 
+class TaskInterrupted(KeyboardInterrupt):
+    """Ctrl-C/SIGTERM inside a task; ``result`` holds the trials that had finished."""
+
+    def __init__(self, result: TaskResult) -> None:
+        super().__init__(f"interrupted after {len(result.rows)} finished trials")
+        self.result = result
+
+
 def run_task(task: Task) -> TaskResult:
-    """Run one batch of trials with the real engine and return its rows."""
+    """Run one batch of trials with the real engine and return its rows.
+
+    On Ctrl-C the engine hands back the trials that had finished; they are raised as
+    :class:`TaskInterrupted` so the caller can still store them.
+    """
     t0 = time.perf_counter()
-    if is_planar(task.world):
-        result = _planar_trials(task)
-    else:
-        result = _discrete_trials(task)
+    try:
+        if is_planar(task.world):
+            result = _planar_trials(task)
+        else:
+            result = _discrete_trials(task)
+    except KeyboardInterrupt as exc:
+        partial = getattr(exc, "partial", None)
+        if partial is None:
+            raise
+        rows = _rows(task, partial, exact=False)
+        raise TaskInterrupted(TaskResult(rows, time.perf_counter() - t0)) from None
     seconds = time.perf_counter() - t0
-    rows = _rows(task, result)
-    return TaskResult(rows=rows, seconds=seconds)
+    return TaskResult(rows=_rows(task, result), seconds=seconds)
 
 
-def _rows(task: Task, result: Any) -> tuple[TrialRow, ...]:
+def _rows(task: Task, result: Any, exact: bool = True) -> tuple[TrialRow, ...]:
     """TrialSet arrays -> rows; checks the engine returned the offsets asked for."""
     offsets = [int(o) for o in result.offsets]
-    if offsets != list(task.offsets):
+    if exact and offsets != list(task.offsets):
         raise RuntimeError(f"engine returned offsets {offsets[:3]}..., expected the task's")
+    trial_of = dict(zip(task.offsets, task.trials, strict=True))
     rows = []
-    for trial, off, steps, reached, visited in zip(
-        task.trials, offsets, result.steps, result.reached, result.visited, strict=True
+    for off, steps, reached, visited in zip(
+        offsets, result.steps, result.reached, result.visited, strict=True
     ):
+        trial = trial_of[off]
         rows.append(
             TrialRow(
                 condition=task.condition,
@@ -198,7 +221,7 @@ def _discrete_trials(task: Task):
         n=len(task.offsets),
         max_steps=task.max_steps,
         offsets=np.asarray(task.offsets, dtype=np.int64),
-        progress=None,
+        coalesce=task.coalesce,
         **kwargs,
     )
 
