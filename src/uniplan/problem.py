@@ -13,7 +13,9 @@ from typing import Any
 import numpy as np
 
 from uniplan.errors import InputError, UnreachableGoalError
+from uniplan.worlds.automaton import Automaton
 from uniplan.worlds.base import DiscreteWorld
+from uniplan.worlds.grid import GridWorld
 from uniplan.worlds.search import bfs_distances, shortest_actions
 
 __all__ = ["Problem", "shortest_path"]
@@ -43,6 +45,13 @@ def _is_single_cell(goal: Any, cell_dims: int | None) -> bool:
     if isinstance(goal, tuple | list):
         return len(goal) > 0 and all(isinstance(c, int | np.integer) for c in goal)
     return False
+
+
+def _state(world: DiscreteWorld, cell: Any, what: str) -> int:
+    """``world.state_of(cell)``; uniplan's worlds also name the role in their errors."""
+    if isinstance(world, GridWorld | Automaton):
+        return int(world.state_of(cell, what))
+    return int(world.state_of(cell))
 
 
 class Problem:
@@ -81,11 +90,11 @@ class Problem:
             goal = getattr(world, "goal_cells", None)
             if goal is None:
                 raise InputError(f"{world.name}: no goal given and the map has no G mark")
-        self.start_state = int(world.state_of(start, "start"))
+        self.start_state = _state(world, start, "start")
         cells = [goal] if _is_single_cell(goal, getattr(world, "ndim", None)) else list(goal)
         if not cells:
             raise InputError("goal: expected at least one goal cell, got an empty set")
-        states = [int(world.state_of(c, "goal")) for c in cells]
+        states = [_state(world, c, "goal") for c in cells]
         self.goal_states = np.unique(np.asarray(states, dtype=np.int64))
         mask = np.zeros(world.n_states, dtype=bool)
         mask[self.goal_states] = True
@@ -188,5 +197,5 @@ def goal_mask_of(world: DiscreteWorld, cells: Iterable[Any]) -> np.ndarray:
     """Boolean mask of the given cells (validated)."""
     mask = np.zeros(world.n_states, dtype=bool)
     for c in cells:
-        mask[world.state_of(c, "goal")] = True
+        mask[_state(world, c, "goal")] = True
     return mask

@@ -78,7 +78,7 @@ class GridWorld:
     free : array_like of bool
         ``free[row, col]`` (n-D allowed); True where the robot may stand.
     name : str, optional
-        Short name (file name or generator spec); ``"grid:WxH"`` by default.
+        Short name (file name or generator spec); ``"array:WxH"`` by default.
     start_cell, goal_cells : optional
         Marks carried by the map (text map ``S``/``G``, generator defaults), used by
         :class:`~uniplan.problem.Problem` when no start/goal is given.
@@ -114,7 +114,7 @@ class GridWorld:
         self.n_actions = 2 * self.ndim
         self.table = _build_table(self.free, self.cell_index)
         self.table.setflags(write=False)
-        self.name = name or "grid:" + "x".join(str(s) for s in self.size)
+        self.name = name or "array:" + "x".join(str(s) for s in self.size)
         self.start_cell = None if start_cell is None else self._checked_cell(start_cell, "S")
         self.goal_cells = None
         if goal_cells is not None:
