@@ -79,13 +79,17 @@ def _progress_on_stderr() -> Iterator[None]:
         spinner._stop()
 
 
-def _open_source(source: str, seed: int | None):
+def _open_source(source: str, seed: int | None, base: int):
+    """The source; a digit file is checked whole against ``--base``."""
     from uniplan.digits import get_source
+    from uniplan.digits.sources import check_base
     from uniplan.errors import DigitSourceError
 
     is_random = source.strip().lower().startswith("random")
     if seed is not None and not is_random:
         raise DigitSourceError(f"--seed applies to the random source only, not {source!r}")
+    if source.startswith("file:"):
+        return get_source(source, base=check_base(base))
     return get_source(source, seed=seed) if seed is not None else get_source(source)
 
 
@@ -123,7 +127,7 @@ def digits_command(
     with _cache_dir(cache_dir), _progress_on_stderr():
         if stats:
             return _stats(source, base, offset, count, max_k, seed, as_json, figure)
-        src = _open_source(source, seed)
+        src = _open_source(source, seed, base)
         if precompute is not None:
             result = src.precompute(precompute, base=base)
             if as_json:

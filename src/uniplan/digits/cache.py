@@ -88,6 +88,7 @@ def write_cache_file(path: Path, name: str, kind: int, base: int, payload: np.nd
             out.write(memoryview(payload))
             out.flush()
             os.fsync(out.fileno())
+        os.chmod(tmp, 0o644)  # mkstemp makes 0600; the cache holds nothing private
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(OSError):
@@ -114,27 +115,36 @@ class CacheFile:
 
     @classmethod
     def open(cls, path: Path) -> CacheFile | None:
-        """Open and check the header; None if absent, DamagedCacheFile if bad."""
+        """Open and check the header; None if absent, DamagedCacheFile if bad.
+
+        Header, table and payload are read through one file descriptor, so a
+        concurrent ``os.replace`` of the path cannot pair one file's header with
+        another file's payload.
+        """
         try:
             with open(path, "rb") as f:
-                head = f.read(_HEADER.size)
-                file_size = os.fstat(f.fileno()).st_size
-                if len(head) < _HEADER.size:
-                    raise DamagedCacheFile(f"{path}: truncated header")
-                magic, version, kind, base, nbytes, block, raw_name = _HEADER.unpack(head)
-                if magic != MAGIC or version != VERSION or block != BLOCK_SIZE:
-                    raise DamagedCacheFile(f"{path}: not a version-{VERSION} uniplan cache file")
-                n_blocks = -(-nbytes // BLOCK_SIZE)
-                table = f.read(n_blocks * _DIGEST)
-                check = f.read(_DIGEST)
+                return cls._from_handle(path, f)
         except FileNotFoundError:
             return None
         except OSError as exc:
             raise CacheError(f"{path}: cannot read cache file: {exc}") from None
+
+    @classmethod
+    def _from_handle(cls, path: Path, f) -> CacheFile:
+        head = f.read(_HEADER.size)
+        if len(head) < _HEADER.size:
+            raise DamagedCacheFile(f"{path}: truncated header")
+        magic, version, kind, base, nbytes, block, raw_name = _HEADER.unpack(head)
+        if magic != MAGIC or version != VERSION or block != BLOCK_SIZE:
+            raise DamagedCacheFile(f"{path}: not a version-{VERSION} uniplan cache file")
+        n_blocks = -(-nbytes // BLOCK_SIZE)
+        table = f.read(n_blocks * _DIGEST)
+        check = f.read(_DIGEST)
         offset = _HEADER.size + n_blocks * _DIGEST + _DIGEST
+        file_size = os.fstat(f.fileno()).st_size
         if check != _sha(head + table) or file_size != offset + nbytes or nbytes == 0:
             raise DamagedCacheFile(f"{path}: damaged or truncated (size or header checksum)")
-        payload = np.memmap(path, dtype=np.uint8, mode="r", offset=offset, shape=(nbytes,))
+        payload = np.memmap(f, dtype=np.uint8, mode="r", offset=offset, shape=(nbytes,))
         name = raw_name.rstrip(b"\0").decode("ascii", "replace")
         return cls(path, name, kind, base, payload, table, np.zeros(n_blocks, dtype=bool))
 

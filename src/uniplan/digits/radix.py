@@ -59,9 +59,9 @@ def unpack_bits(buf: np.ndarray, bit_start: int, count: int, k: int) -> np.ndarr
     byte0, byte1 = bit_start // 8, -(-bit_stop // 8)
     chunk = np.asarray(buf[byte0:byte1], dtype=np.uint8)
     lead = bit_start - 8 * byte0
-    if k == 8:
+    if k == 8 and lead == 0:
         return chunk.copy()
-    if 8 % k == 0:
+    if 8 % k == 0 and lead % k == 0:  # digits never straddle a byte
         shifts = np.arange(8 - k, -1, -k, dtype=np.uint8)
         spread = (chunk[:, None] >> shifts[None, :]) & np.uint8((1 << k) - 1)
         first = lead // k
@@ -79,7 +79,7 @@ def fraction_to_radix(fraction: int, nbits: int, base: int, ndigits: int) -> np.
 
     The true fraction lies in [F / 2^n, (F + 1) / 2^n). The digits are floor(frac * b^m);
     they are certain when both ends of that interval give the same integer, i.e. when
-    the remainder R of F * b^m modulo 2^n satisfies R + b^m < 2^n. Returns None when the
+    the remainder R of F * b^m modulo 2^n satisfies R + b^m <= 2^n. Returns None when the
     bits do not settle all m digits (the caller then supplies more bits).
     """
     import gmpy2
@@ -88,7 +88,7 @@ def fraction_to_radix(fraction: int, nbits: int, base: int, ndigits: int) -> np.
     product = gmpy2.mpz(fraction) * scale
     digits_value = product >> nbits
     remainder = gmpy2.f_mod_2exp(product, nbits)
-    if remainder + scale >= gmpy2.mpz(1) << nbits:
+    if remainder + scale > gmpy2.mpz(1) << nbits:
         return None
     text = digits_value.digits(base).encode("ascii") if digits_value else b"0"
     values = _VALUE_OF_BYTE[np.frombuffer(text, dtype=np.uint8)]
