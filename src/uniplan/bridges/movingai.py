@@ -237,7 +237,9 @@ def _run_scenario(world: Any, scenario: Scenario, source: Any, offsets, max_step
             raise MapFormatError(f"{where}: {what} {cell} is not a passable cell")
     problem = Problem(world, scenario.start, scenario.goal)
     if problem.distance is None:
-        return ScenarioResult(scenario, None, tuple(offsets), ())
+        return ScenarioResult(scenario, None, (), ())
+    if not offsets:  # reference lengths only
+        return ScenarioResult(scenario, int(problem.distance), (), ())
     trial_set = trials(problem, source, n=len(offsets), max_steps=max_steps, offsets=list(offsets))
     steps = tuple(int(s) for s in np.asarray(trial_set.steps))
     return ScenarioResult(scenario, int(problem.distance), tuple(offsets), steps)
@@ -257,7 +259,8 @@ def run_bench(
 
     Parameters
     ----------
-    n_offsets, spacing : trial i (i = 1..n_offsets) reads the digits from (i - 1) * spacing.
+    n_offsets, spacing : trial i (i = 1..n_offsets) reads the digits from (i - 1) * spacing;
+        ``n_offsets=0`` computes the reference lengths d_4 only.
     max_steps : budget per run (a run over budget counts as inf in the medians).
     per_bucket : scenarios taken per (scen file, bucket), None for all.
     maps : map names (``"room-32-32-4"`` or ``"room-32-32-4.map"``) to keep; all if None.
@@ -271,8 +274,8 @@ def run_bench(
     from uniplan.plans.rich import resolve_source, source_name
     from uniplan.worlds import GridWorld
 
-    if int(n_offsets) < 1:
-        raise InputError(f"n_offsets: expected at least 1, got {n_offsets}")
+    if int(n_offsets) < 0:
+        raise InputError(f"n_offsets: expected >= 0, got {n_offsets}")
     folder = Path(folder)
     wanted = None if maps is None else {m.removesuffix(".map") + ".map" for m in maps}
     jobs = []
@@ -299,7 +302,7 @@ def run_bench(
             results.append(_run_scenario(world, scenario, src, offsets, int(max_steps)))
             if progress is not None:
                 progress(done, len(jobs), scenario.map_name)
-    except KeyboardInterrupt:
+    except KeyboardInterrupt:  # includes the engine's TrialsInterrupted
         interrupted = True
     return MovingAIBench(
         str(folder),

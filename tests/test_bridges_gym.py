@@ -1,0 +1,169 @@
+"""uniplan/Grid-v0 and uniplan/Planar-v0: Gymnasium's checker, dynamics, seeding."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+gym = pytest.importorskip("gymnasium")
+
+from gymnasium.utils.env_checker import check_env  # noqa: E402
+
+from uniplan.bridges import gym_env  # noqa: E402
+from uniplan.bridges.policy import UniversalPlanPolicy, run_episode  # noqa: E402
+from uniplan.errors import InputError  # noqa: E402
+from uniplan.worlds import GridWorld  # noqa: E402
+
+TEXT = "S..@\n.@..\n...G\n"
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+@pytest.mark.parametrize("render_mode", ["ansi", "rgb_array"])
+def test_grid_env_passes_check_env(render_mode):
+    env = gym.make(gym_env.GRID_ID, world=GridWorld.from_text(TEXT), render_mode=render_mode)
+    check_env(env.unwrapped)
+    obs, info = env.reset(seed=0)
+    assert obs == 0 and info["cell"] == (0, 0)
+    assert env.action_space == gym.spaces.Discrete(4)
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+def test_grid_env_from_spec_and_module_syntax():
+    env = gym.make("uniplan.bridges.gym_env:uniplan/Grid-v0", world="maze:7x7:seed=3")
+    check_env(env.unwrapped)
+    gym_env.register_envs()  # idempotent
+
+
+def test_grid_env_dynamics_match_the_world_table():
+    world = GridWorld.from_text(TEXT)
+    env = gym_env.GridEnv(world)
+    env.reset(seed=0)
+    # left from (0,0) is blocked by the border: f(x, u) = x
+    _, reward, terminated, truncated, info = env.step(0)
+    assert info["cell"] == (0, 0) and reward == 0.0 and not terminated
+    path = [3, 3, 1, 1, 1]  # down, down, right x3 -> (3, 2) = G
+    for action in path:
+        _obs, reward, terminated, truncated, info = env.step(action)
+    assert info["cell"] == (3, 2) and terminated and reward == 1.0 and not truncated
+
+
+def test_policy_steps_equal_engine_steps():
+    from uniplan.engine import run
+    from uniplan.plans import RichPlan
+    from uniplan.problem import Problem
+
+    world = GridWorld.from_text(TEXT)
+    env = gym_env.GridEnv(world)
+    for offset in (0, 1000, 77_777):
+        policy = UniversalPlanPolicy.for_env(env, "pi", offset=offset)
+        episode = run_episode(env, policy, seed=0, max_steps=100_000)
+        expected = run(Problem(world), RichPlan("pi", offset=offset), 100_000)
+        assert episode.reached and episode.steps == expected.steps
+
+
+def test_random_start_is_seeded():
+    world = GridWorld(np.ones((6, 6), dtype=bool))
+    env = gym_env.GridEnv(world, goal=(5, 5))
+    starts = [env.reset(seed=s)[1]["cell"] for s in (1, 2, 1)]
+    assert starts[0] == starts[2]
+    assert all(c != (5, 5) for c in starts)
+    assert env.reset(options={"start": (2, 3)})[1]["cell"] == (2, 3)
+
+
+def test_grid_env_bad_input():
+    with pytest.raises(InputError, match="no goal"):
+        gym_env.GridEnv(GridWorld(np.ones((2, 2), dtype=bool)))
+    with pytest.raises(InputError, match="render_mode"):
+        gym_env.GridEnv(GridWorld.from_text(TEXT), render_mode="human")
+    env = gym_env.GridEnv(GridWorld.from_text(TEXT))
+    env.reset()
+    with pytest.raises(InputError, match="action"):
+        env.step(7)
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+@pytest.mark.parametrize("collision", ["endpoint", "segment"])
+def test_planar_env_passes_check_env(collision):
+    env = gym.make(
+        gym_env.PLANAR_ID, world="discs:n=4:seed=1", collision=collision, render_mode="ansi"
+    )
+    check_env(env.unwrapped)
+    obs, _ = env.reset(seed=0)
+    assert env.action_space == gym.spaces.Discrete(24)
+    assert np.allclose(obs, [0.05, 0.95])
+    assert "R" in env.render()
+
+
+def test_planar_env_lattice_and_blocking():
+    from uniplan.planar import PlanarWorld
+
+    world = PlanarWorld(
+        (0, 0, 1, 1),
+        rects=[(0.45, 0.0, 0.55, 0.8)],
+        start=(0.25, 0.5),
+        goal=(0.75, 0.5),
+        goal_radius=0.1,
+    )
+    end = gym_env.PlanarEnv(world, n_scales=3)  # s0 = 0.5, sizes 0.5, 0.25, 0.125
+    seg = gym_env.PlanarEnv(world, n_scales=3, collision="segment")
+    for env in (end, seg):
+        env.reset()
+    # right by s0 = 0.5: the endpoint (0.75, 0.5) is free and in the goal ball, but the
+    # segment crosses the wall: the endpoint model jumps, the segment model stays put
+    _, r_end, t_end, _, i_end = end.step(1)
+    _, _r_seg, t_seg, _, i_seg = seg.step(1)
+    assert t_end and r_end == 1.0 and i_end["position"] == (0.75, 0.5)
+    assert not t_seg and i_seg["position"] == (0.25, 0.5)
+    # a small step up then: exact lattice position (0.25, 0.625)
+    _, _, _, _, info = seg.step(2 + 4 * 2)
+    assert info["position"] == (0.25, 0.625)
+
+
+def test_segment_test_matches_shapely():
+    shapely = pytest.importorskip("shapely")
+    from shapely.geometry import LineString, Point, Polygon, box
+
+    from uniplan.bridges._planar_geometry import PlanarGeometry
+    from uniplan.planar import PlanarWorld
+
+    world = PlanarWorld(
+        (0, 0, 1, 1),
+        discs=[(0.3, 0.3, 0.1)],
+        rects=[(0.6, 0.1, 0.8, 0.3)],
+        polygons=[[(0.2, 0.6), (0.5, 0.9), (0.4, 0.6)]],
+        goal=(0.9, 0.9),
+        goal_radius=0.05,
+    )
+    shapes = [
+        Point(0.3, 0.3).buffer(0.1, 256),
+        box(0.6, 0.1, 0.8, 0.3),
+        Polygon([(0.2, 0.6), (0.5, 0.9), (0.4, 0.6)]),
+    ]
+    geometry = PlanarGeometry.of(world, collision="segment")
+    rng = np.random.default_rng(3)
+    checked = 0
+    for _ in range(400):
+        a = rng.uniform(0.01, 0.99, 2)
+        if not world.is_free(tuple(a)):
+            continue
+        b = a.copy()
+        b[rng.integers(2)] += rng.uniform(-0.4, 0.4)
+        b = np.clip(b, 0.01, 0.99)
+        line = LineString([a, b])
+        near_disc = abs(line.distance(Point(0.3, 0.3)) - 0.1) < 1e-3  # polygonised disc
+        if near_disc:
+            continue
+        expected = world.is_free(tuple(b)) and not any(line.intersects(s) for s in shapes)
+        assert geometry.segment_free(a, b) == expected, (a, b)
+        checked += 1
+    assert checked > 200
+    assert shapely is not None
+
+
+def test_planar_env_bad_input():
+    with pytest.raises(InputError, match="n_scales"):
+        gym_env.PlanarEnv("discs:n=4:seed=1", n_scales=0)
+    with pytest.raises(InputError, match="collision"):
+        gym_env.PlanarEnv("discs:n=4:seed=1", collision="sweep")
+    with pytest.raises(InputError, match="planar world"):
+        gym_env.PlanarEnv(GridWorld.from_text(TEXT))

@@ -1,0 +1,81 @@
+"""MiniGrid: native-action automaton vs the real env, skips, absolute-move conversion."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+pytest.importorskip("gymnasium")
+pytest.importorskip("minigrid")
+
+from uniplan.bridges import minigrid as mg
+
+pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
+
+
+def _automaton_steps(problem, actions):
+    state, table = problem.start_state, problem.world.table
+    for t, a in enumerate(actions, start=1):
+        state = table[state, a]
+        if problem.goal_mask[state]:
+            return t
+    return None
+
+
+@pytest.mark.parametrize(
+    ("env_id", "k"),
+    [
+        ("MiniGrid-FourRooms-v0", 3),
+        ("MiniGrid-MultiRoom-N2-S4-v0", 4),
+        ("MiniGrid-SimpleCrossingS9N1-v0", 3),
+    ],
+)
+def test_automaton_reproduces_minigrid_step(env_id, k):
+    env = mg.make_env(env_id, seed=1)
+    layout = mg.read_layout(env, env_id)
+    problem, native = mg.native_automaton(layout)
+    assert len(native) == k == layout.n_native_actions
+    rng = np.random.default_rng(0)
+    for _ in range(3):
+        actions = rng.integers(0, k, 30_000)
+        expected = _automaton_steps(problem, actions)
+        assert expected is not None
+        assert mg.run_native(env, actions, native, seed=1) == expected
+
+
+def test_absolute_conversion_keeps_the_layout():
+    env = mg.make_env("MiniGrid-FourRooms-v0", seed=1)
+    layout = mg.read_layout(env)
+    problem = mg.absolute_gridworld(layout)
+    base = env.unwrapped
+    assert problem.world.free.shape == (base.height, base.width)
+    assert problem.start_cell == tuple(int(v) for v in base.agent_pos)
+    assert problem.distance is not None
+    # turning costs steps: the native optimum is never shorter than the absolute one
+    native, _ = mg.native_automaton(layout)
+    assert native.distance >= problem.distance
+
+
+@pytest.mark.parametrize(
+    ("env_id", "reason"),
+    [
+        ("MiniGrid-LavaCrossingS9N1-v0", "lava"),
+        ("MiniGrid-DoorKey-5x5-v0", "key"),
+        ("MiniGrid-WFC-MazeSimple-v0", "failed to build"),
+        ("MiniGrid-Nope-v0", "not a registered"),
+    ],
+)
+def test_unsupported_envs_are_skipped_with_reason(env_id, reason):
+    report = mg.bench_env(env_id, n_offsets=1, max_steps=1000)
+    assert report.status == "skipped" and reason in report.reason and env_id in report.reason
+
+
+def test_bench_env_small():
+    report = mg.bench_env("MiniGrid-Empty-5x5-v0", n_offsets=2, spacing=1000, max_steps=50_000)
+    assert report.status == "ok" and report.n_actions == 3
+    assert report.agree  # gym-driven steps == compiled-automaton steps, per offset
+    assert all(s is not None for s in report.plan_native + report.plan_absolute)
+    assert all(s >= report.optimal_native for s in report.plan_native)
+    data = report.to_json()
+    assert data["agree"] is True and isinstance(data["plan_native"], list)
+    assert mg.median_steps([None, 1, 2]) == 2.0
