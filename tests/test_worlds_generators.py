@@ -146,9 +146,10 @@ def test_empty_grid_nd():
     assert world.start_cell == (0, 0, 0) and world.goal_cells == ((3, 2, 1),)
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("chunk", [1, 7, 20_000])
+@pytest.mark.parametrize("seed", range(3))
 @pytest.mark.parametrize(("width", "height"), [(1, 1), (1, 5), (4, 1), (3, 4), (7, 6)])
-def test_wilson_kernel_matches_naive(width, height, seed):
+def test_wilson_kernel_matches_naive_for_any_chunking(width, height, seed, chunk):
     from naive_worlds import naive_wilson
     from uniplan.worlds import _kernels
 
@@ -157,9 +158,17 @@ def test_wilson_kernel_matches_naive(width, height, seed):
     root = int(rng.integers(n))
     order = rng.permutation(n).astype(np.int64)
     randoms = rng.random(20_000)
-    parent, used = _kernels.wilson_tree(width, height, root, order, randoms)
+    in_tree = np.zeros(n, dtype=bool)
+    in_tree[root] = True
+    parent = np.full(n, -1, dtype=np.int64)
+    state = np.array([0, -1], dtype=np.int64)
+    used = 0
+    while state[0] < n:
+        block = randoms[used : used + chunk]
+        assert block.size, "ran out of random numbers"
+        used += _kernels.wilson_tree(width, height, order, in_tree, parent, state, block)
+    parent[root] = -1
     expected, expected_used = naive_wilson(width, height, root, order.tolist(), randoms.tolist())
     assert used == expected_used
     assert parent.tolist() == expected
-    if used > 1:
-        assert _kernels.wilson_tree(width, height, root, order, randoms[: used - 1])[1] == -1
+    assert in_tree.all()

@@ -123,25 +123,30 @@ def bfs_path(table, start, goal_mask):
 
 
 @njit(cache=True)
-def wilson_tree(width, height, root, order, randoms):
-    """Uniform spanning tree of the width x height grid graph (Wilson's algorithm).
+def wilson_tree(width, height, order, in_tree, nxt, state, randoms):
+    """Resumable Wilson's algorithm: uniform spanning tree of the width x height grid.
 
-    Rooms are numbered r * width + c. ``order`` is the order in which rooms start
-    their loop-erased random walks; each walk step uses one entry of ``randoms``
-    (uniform in [0, 1)). Returns ``parent`` (parent[root] = -1) and the number of
-    random numbers used, or -1 if ``randoms`` ran out (the caller retries with more).
+    Rooms are numbered r * width + c; the root is the room already marked in
+    ``in_tree``. Walks start from the rooms in ``order``; each walk step uses one entry
+    of ``randoms`` (uniform in [0, 1)): from a room with d neighbours (listed left,
+    right, up, down) it moves to neighbour floor(r * d). ``in_tree``, ``nxt`` (the
+    walk's last exit from each room, i.e. the tree parent once the room joins) and
+    ``state`` = [index into order, current room of the walk or -1] are updated in
+    place, so the caller can feed the random numbers in chunks: the result does not
+    depend on the chunk sizes. Returns the number of random numbers used.
     """
     n = width * height
-    in_tree = np.zeros(n, np.bool_)
-    nxt = np.full(n, -1, np.int64)
-    in_tree[root] = True
+    i, u = state[0], state[1]
     used = 0
     nbrs = np.empty(4, np.int64)
-    for s in order:
-        u = s
+    while i < n:
+        s = order[i]
+        if u < 0:
+            u = s
         while not in_tree[u]:
             if used >= randoms.size:
-                return nxt, -1
+                state[0], state[1] = i, u
+                return used
             r, c = u // width, u % width
             deg = 0
             if c > 0:
@@ -160,8 +165,11 @@ def wilson_tree(width, height, root, order, randoms):
             used += 1
             nxt[u] = nbrs[min(pick, deg - 1)]
             u = nxt[u]
-        u = s
-        while not in_tree[u]:
-            in_tree[u] = True
-            u = nxt[u]
-    return nxt, used
+        v = s
+        while not in_tree[v]:
+            in_tree[v] = True
+            v = nxt[v]
+        i += 1
+        u = -1
+    state[0], state[1] = n, -1
+    return used

@@ -30,6 +30,9 @@ def _streams(seed: int) -> list[np.random.SeedSequence]:
     return np.random.SeedSequence(int(seed)).spawn(3)
 
 
+_CHUNK = 1 << 20  # random numbers per kernel call (bounded memory for huge mazes)
+
+
 def spanning_tree(width: int, height: int, seed: int = 0) -> np.ndarray:
     """Uniform spanning tree of the rooms' grid graph (Wilson's algorithm).
 
@@ -39,21 +42,23 @@ def spanning_tree(width: int, height: int, seed: int = 0) -> np.ndarray:
         ``(width*height - 1, 2)`` int64 passages ``(a, b)``, a < b, rooms numbered
         ``row * width + col``; sorted.
     """
+    from uniplan.worlds import _kernels
+
     n = width * height
     setup_seq, walk_seq, _ = _streams(seed)
     setup = np.random.default_rng(setup_seq)
     root = int(setup.integers(n))
     order = setup.permutation(n).astype(np.int64)
-    size = max(1024, int(8 * n * np.log2(n + 1)))
-    while True:
-        # same seed, larger buffer: the prefix is identical, so retries are reproducible
-        randoms = np.random.default_rng(walk_seq).random(size)
-        from uniplan.worlds import _kernels
-
-        parent, used = _kernels.wilson_tree(width, height, root, order, randoms)
-        if used >= 0:
-            break
-        size *= 2
+    walk = np.random.default_rng(walk_seq)
+    in_tree = np.zeros(n, dtype=np.bool_)
+    in_tree[root] = True
+    parent = np.full(n, -1, dtype=np.int64)
+    state = np.array([0, -1], dtype=np.int64)
+    chunk = min(_CHUNK, 16 * n + 64)  # chunk sizes do not change the result
+    while state[0] < n:
+        _kernels.wilson_tree(width, height, order, in_tree, parent, state, walk.random(chunk))
+        chunk = min(2 * chunk, _CHUNK)
+    parent[root] = -1
     child = np.flatnonzero(parent >= 0)
     edges = np.stack([np.minimum(child, parent[child]), np.maximum(child, parent[child])], axis=1)
     return edges[np.lexsort((edges[:, 1], edges[:, 0]))]
@@ -115,19 +120,26 @@ def render_passages(
 ) -> np.ndarray:
     """Draw rooms and passages as a boolean ``free[row, col]`` array."""
     pitch = corridor + wall
-    free = np.zeros((height * pitch + wall, width * pitch + wall), dtype=bool)
-    for r in range(height):
-        for c in range(width):
-            y, x = wall + r * pitch, wall + c * pitch
-            free[y : y + corridor, x : x + corridor] = True
-    for a, b in np.asarray(edges, dtype=np.int64).reshape(-1, 2):
-        ra, ca = divmod(int(a), width)
-        y, x = wall + ra * pitch, wall + ca * pitch
-        if int(b) // width == ra:  # passage to the right (same row)
-            free[y : y + corridor, x + corridor : x + pitch] = True
-        else:  # passage down
-            free[y + corridor : y + pitch, x : x + corridor] = True
+
+    def in_room(rooms: int) -> np.ndarray:
+        line = np.arange(rooms * pitch + wall) - wall
+        return (line >= 0) & (line < rooms * pitch) & (line % pitch < corridor)
+
+    free = in_room(height)[:, None] & in_room(width)[None, :]
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    r, c = np.divmod(edges[:, 0], width)
+    right = edges[:, 1] // width == r  # passage to the right neighbour, else downward
+    top, left = wall + r * pitch, wall + c * pitch
+    _open(free, top[right], left[right] + corridor, corridor, wall)
+    _open(free, top[~right] + corridor, left[~right], wall, corridor)
     return free
+
+
+def _open(free: np.ndarray, top: np.ndarray, left: np.ndarray, h: int, w: int) -> None:
+    """Set the h x w blocks with top-left corners (top, left) to free."""
+    rows = top[:, None, None] + np.arange(h)[None, :, None]
+    cols = left[:, None, None] + np.arange(w)[None, None, :]
+    free[rows, cols] = True
 
 
 def _positive(value: int, what: str) -> int:
