@@ -24,6 +24,15 @@ from uniplan.study.stats import ConditionStats, compare
 
 __all__ = ["ReportPaths", "StudyResult", "claim_rows", "write_report"]
 
+CLUSTER_NOTE = (
+    "“hit positions” counts the distinct digit positions (offset + steps) at which the "
+    "trials reached the goal. Trials from nearby offsets often funnel into the same walk "
+    "(same state at the same digit position, hence the same future), so in grid worlds "
+    "many trials end at the same digit: they are not independent, and the effective "
+    "sample size is closer to the number of hit positions than to n. The 95% CI is "
+    "therefore a cluster bootstrap that resamples hit positions, not single trials."
+)
+
 DISCLAIMER = (
     "The paper's environments (its grid worlds, maze and disc field) are not published. "
     "Ours are re-creations of the same kind and size (100x100 random grids with the same "
@@ -91,6 +100,7 @@ def _summary_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
                     "plan": s.plan,
                     "paper mean / min / max": paper.printed if paper else "-",
                     "n (reached)": f"{s.n} ({s.n_reached})",
+                    "hit positions": f"{s.n_clusters}",
                     "mean [95% CI]": f"{lb}{_fmt(s.mean, d)} [{_fmt(s.ci_low, d)}, "
                     f"{_fmt(s.ci_high, d)}]",
                     "median": lb + _fmt(s.median),
@@ -204,7 +214,7 @@ def _sections(
     if title is not None:
         blocks: list[tuple[str, object]] = [
             ("h1", title), ("p", intro), ("h2", "Steps to the goal"),
-            ("table", _summary_rows(studies)),
+            ("table", _summary_rows(studies)), ("p", CLUSTER_NOTE),
         ]  # fmt: skip
         return blocks + _study_blocks(studies)
     blocks = [
@@ -217,6 +227,7 @@ def _sections(
         ("p", "“≥” marks conditions where some trials hit the budget: those trials count "
               "at the budget, so the mean and median are lower bounds and the true maximum "
               "is above the budget."),
+        ("p", CLUSTER_NOTE),
         ("h2", "Our means against the paper's"),
         ("table", _paper_rows(studies)),
         ("h2", "The paper's claims on our data"),
@@ -331,7 +342,7 @@ def _html(blocks) -> str:
 
 _SUMMARY_FIELDS = (
     "study", "world", "source", "plan", "n", "n_reached", "max_steps", "mean", "ci_low",
-    "ci_high", "median", "min", "max", "censored", "mean_visited", "paper_mean",
+    "ci_high", "median", "min", "max", "censored", "mean_visited", "n_clusters", "paper_mean",
     "paper_min", "paper_max", "compute_seconds",
 )  # fmt: skip
 

@@ -23,7 +23,7 @@ with a budget of ``max_steps`` steps. Example::
     [[plans]]
     kind = "rich"                    # rich | scale-free | dynamic | fixed
 
-    [quick]                          # used by --quick
+    [quick]                          # used by --quick (keys: trials, max_steps, spacing)
     trials = 100
     max_steps = 1_000_000
 
@@ -135,6 +135,7 @@ class StudySpec:
     figure: bool = True
     quick_trials: int | None = None
     quick_max_steps: int | None = None
+    quick_spacing: int | None = None
     path: str | None = None
 
     @property
@@ -155,8 +156,12 @@ class StudySpec:
         """The reduced version used by ``--quick`` (fewer trials, capped budget)."""
         trials = self.quick_trials if self.quick_trials is not None else min(self.trials, 50)
         budget = self.max_steps if self.quick_max_steps is None else self.quick_max_steps
+        spacing = self.spacing if self.quick_spacing is None else self.quick_spacing
         return dataclasses.replace(
-            self, trials=min(trials, self.trials), max_steps=min(budget, self.max_steps)
+            self,
+            trials=min(trials, self.trials),
+            max_steps=min(budget, self.max_steps),
+            spacing=spacing,
         )
 
     def identity(self) -> dict[str, Any]:
@@ -245,7 +250,7 @@ _TOP_KEYS = {
 }  # fmt: skip
 _WORLD_KEYS = {"name", "spec", "start", "goal", "goal_radius"}
 _PLAN_KEYS = {"kind", "name", "action_map", "w", "s0", "s", "collision"}
-_QUICK_KEYS = {"trials", "max_steps"}
+_QUICK_KEYS = {"trials", "max_steps", "spacing"}
 
 
 class _Validator:
@@ -360,6 +365,9 @@ class _Validator:
             else None,
             quick_max_steps=self.positive_int(quick, "max_steps", ("quick", None, "max_steps"), 1)
             if "max_steps" in quick
+            else None,
+            quick_spacing=self.positive_int(quick, "spacing", ("quick", None, "spacing"), 1)
+            if "spacing" in quick
             else None,
             path=self.origin if self.base_dir is not None else None,
         )

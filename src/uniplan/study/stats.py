@@ -2,8 +2,15 @@
 
 Trials that did not reach the goal within the budget are *censored*: we count them at
 the budget, so the mean and median are then lower bounds of the true values, and the
-report says so. The confidence interval of the mean is a percentile bootstrap with a
-fixed seed (deterministic report).
+report says so.
+
+Trials of one condition are not independent: in a grid world, walks started at nearby
+offsets often end up on the same state at the same digit position, and from then on
+they are the same walk (the engine's coalescing exploits exactly this). Such trials hit
+the goal at the same digit position ``offset + steps``. The confidence interval of the
+mean is therefore a *cluster* bootstrap: trials sharing a hit position form one cluster
+and clusters are resampled (percentile interval, fixed seed, so reports are
+deterministic). With all clusters of size one it is the ordinary bootstrap.
 """
 
 from __future__ import annotations
@@ -36,6 +43,7 @@ class ConditionStats:
     min: float
     max: float
     mean_visited: float
+    n_clusters: int
 
     @property
     def censored(self) -> bool:
@@ -68,20 +76,35 @@ class Comparison:
 
 
 def bootstrap_ci(
-    values: np.ndarray, level: float = 0.95, n_boot: int = 2000, seed: int = 0
+    values: np.ndarray,
+    clusters: np.ndarray | None = None,
+    level: float = 0.95,
+    n_boot: int = 2000,
+    seed: int = 0,
 ) -> tuple[float, float]:
-    """Percentile bootstrap interval of the mean (deterministic for a given seed)."""
+    """Percentile (cluster) bootstrap interval of the mean, deterministic for a seed.
+
+    ``clusters[i]`` labels the cluster of ``values[i]`` (default: every value its own);
+    whole clusters are resampled and the mean is sum / count of the resample.
+    """
     values = np.asarray(values, dtype=np.float64)
     if values.size == 0:
         return float("nan"), float("nan")
-    if values.size == 1:
-        return float(values[0]), float(values[0])
+    if clusters is None:
+        clusters = np.arange(values.size)
+    _, label = np.unique(np.asarray(clusters), return_inverse=True)
+    sums = np.bincount(label, weights=values)
+    counts = np.bincount(label).astype(np.float64)
+    k_clusters = sums.size
+    if k_clusters == 1:
+        mean = float(values.mean())
+        return mean, mean
     rng = np.random.default_rng(seed)
     means = np.empty(n_boot)
     for k in range(0, n_boot, 250):  # chunks keep memory small for 1000-trial studies
         m = min(250, n_boot - k)
-        idx = rng.integers(0, values.size, size=(m, values.size))
-        means[k : k + m] = values[idx].mean(axis=1)
+        idx = rng.integers(0, k_clusters, size=(m, k_clusters))
+        means[k : k + m] = sums[idx].sum(axis=1) / counts[idx].sum(axis=1)
     alpha = (1.0 - level) / 2.0
     lo, hi = np.quantile(means, [alpha, 1.0 - alpha])
     return float(lo), float(hi)
@@ -95,8 +118,10 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
         rows = store.rows(cond.index)
         if not rows:
             continue
-        steps = np.array([r.steps if r.reached else spec.max_steps for r in rows], dtype=np.float64)
-        lo, hi = bootstrap_ci(steps)
+        steps = np.array([r.steps if r.reached else spec.max_steps for r in rows], float)
+        # a trial's cluster: its hit digit position (unreached trials: each its own)
+        hits = np.array([r.offset + r.steps if r.reached else -r.trial for r in rows])
+        lo, hi = bootstrap_ci(steps, hits)
         out.append(
             ConditionStats(
                 study=spec.name,
@@ -113,6 +138,7 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
                 min=float(steps.min()),
                 max=float(steps.max()),
                 mean_visited=float(np.mean([r.visited for r in rows])),
+                n_clusters=int(np.unique(hits).size),
             )
         )
     return out

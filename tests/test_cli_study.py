@@ -1,0 +1,104 @@
+"""The study CLI: run, validate, report, export, reproduce (exit codes and messages)."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from uniplan.cli.main import app
+from uniplan.study.paper import CLAIMS, PAPER
+from uniplan.study.reproduce import BUILTIN_ORDER, builtin_specs
+
+runner = CliRunner()
+
+SPEC = """\
+name = "cli-tiny"
+trials = 4
+spacing = 10_000
+max_steps = 200_000
+batch = 2
+sources = ["pi"]
+
+[[worlds]]
+spec = "random:10x10:density=0.2:seed=1"
+"""
+
+
+@pytest.fixture
+def spec_file(tmp_path):
+    path = tmp_path / "s.toml"
+    path.write_text(SPEC)
+    return path
+
+
+def test_validate_bad_key_exit_2_with_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text(SPEC.replace("batch = 2", "batch = 2\nthreads = 4"))
+    result = runner.invoke(app, ["study", "validate", str(bad)])
+    assert result.exit_code == 2
+    assert "line 6" in result.stderr and "'threads'" in result.stderr
+    assert "Traceback" not in result.output
+    result = runner.invoke(app, ["study", "run", str(bad), "--json"])
+    assert result.exit_code == 2 and "error" in json.loads(result.stdout)
+
+
+def test_run_report_export(tmp_path, spec_file):
+    db = tmp_path / "r.sqlite"
+    result = runner.invoke(app, ["study", "run", str(spec_file), "--db", str(db), "--json"])
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.stdout)
+    assert payload["outcome"] == "complete" and payload["n_done"] == 4
+    out = tmp_path / "rep"
+    result = runner.invoke(app, ["study", "report", str(db), "--out", str(out), "--json"])
+    assert result.exit_code == 0, result.output
+    assert (out / "report.html").exists() and json.loads(result.stdout)["stats"][0]["n"] == 4
+    result = runner.invoke(app, ["study", "export", str(db), "--out", str(tmp_path / "t.csv")])
+    assert result.exit_code == 0
+    assert len(list(csv.DictReader((tmp_path / "t.csv").open()))) == 4
+    result = runner.invoke(app, ["study", "export", str(db), "--out", str(tmp_path / "t.xls")])
+    assert result.exit_code == 2 and ".parquet" in result.stderr
+
+
+def test_other_spec_refused_on_same_db(tmp_path, spec_file):
+    db = tmp_path / "r.sqlite"
+    assert runner.invoke(app, ["study", "run", str(spec_file), "--db", str(db)]).exit_code == 0
+    spec_file.write_text(SPEC.replace("seed=1", "seed=2"))
+    result = runner.invoke(app, ["study", "run", str(spec_file), "--db", str(db)])
+    assert result.exit_code == 2 and "refusing to mix" in result.stderr
+
+
+def test_missing_db_is_a_clean_error(tmp_path):
+    result = runner.invoke(app, ["study", "report", str(tmp_path / "none.sqlite")])
+    assert result.exit_code == 2 and "not found" in result.stderr
+
+
+def test_builtin_specs_cover_section_6():
+    specs = builtin_specs()
+    assert [s.name for s in specs] == list(BUILTIN_ORDER)
+    assert {s.paper for s in specs} == set(PAPER)
+    sources = {(s.name, src) for s in specs for src in s.sources}
+    for claim in CLAIMS:
+        assert claim.a in sources and claim.b in sources
+    for spec in specs:
+        quick = spec.quick()
+        assert quick.trials <= spec.trials and quick.max_steps <= spec.max_steps
+        assert spec.trials == 1000 and spec.spacing == 100_000  # the paper's protocol
+
+
+def test_reproduce_only_one_quick_study(tmp_path):
+    out = tmp_path / "rep"
+    result = runner.invoke(
+        app, ["reproduce", "--quick", "--only", "discs-dynamic", "--out", str(out), "--json"]
+    )
+    assert result.exit_code == 0, result.output
+    payload = json.loads(result.stdout)
+    assert payload["complete"] and payload["quick"]
+    page = (out / "report.html").read_text()
+    assert "741.7" in page and "not published" in page
+    rows = list(csv.DictReader((out / "summary.csv").open()))
+    assert rows[0]["study"] == "discs-dynamic" and rows[0]["paper_mean"] == "741.7"
+    result = runner.invoke(app, ["reproduce", "--only", "nope", "--out", str(out)])
+    assert result.exit_code == 2 and "unknown study" in result.stderr
