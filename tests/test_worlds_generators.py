@@ -172,3 +172,8 @@ def test_wilson_kernel_matches_naive_for_any_chunking(width, height, seed, chunk
     assert used == expected_used
     assert parent.tolist() == expected
     assert in_tree.all()
+
+
+def test_braid_in_a_corridor_maze_has_nothing_to_open():
+    assert maze(1, 6, seed=2, braid=1.0) == maze(1, 6, seed=2)
+    assert _dead_ends(maze(6, 1, seed=2, braid=1.0)) == 2

@@ -64,18 +64,36 @@ def spanning_tree(width: int, height: int, seed: int = 0) -> np.ndarray:
     return edges[np.lexsort((edges[:, 1], edges[:, 0]))]
 
 
-def _neighbours(room: int, width: int, height: int) -> list[int]:
-    r, c = divmod(room, width)
-    out = []
-    if c > 0:
-        out.append(room - 1)
-    if c < width - 1:
-        out.append(room + 1)
-    if r > 0:
-        out.append(room - width)
-    if r < height - 1:
-        out.append(room + width)
-    return out
+_POPCOUNT = bytes(bin(i).count("1") for i in range(16))
+_LEFT, _RIGHT, _UP, _DOWN = 1, 2, 4, 8
+
+
+def _link_bits(edges: np.ndarray, width: int, n: int) -> bytearray:
+    """Per room, a 4-bit mask of its open sides (left, right, up, down)."""
+    bits = np.zeros(n, dtype=np.uint8)
+    a, b = edges[:, 0], edges[:, 1]
+    horizontal = b == a + 1
+    horizontal &= a // width == b // width
+    np.bitwise_or.at(bits, a[horizontal], _RIGHT)
+    np.bitwise_or.at(bits, b[horizontal], _LEFT)
+    np.bitwise_or.at(bits, a[~horizontal], _DOWN)
+    np.bitwise_or.at(bits, b[~horizontal], _UP)
+    return bytearray(bits.tobytes())
+
+
+def _closed_sides(u: int, width: int, height: int, links: bytearray) -> list[tuple[int, int, int]]:
+    """(neighbour, bit at u, bit at neighbour) of each wall of room u inside the maze."""
+    r, c = divmod(u, width)
+    sides = []
+    if c > 0 and not links[u] & _LEFT:
+        sides.append((u - 1, _LEFT, _RIGHT))
+    if c < width - 1 and not links[u] & _RIGHT:
+        sides.append((u + 1, _RIGHT, _LEFT))
+    if r > 0 and not links[u] & _UP:
+        sides.append((u - width, _UP, _DOWN))
+    if r < height - 1 and not links[u] & _DOWN:
+        sides.append((u + width, _DOWN, _UP))
+    return sides
 
 
 def braid_passages(
@@ -84,24 +102,22 @@ def braid_passages(
     """Add passages at dead ends: the first ``round(braid * #dead ends)`` in random order."""
     rng = np.random.default_rng(_streams(seed)[2])
     n = width * height
-    links: list[set[int]] = [set() for _ in range(n)]
-    for a, b in edges:
-        links[int(a)].add(int(b))
-        links[int(b)].add(int(a))
-    dead = [u for u in range(n) if len(links[u]) == 1]
-    order = [dead[i] for i in rng.permutation(len(dead))]
+    edges = np.asarray(edges, dtype=np.int64).reshape(-1, 2)
+    links = _link_bits(edges, width, n)
+    degree = np.frombuffer(_POPCOUNT, dtype=np.uint8)[np.frombuffer(bytes(links), dtype=np.uint8)]
+    dead = np.flatnonzero(degree == 1)
+    order = dead[rng.permutation(dead.size)][: round(braid * dead.size)].tolist()
     extra = []
-    for u in order[: round(braid * len(dead))]:
-        if len(links[u]) != 1:
+    for u in order:
+        if _POPCOUNT[links[u]] != 1:
             continue  # already opened by an earlier dead end
-        closed = [v for v in _neighbours(u, width, height) if v not in links[u]]
-        if not closed:
+        sides = _closed_sides(u, width, height, links)
+        if not sides:
             continue  # a 1-room-wide maze: no wall to open
-        also_dead = [v for v in closed if len(links[v]) == 1]
-        pool = also_dead or closed
-        v = pool[int(rng.integers(len(pool)))]
-        links[u].add(v)
-        links[v].add(u)
+        pool = [side for side in sides if _POPCOUNT[links[side[0]]] == 1] or sides
+        v, bit_u, bit_v = pool[int(rng.integers(len(pool)))]
+        links[u] |= bit_u
+        links[v] |= bit_v
         extra.append((min(u, v), max(u, v)))
     if not extra:
         return edges
