@@ -111,3 +111,20 @@ def test_animated_gif(small, tmp_path):
     path = grid.animate_walk(problem, trajectory, tmp_path / "walk.gif", frames=5, fps=5)
     with Image.open(path) as gif:
         assert gif.n_frames == 5
+
+
+def test_figures_accept_a_real_trial_set(tmp_path):
+    engine = pytest.importorskip("uniplan.engine")
+    problem = Problem(load_world("maze:3x3:seed=1"))
+    pi = engine.trials(problem, "pi", n=6, spacing=1000, max_steps=50)
+    rnd = engine.trials(problem, "random", n=6, spacing=1000, max_steps=100_000)
+    fig = grid.plot_steps_hist(pi)
+    missed = int((~pi.reached).sum())
+    labels = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert (f"{missed} not reached" in " ".join(labels)) == (missed > 0)
+    grid.close(fig)
+    fig = grid.compare_sources([pi, rnd], out=tmp_path / "c.png")
+    lines = fig.axes[0].lines
+    assert len(lines) == 2
+    assert lines[1].get_ydata()[-1] == pytest.approx(rnd.reached.mean())
+    grid.close(fig)
