@@ -31,6 +31,16 @@ _VALUE_OF_BYTE[ord("a") : ord("z") + 1] = np.arange(10, 36)
 _VALUE_OF_BYTE[ord("A") : ord("Z") + 1] = np.arange(10, 36)
 
 
+def _spread_table(k: int) -> np.ndarray:
+    """byte -> its 8/k k-bit digits, packed in one integer of 8/k bytes (memory order)."""
+    shifts = np.arange(8 - k, -1, -k, dtype=np.uint8)
+    rows = (np.arange(256, dtype=np.uint8)[:, None] >> shifts[None, :]) & np.uint8((1 << k) - 1)
+    return np.ascontiguousarray(rows).view({1: np.uint64, 2: np.uint32, 4: np.uint16}[k]).ravel()
+
+
+_SPREAD = {k: _spread_table(k) for k in (1, 2, 4)}
+
+
 def power_of_two_exponent(base: int) -> int | None:
     """Return k if ``base == 2**k`` (k >= 1), else None."""
     if base >= 2 and base & (base - 1) == 0:
@@ -61,11 +71,9 @@ def unpack_bits(buf: np.ndarray, bit_start: int, count: int, k: int) -> np.ndarr
     lead = bit_start - 8 * byte0
     if k == 8 and lead == 0:
         return chunk.copy()
-    if 8 % k == 0 and lead % k == 0:  # digits never straddle a byte
-        shifts = np.arange(8 - k, -1, -k, dtype=np.uint8)
-        spread = (chunk[:, None] >> shifts[None, :]) & np.uint8((1 << k) - 1)
+    if 8 % k == 0 and lead % k == 0:  # digits never straddle a byte: one table lookup
         first = lead // k
-        return spread.reshape(-1)[first : first + count]
+        return np.take(_SPREAD[k], chunk).view(np.uint8)[first : first + count]
     bits = np.unpackbits(chunk)[lead : lead + count * k].reshape(count, k)
     out = np.zeros(count, dtype=np.uint8)
     for i in range(k):  # k <= 5 passes over the whole array, not a loop over digits

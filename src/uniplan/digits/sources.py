@@ -174,6 +174,8 @@ class ConstantSource(DigitSource):
 
     def _digits(self, offset: int, count: int, base: int) -> np.ndarray:
         head = integer_digits(self.constant.integer_part, base)
+        if offset >= len(head):  # the usual case: fractional digits only, no extra copy
+            return self._fraction_digits(offset - len(head), offset + count - len(head), base)
         out = np.empty(count, dtype=np.uint8)
         n_head = max(0, min(len(head), offset + count) - offset)
         out[:n_head] = head[offset : offset + n_head]

@@ -1,0 +1,177 @@
+"""Benchmark of the digit streams (issue 2, item 6). Not a test: it prints figures.
+
+Measures, in one run and on this machine:
+
+1. cold time for N + 2*10^6 base-4 digits of pi (empty cache: compute, certify,
+   write; the extra digits let step 2 read at offset N without extending the cache)
+   against the raw python-flint call ``arb.pi()`` at the same precision and thread
+   count, each in a fresh process (FLINT caches constants inside a process);
+2. warm time to read 10^6 digits at offset N (first read in a fresh process, which
+   opens the file and verifies one checksum block, and repeated reads);
+3. digits/s against mpmath computing the same kind of digits from scratch;
+4. the two big-integer radix conversions available (gmpy2 ``digits`` and python-flint
+   ``fmpz.str``) on the same integer.
+
+Usage::
+
+    python benchmarks/bench_digits.py                  # N = 10^8 (about 2 minutes)
+    python benchmarks/bench_digits.py --digits 1000000 # smoke run
+    python benchmarks/bench_digits.py --json           # one JSON object on stdout
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+WARM_COUNT = 10**6
+
+_RAW = """
+import sys, time
+from flint import arb, ctx
+bits, threads = int(sys.argv[1]), int(sys.argv[2])
+ctx.threads = threads
+ctx.prec = bits + 64 + 2
+t = time.perf_counter(); arb.pi(); print(time.perf_counter() - t)
+"""
+
+_COLD = """
+import json, sys, time
+from uniplan.digits import get_source, progress
+count, cache = int(sys.argv[1]), sys.argv[2]
+phases = {}
+def listener(phase, message, seconds):
+    if phase == "end":
+        phases[message.split(" ")[0]] = phases.get(message.split(" ")[0], 0.0) + seconds
+src = get_source("pi", cache_dir=cache)
+with progress.listen(listener):
+    t = time.perf_counter(); d = src.digits(0, count, 4); cold = time.perf_counter() - t
+print(json.dumps({"cold": cold, "phases": phases, "head": "".join(map(str, d[:17]))}))
+"""
+
+_WARM = """
+import json, sys, time
+from uniplan.digits import get_source
+offset, count, cache = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3]
+src = get_source("pi", cache_dir=cache)
+t = time.perf_counter(); src.digits(offset, count, 4); first = time.perf_counter() - t
+times = []
+for i in range(50):
+    t = time.perf_counter(); src.digits(offset + 1000 * i, count, 4)
+    times.append(time.perf_counter() - t)
+times.sort()
+print(json.dumps({"first": first, "median": times[len(times) // 2], "min": times[0]}))
+"""
+
+_MPMATH = """
+import sys, time
+import mpmath
+count = int(sys.argv[1])
+t = time.perf_counter()
+mpmath.mp.prec = 2 * count + 64
+frac = mpmath.mp.pi - 3
+bits = int(mpmath.floor(frac * mpmath.mpf(2) ** (2 * count)))
+digits = [(bits >> (2 * (count - 1 - i))) & 3 for i in range(0, count, max(1, count // 1000))]
+print(time.perf_counter() - t)
+"""
+
+
+def _python(code: str, *args: object, env: dict | None = None) -> str:
+    out = subprocess.run(
+        [sys.executable, "-c", code, *map(str, args)],
+        capture_output=True,
+        text=True,
+        check=True,
+        env=env,
+    )
+    return out.stdout.strip().splitlines()[-1]
+
+
+def _radix_conversion(ndigits: int) -> dict:
+    """gmpy2.digits vs flint fmpz.str on the same ~ndigits-digit integer (base 10)."""
+    import gmpy2
+    from flint import fmpz
+
+    value = gmpy2.mpz(7) ** int(ndigits / 0.845098)  # log10(7) = 0.845...
+    t = time.perf_counter()
+    a = value.digits(10)
+    gmpy2_s = time.perf_counter() - t
+    as_fmpz = fmpz(int(value))
+    t = time.perf_counter()
+    b = as_fmpz.str()
+    flint_s = time.perf_counter() - t
+    assert a == b
+    return {"digits": len(a), "gmpy2_s": gmpy2_s, "flint_s": flint_s}
+
+
+def run(count: int, threads: int, mpmath_count: int) -> dict:
+    """All measurements; times in seconds."""
+    env = dict(os.environ, UNIPLAN_THREADS=str(threads))
+    filled = count + 2 * WARM_COUNT
+    bits = 2 * (filled - 1)  # base-4 digits after the integer digit 3
+    result: dict = {"count": count, "filled": filled, "threads": threads, "bits": bits}
+    result["raw_flint_s"] = float(_python(_RAW, bits, threads, env=env))
+    with tempfile.TemporaryDirectory(prefix="uniplan-bench-") as cache:
+        cold = json.loads(_python(_COLD, filled, cache, env=env))
+        assert cold["head"] == "30210033312222020", cold["head"]
+        result.update(cold_s=cold["cold"], cold_phases=cold["phases"])
+        result["cold_ratio"] = cold["cold"] / result["raw_flint_s"]
+        warm = json.loads(_python(_WARM, count, WARM_COUNT, cache, env=env))
+        result.update({f"warm_{k}_s": v for k, v in warm.items()})
+    mp_s = float(_python(_MPMATH, mpmath_count))
+    ours = json.loads(
+        _python(_COLD, mpmath_count, tempfile.mkdtemp(prefix="uniplan-bench-"), env=env)
+    )["cold"]
+    result.update(
+        mpmath_count=mpmath_count,
+        mpmath_digits_per_s=mpmath_count / mp_s,
+        uniplan_cold_digits_per_s=mpmath_count / ours,
+        uniplan_warm_digits_per_s=WARM_COUNT / result["warm_median_s"],
+    )
+    result["radix_conversion"] = _radix_conversion(min(count, 10**7))
+    return result
+
+
+def report(r: dict) -> str:
+    """Human-readable lines."""
+    rc = r["radix_conversion"]
+    phases = ", ".join(f"{k} {v:.2f} s" for k, v in r["cold_phases"].items())
+    return "\n".join(
+        [
+            f"pi, base 4, N = {r['count']:,}; cold fill {r['filled']:,} digits "
+            f"({r['bits']:,} bits), {r['threads']} thread(s)",
+            f"  raw python-flint arb.pi()     {r['raw_flint_s']:8.2f} s",
+            f"  uniplan cold (empty cache)    {r['cold_s']:8.2f} s   ratio {r['cold_ratio']:.3f}"
+            f"  (goal <= 1.1)   [{phases}]",
+            f"  warm read 10^6 at offset N    first {r['warm_first_s'] * 1e3:.2f} ms, "
+            f"median {r['warm_median_s'] * 1e3:.3f} ms, min {r['warm_min_s'] * 1e3:.3f} ms"
+            "  (goal <= 5 ms)",
+            f"  digits/s, {r['mpmath_count']:,} digits from scratch: mpmath "
+            f"{r['mpmath_digits_per_s']:.3g}, uniplan cold {r['uniplan_cold_digits_per_s']:.3g} "
+            f"({r['uniplan_cold_digits_per_s'] / r['mpmath_digits_per_s']:.1f}x); "
+            f"uniplan warm {r['uniplan_warm_digits_per_s']:.3g} "
+            f"({r['uniplan_warm_digits_per_s'] / r['mpmath_digits_per_s']:.0f}x)",
+            f"  radix conversion of a {rc['digits']:,}-digit integer to base 10: "
+            f"gmpy2 {rc['gmpy2_s']:.2f} s, python-flint {rc['flint_s']:.2f} s",
+        ]
+    )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--digits", type=int, default=10**8, help="N (default 10^8)")
+    parser.add_argument("--threads", type=int, default=os.cpu_count() or 1)
+    parser.add_argument("--mpmath-digits", type=int, default=10**7)
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    args = parser.parse_args()
+    result = run(args.digits, args.threads, min(args.mpmath_digits, args.digits))
+    print(json.dumps(result) if args.json else report(result))
+
+
+if __name__ == "__main__":
+    main()
