@@ -95,3 +95,11 @@ def test_bad_text_map_names_file_and_line(tmp_path):
     result = runner.invoke(app, ["world", "info", str(path), "--json"])
     assert result.exit_code == 2
     assert "bad.txt, line 2, column 2: unknown character 'x'" in _json(result)["error"]
+
+
+def test_info_of_a_planar_world():
+    planar = pytest.importorskip("uniplan.planar")
+    if not hasattr(planar, "load_planar_world"):
+        pytest.skip("uniplan.planar.load_planar_world not available")
+    info = _json(runner.invoke(app, ["world", "info", "discs:n=3:seed=1", "--json"]))
+    assert info["kind"] == "planar" and len(info["discs"]) == 3 and info["n_obstacles"] == 3
