@@ -135,9 +135,9 @@ def _reproduce(out: Path, quick: bool, only, scheduler, progress: bool, as_json:
     from uniplan.study.reproduce import reproduce
 
     result = reproduce(out, quick=quick, only=only, scheduler=scheduler, progress=progress)
-    if result.report is None:
-        run = result.runs[-1]
-        raise _interrupted(run, as_json)
+    if not result.complete:
+        sys.stderr.write(f"partial report (stored trials only): {result.report.html}\n")
+        raise _interrupted(result.runs[-1], as_json)
     if as_json:
         print_json(result.to_json())
         return

@@ -28,26 +28,14 @@ def png_bytes(fig, dpi: int = 110) -> bytes:
     return buf.getvalue()
 
 
-def grid_run_png(world, problem, trajectory: np.ndarray, title: str) -> bytes:
-    """A grid run as in Figure 5a-d: blocked cells dark, visited cells shaded, the path,
-    the start x_I red and the goal X_G green."""
-    height, width = world.free.shape
-    image = np.where(world.free, 1.0, 0.15)[..., None].repeat(3, axis=2)
-    cells = world.cells()
-    visited = cells[np.unique(trajectory)]
-    image[visited[:, 1], visited[:, 0]] = (0.70, 0.82, 0.95)
-    size = 5.0 * max(width, height) / max(width, height, 1)
-    fig, ax = plt.subplots(figsize=(size, size * height / width))
-    ax.imshow(image, interpolation="nearest")
-    path = cells[trajectory]
-    ax.plot(path[:, 0], path[:, 1], color="#1f4e9c", lw=0.35, alpha=0.6)
-    sx, sy = problem.start_cell
-    ax.add_patch(Rectangle((sx - 0.5, sy - 0.5), 1, 1, color="red"))
-    for gx, gy in problem.goal_cells:
-        ax.add_patch(Rectangle((gx - 0.5, gy - 0.5), 1, 1, color="#1a9e3a"))
-    ax.set_xticks([])
-    ax.set_yticks([])
-    ax.set_title(title, fontsize=8)
+def grid_run_png(problem, result, title: str, path_limit: int = 20_000) -> bytes:
+    """A grid run as in Figure 5a-d, drawn by :func:`uniplan.figures.grid.plot_run`
+    (visited cells shaded, start x_I red, goal X_G green); the path itself is drawn only
+    for runs of at most ``path_limit`` steps (longer ones would hide the shading)."""
+    from uniplan.figures.grid import plot_run
+
+    steps = len(result.trajectory) - 1
+    fig = plot_run(problem, result, path=steps <= path_limit, steps=steps, title=title)
     return png_bytes(fig)
 
 

@@ -211,6 +211,15 @@ def _sections(
         + (f"; wall time of this run: {wall_seconds:,.1f} s" if wall_seconds else "")
         + f" ({machine})."
     )
+    missing = [
+        f"{st.spec.name} ({sum(s.n for s in st.stats)} of "
+        f"{st.spec.trials * len(st.spec.conditions)} trials)"
+        for st in studies
+        if sum(s.n for s in st.stats) < st.spec.trials * len(st.spec.conditions)
+    ]
+    if missing:
+        intro += " INCOMPLETE: this report shows the trials stored so far for "
+        intro += ", ".join(missing) + "; run the same command again to resume."
     if title is not None:
         blocks: list[tuple[str, object]] = [
             ("h1", title), ("p", intro), ("h2", "Steps to the goal"),

@@ -48,9 +48,12 @@ class Reproduction:
         return all(r.outcome is RunOutcome.COMPLETE for r in self.runs)
 
     def summary(self) -> str:
-        if self.report is None:
-            return "interrupted: run the same command again to resume (finished trials are kept)"
         r = self.report
+        if not self.complete:
+            return (
+                f"interrupted: a partial report is in {r.folder}; run the same command "
+                "again to resume (finished trials are kept)"
+            )
         return (
             f"report written to {r.folder} ({r.html.name}, {r.markdown.name}, "
             f"{r.summary_csv.name}) in {self.seconds:.0f} s"
@@ -93,18 +96,23 @@ def reproduce(
     out = Path(out)
     t0 = time.perf_counter()
     specs = [s.quick() if quick else s for s in builtin_specs(only)]
-    runs, results = [], []
-    for spec in specs:
-        db = out / "results" / f"{spec.name}{'-quick' if quick else ''}.sqlite"
-        run = run_study(spec, db, scheduler=scheduler, client=client, progress=progress)
+    dbs = {s.name: out / "results" / f"{s.name}{'-quick' if quick else ''}.sqlite" for s in specs}
+    runs = []
+    # the heavy-tailed studies (budget >= 10^8 steps per trial) run last
+    for spec in sorted(specs, key=lambda s: s.max_steps >= 10**8):
+        run = run_study(spec, dbs[spec.name], scheduler=scheduler, client=client,
+                        progress=progress)  # fmt: skip
         runs.append(run)
         if run.outcome is not RunOutcome.COMPLETE:
-            return Reproduction(tuple(runs), None, time.perf_counter() - t0, quick)
-    tables = []
-    for spec, run in zip(specs, runs, strict=True):
-        with ResultStore(run.db, spec) as store:
-            results.append(study_result(store))
-            tables.append(store.table())
+            break  # report what is stored; the next call resumes
+    results, tables = [], []
+    for spec in specs:
+        if not dbs[spec.name].exists():
+            continue
+        with ResultStore(dbs[spec.name], spec) as store:
+            if store.count():
+                results.append(study_result(store))
+                tables.append(store.table())
     wall = time.perf_counter() - t0
     paths = write_report(out, results, quick=quick, wall_seconds=wall, trial_tables=tables)
     return Reproduction(tuple(runs), paths, time.perf_counter() - t0, quick)
@@ -175,5 +183,5 @@ def typical_run_figure(store: ResultStore) -> Figure | None:
             f"{row.steps:,} steps{shown}; start red (top left), goal green (bottom right)."
         )
         title = f"{cond.source}: {row.visited:,} of {n_states:,} visited, {row.steps:,} steps"
-        png = grid_run_png(problem.world, problem, np.asarray(result.trajectory), title)
+        png = grid_run_png(problem, result, title)
     return Figure(f"{spec.name}-typical", png, caption)
