@@ -1,8 +1,8 @@
 """Figures of the bridges: the Moving AI benchmark and the OMPL side-by-side comparison.
 
 * :func:`movingai_figure`: (a) steps of every run against the 4-connected optimum d_4
-  (log-log, the line steps = d_4 for reference), coloured by map family; (b) the median
-  of steps / d_4 per map and bucket;
+  (log-log, the line steps = d_4 for reference), coloured by map family; (b) the
+  distribution of steps / d_4 per map (runs over budget counted beside the name);
 * :func:`ompl_figure`: per planar world, the distribution of validity checks (OMPL) or
   steps (uniplan) to reach the goal ball, one box per method, success rate in the label.
 
@@ -46,7 +46,7 @@ def movingai_figure(bench: Any, out: str | Path | None = None) -> Figure:
                         steps.append(max(s, 1))
         if d4:
             ax_runs.scatter(d4, steps, s=8, alpha=0.6, color=colour, label=family)
-    top = max([max(r.steps, default=1) for r in bench.results if r.solvable] + [10])
+    top = max([max(r.optimal4, 1) for r in bench.results if r.solvable] + [10])
     ax_runs.plot([1, top], [1, top], color="0.4", lw=0.8, ls="--", label="steps = $d_4$")
     ax_runs.set(
         xscale="log",
@@ -56,35 +56,36 @@ def movingai_figure(bench: Any, out: str | Path | None = None) -> Figure:
         title=f"(a) every run ({bench.source})",
     )
     ax_runs.legend(fontsize=8)
-    summaries = bench.by_bucket()
-    for name in dict.fromkeys(s.map_name for s in summaries):
-        mine = [s for s in summaries if s.map_name == name and np.isfinite(s.median_ratio)]
-        if mine:
-            ax_buckets.plot(
-                [s.bucket for s in mine],
-                [s.median_ratio for s in mine],
-                marker="o",
-                ms=3,
-                lw=1,
-                color=_FAMILY_COLOURS.get(_family(name), "0.3"),
-                label=name.removesuffix(".map"),
-            )
+    names = sorted({r.scenario.map_name for r in bench.results if r.solvable})
+    data, labels = [], []
+    for name in names:
+        ratios = [q for r in bench.results if r.scenario.map_name == name for q in r.ratios()]
+        finite = [q for q in ratios if np.isfinite(q)]
+        data.append(finite or [np.nan])
+        failed = len(ratios) - len(finite)
+        labels.append(name.removesuffix(".map") + (f" ({failed} over budget)" if failed else ""))
+    box = ax_buckets.boxplot(data, vert=False, widths=0.6, patch_artist=True)
+    for patch, name in zip(box["boxes"], names, strict=True):
+        patch.set_facecolor(_FAMILY_COLOURS.get(_family(name), "0.8"))
+        patch.set_alpha(0.6)
+    ax_buckets.set_yticks(range(1, len(names) + 1), labels, fontsize=7)
     ax_buckets.set(
-        yscale="log",
-        xlabel="scenario bucket",
-        ylabel="median steps / $d_4$",
-        title="(b) by map and bucket",
+        xscale="log", xlabel="steps / $d_4$ (runs that reached the goal)", title="(b) by map"
     )
-    ax_buckets.legend(fontsize=6, ncol=2)
+    ax_buckets.invert_yaxis()
     return _save(fig, out)
 
 
 def ompl_figure(table: dict, out: str | Path | None = None) -> Figure:
     """OMPL vs uniplan (the dict of :func:`uniplan.bridges.ompl.compare_worlds`)."""
     worlds = table["worlds"]
-    fig = Figure(figsize=(5.5 * len(worlds), 4.2))
-    axes = np.atleast_1d(fig.subplots(1, len(worlds)))
-    for ax, world in zip(axes, worlds, strict=True):
+    ncols = min(2, len(worlds))
+    nrows = -(-len(worlds) // ncols)
+    fig = Figure(figsize=(6.5 * ncols, 3.6 * nrows), layout="constrained")
+    axes = np.atleast_1d(fig.subplots(nrows, ncols, squeeze=False).ravel())
+    for ax in axes[len(worlds) :]:
+        ax.set_visible(False)
+    for k, (ax, world) in enumerate(zip(axes, worlds, strict=False)):
         methods = [row["method"] for row in world["rows"]]
         data, labels = [], []
         for row in world["rows"]:
@@ -94,7 +95,7 @@ def ompl_figure(table: dict, out: str | Path | None = None) -> Figure:
             data.append(checks or [np.nan])
             labels.append(f"{row['method']}\n{row['success_rate']:.0%}")
         ax.boxplot(data, vert=False, widths=0.6)
-        ax.set_yticks(range(1, len(methods) + 1), labels, fontsize=7)
+        ax.set_yticks(range(1, len(methods) + 1), labels if k % ncols == 0 else [], fontsize=7)
         ax.set(
             xscale="log",
             xlabel="validity checks (OMPL) / steps (uniplan) to the goal ball",

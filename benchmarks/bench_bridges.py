@@ -1,0 +1,107 @@
+"""Speed of the bridges, as ratios against uniplan's engine measured in the same run.
+
+    /work/venv/bin/python benchmarks/bench_bridges.py [--quick]
+
+1. MiniGrid: steps/s of the universal plan driven through MiniGrid's own ``step``
+   (native actions) vs the same digits on the compiled native automaton (uniplan engine);
+   the step counts must agree.
+2. ``uniplan/Grid-v0``: steps/s of ``UniversalPlanPolicy`` stepping the Gymnasium env vs
+   ``uniplan.engine.run`` on the same problem and digits.
+3. OMPL: median wall time of RRTConnect / RRT to the goal ball vs uniplan's dynamic plan
+   (endpoint collision) on the same planar world.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import warnings
+
+
+def _timed(func, *args, repeat: int = 3):
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        began = time.perf_counter()
+        out = func(*args)
+        best = min(best, time.perf_counter() - began)
+    return best, out
+
+
+def bench_minigrid(quick: bool) -> None:
+    from uniplan.bridges import minigrid as mg
+    from uniplan.engine import run
+    from uniplan.plans import RichPlan
+
+    print("MiniGrid (native actions): gym step vs uniplan engine, pi, offset 0")
+    print(f"{'env':34s} {'steps':>9s} {'gym steps/s':>12s} {'engine steps/s':>15s} {'ratio':>8s}")
+    for env_id in ("MiniGrid-FourRooms-v0", "MiniGrid-MultiRoom-N4-S5-v1"):
+        env = mg.make_env(env_id, seed=0)
+        problem, native = mg.native_automaton(mg.read_layout(env, env_id))
+        budget = 200_000 if quick else 2_000_000
+        plan = RichPlan("pi", offset=0)
+        run(problem, plan, 10)  # compile
+        t_engine, result = _timed(run, problem, plan, budget)
+        steps = result.steps if result.reached else budget
+        actions = plan.actions(0, steps, len(native))
+        t_gym, gym_steps = _timed(mg.run_native, env, actions, native, 0, repeat=1)
+        assert gym_steps == result.steps, (gym_steps, result.steps)
+        print(
+            f"{env_id:34s} {steps:9,d} {steps / t_gym:12,.0f} {steps / t_engine:15,.0f} "
+            f"{t_gym / t_engine:8,.0f}x"
+        )
+
+
+def bench_grid_env(quick: bool) -> None:
+    from uniplan.bridges.gym_env import GridEnv
+    from uniplan.bridges.policy import UniversalPlanPolicy, run_episode
+    from uniplan.engine import run
+    from uniplan.plans import RichPlan
+    from uniplan.problem import Problem
+    from uniplan.worlds import load_world
+
+    world = load_world("maze:15x15:seed=3")
+    problem = Problem(world)
+    env = GridEnv(world)
+    budget = 100_000 if quick else 1_000_000
+    plan = RichPlan("pi", offset=0)
+    run(problem, plan, 10)
+    t_engine, result = _timed(run, problem, plan, budget)
+    policy = UniversalPlanPolicy.for_env(env, "pi")
+    t_gym, episode = _timed(run_episode, env, policy, 0, budget, repeat=1)
+    assert episode.steps == (result.steps if result.reached else budget)
+    print("\nuniplan/Grid-v0 + UniversalPlanPolicy vs engine.run (maze:15x15:seed=3, pi)")
+    print(
+        f"steps {episode.steps:,}: gym {episode.steps / t_gym:,.0f} steps/s, engine "
+        f"{episode.steps / t_engine:,.0f} steps/s, ratio {t_gym / t_engine:,.0f}x"
+    )
+
+
+def bench_ompl(quick: bool) -> None:
+    from uniplan.bridges.ompl import compare, summarise
+    from uniplan.planar import load_planar_world
+
+    n = 10 if quick else 50
+    world = load_planar_world("discs:n=20:seed=1")
+    rows = summarise(compare(world, n=n, collisions=("endpoint",)))
+    ref = next(r for r in rows if r.method == "dynamic (endpoint)")
+    print(f"\nOMPL vs uniplan on discs:n=20:seed=1, n = {n} runs each (median wall time)")
+    for r in rows:
+        print(
+            f"{r.method:24s} {r.median_wall_ms:8.3f} ms  "
+            f"({r.median_wall_ms / ref.median_wall_ms:5.2f}x dynamic)  "
+            f"success {r.success_rate:.0%}  median checks {r.median_checks}"
+        )
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true", help="smaller budgets")
+    args = parser.parse_args()
+    warnings.filterwarnings("ignore")
+    bench_minigrid(args.quick)
+    bench_grid_env(args.quick)
+    bench_ompl(args.quick)
+
+
+if __name__ == "__main__":
+    main()
