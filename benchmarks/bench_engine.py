@@ -1,0 +1,300 @@
+"""Speed of the discrete engine, as ratios against references measured in the same run.
+
+    /work/venv/bin/python benchmarks/bench_engine.py [--world SPEC] [--n 1000] [--quick]
+
+On the paper-size world (default ``random:100x100:density=0.28:seed=226``, 7,124 free
+cells), with the digits of pi in base 4, this prints steps/s of
+
+1. ``uniplan.engine.run`` (one walker) over the first trials' offsets;
+2. ``uniplan.engine.trials``: the 1000-trial study at offsets 100000(i-1), with 1 and
+   with all threads, kernel time only (digits preloaded) and end to end, and with exact
+   coalescing (``coalesce=True``), where executed/trial steps is also printed;
+3. a plain C loop compiled on the spot with ``gcc -O3`` (if gcc is present) on the same
+   table and digits: one walker, and eight interleaved walkers;
+4. a pure-Python loop; 5. MiniGrid ``env.step`` (if installed);
+6. the JIT cache: first call in a fresh process with an empty numba cache vs a second
+   fresh process reusing it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+C_SOURCE = r"""
+#include <stdio.h>
+#include <stdlib.h>
+#include <stdint.h>
+#include <time.h>
+/* usage: ref TABLE GOAL DIGITS NTRIALS SPACING MAXSTEPS WALKERS
+   TABLE: uint16 next[state*4+d]; GOAL: uint8 mask; DIGITS: uint8 base-4 digits */
+static void *slurp(const char *p, long *n) {
+  FILE *f = fopen(p, "rb"); fseek(f, 0, SEEK_END); *n = ftell(f); rewind(f);
+  void *b = malloc(*n); if (fread(b, 1, *n, f) != (size_t)*n) exit(3); fclose(f); return b;
+}
+int main(int argc, char **argv) {
+  long nt, ng, nd;
+  const uint16_t *T = slurp(argv[1], &nt); const uint8_t *G = slurp(argv[2], &ng);
+  const uint8_t *D = slurp(argv[3], &nd);
+  long n = atol(argv[4]), spacing = atol(argv[5]), maxs = atol(argv[6]);
+  int W = atoi(argv[7]); uint32_t start = (uint32_t)atol(argv[8]);
+  long total = 0; struct timespec a, b; clock_gettime(CLOCK_MONOTONIC, &a);
+  for (long i0 = 0; i0 < n; i0 += W) {
+    uint32_t s[8]; long p[8], steps[8]; int live[8], m = (n - i0 < W) ? (int)(n - i0) : W;
+    for (int k = 0; k < m; k++) { s[k] = start; p[k] = (i0 + k) * spacing; steps[k] = 0; live[k] = 1; }
+    int alive = m;
+    while (alive) {
+      for (int k = 0; k < m; k++) {
+        if (!live[k]) continue;
+        s[k] = T[(s[k] << 2) | D[p[k] + steps[k]]]; steps[k]++;
+        if (G[s[k]] || steps[k] == maxs) { live[k] = 0; alive--; total += steps[k]; }
+      }
+    }
+  }
+  clock_gettime(CLOCK_MONOTONIC, &b);
+  printf("%ld %.9f\n", total, (b.tv_sec - a.tv_sec) + 1e-9 * (b.tv_nsec - a.tv_nsec));
+  return 0;
+}
+"""
+
+
+def _best(func, repeat):
+    best, out = float("inf"), None
+    for _ in range(repeat):
+        began = time.perf_counter()
+        out = func()
+        best = min(best, time.perf_counter() - began)
+    return best, out
+
+
+def _row(label, steps, seconds, ref):
+    rate = steps / seconds
+    print(f"  {label:52s} {rate / 1e9:8.3f} G/s   x{rate / ref:7.2f}")
+    return rate
+
+
+class PreloadedSource:
+    """The benchmark's digits held in memory (separates kernel time from digit reading)."""
+
+    def __init__(self, digits, name):
+        self._d, self.name = digits, name
+
+    def digits(self, offset, count, base=4):
+        return self._d[offset : offset + count]
+
+
+def c_reference(table4, goal, digits, start, n, spacing, max_steps, walkers):
+    gcc = shutil.which("gcc")
+    if gcc is None:
+        return None
+    with tempfile.TemporaryDirectory() as tmp:
+        tmp = Path(tmp)
+        (tmp / "ref.c").write_text(C_SOURCE)
+        exe = tmp / "ref"
+        subprocess.run(
+            [gcc, "-O3", "-march=native", "-o", str(exe), str(tmp / "ref.c")], check=True
+        )
+        table4.astype(np.uint16).tofile(tmp / "t.bin")
+        goal.astype(np.uint8).tofile(tmp / "g.bin")
+        digits.tofile(tmp / "d.bin")
+        best = None
+        for _ in range(3):
+            out = subprocess.run(
+                [
+                    str(exe),
+                    str(tmp / "t.bin"),
+                    str(tmp / "g.bin"),
+                    str(tmp / "d.bin"),
+                    str(n),
+                    str(spacing),
+                    str(max_steps),
+                    str(walkers),
+                    str(start),
+                ],
+                check=True,
+                capture_output=True,
+                text=True,
+            ).stdout.split()
+            total, secs = int(out[0]), float(out[1])
+            best = (total, secs) if best is None or secs < best[1] else best
+        return best
+
+
+def python_loop(table, goal, digits, start, count):
+    x, tab, g = start, table.tolist(), goal.tolist()
+    ds = digits[:count].tolist()
+    began = time.perf_counter()
+    for d in ds:
+        x = tab[x][d]
+        if g[x]:
+            break
+    return count, time.perf_counter() - began
+
+
+def minigrid_rate(count=20_000):
+    try:
+        import gymnasium as gym
+        import minigrid  # noqa: F401
+    except ImportError:
+        return None
+    env = gym.make("MiniGrid-Empty-16x16-v0")
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    acts = rng.integers(0, 3, count)
+    began = time.perf_counter()
+    for a in acts:
+        _, _, term, trunc, _ = env.step(int(a))
+        if term or trunc:
+            env.reset()
+    return count, time.perf_counter() - began
+
+
+JIT_PROBE = (
+    "import time; t=time.perf_counter();"
+    "import numpy as np;"
+    "from uniplan.worlds import load_world; from uniplan.problem import Problem;"
+    "from uniplan.engine import run, trials;"
+    "from uniplan.plans import RichPlan;"
+    "p=Problem(load_world('maze:5x5:seed=1'));"
+    "run(p, RichPlan('random:seed=1'), 10**6); trials(p, 'random:seed=1', n=8, spacing=10);"
+    "trials(p, 'random:seed=1', n=8, spacing=10, coalesce=True);"
+    "print(time.perf_counter()-t)"
+)
+
+
+def jit_cache_times():
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, NUMBA_CACHE_DIR=tmp)
+        times = []
+        for _ in range(2):
+            out = subprocess.run(
+                [sys.executable, "-c", JIT_PROBE],
+                env=env,
+                check=True,
+                capture_output=True,
+                text=True,
+            )
+            times.append(float(out.stdout.split()[-1]))
+        return times
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--world", default="random:100x100:density=0.28:seed=226")
+    parser.add_argument("--n", type=int, default=1000)
+    parser.add_argument("--spacing", type=int, default=100_000)
+    parser.add_argument("--quick", action="store_true", help="fewer repeats")
+    args = parser.parse_args()
+
+    import numba
+
+    from uniplan.digits import get_source
+    from uniplan.engine import run, trials
+    from uniplan.engine._compile import compile_problem
+    from uniplan.plans import ActionMap, RichPlan
+    from uniplan.problem import Problem
+    from uniplan.worlds import load_world
+
+    repeat = 1 if args.quick else 3
+    world = load_world(args.world)
+    problem = Problem(world)
+    pi = get_source("pi")
+    print(
+        f"world {world.name}: {world.n_states} free cells, start {problem.start_cell}, "
+        f"goal {problem.goal_cells}; numba {numba.__version__}, "
+        f"{numba.config.NUMBA_NUM_THREADS} threads, layer {numba.config.THREADING_LAYER}"
+    )
+    ref_study = trials(problem, pi, n=args.n, spacing=args.spacing)
+    span = int(ref_study.offsets.max() + ref_study.steps.max() + 1)
+    digits = np.ascontiguousarray(pi.digits(0, span, 4))
+    mem = PreloadedSource(digits, "pi")
+    trial_steps = ref_study.total_steps
+    print(f"study: {args.n} trials, {trial_steps:,} trial-steps; {ref_study.summary()}")
+
+    table4 = world.table.astype(np.int64).ravel()
+    c1 = c_reference(
+        table4,
+        problem.goal_mask,
+        digits,
+        problem.start_state,
+        args.n,
+        args.spacing,
+        ref_study.max_steps,
+        1,
+    )
+    ref = c1[0] / c1[1] if c1 else None
+    if c1 and c1[0] != trial_steps:
+        raise SystemExit(f"C reference disagrees: {c1[0]} vs {trial_steps} trial-steps")
+    if ref is None:
+        print("gcc not found: ratios are against the engine's single run")
+    print(f"steps/s (ratio to {'C -O3, one walker' if ref else 'uniplan.engine.run'}):")
+    if c1:
+        _row("C gcc -O3, one walker (1000-trial study)", *c1, ref)
+        c8 = c_reference(
+            table4,
+            problem.goal_mask,
+            digits,
+            problem.start_state,
+            args.n,
+            args.spacing,
+            ref_study.max_steps,
+            8,
+        )
+        _row("C gcc -O3, 8 interleaved walkers, 1 thread", *c8, ref)
+
+    offsets = ref_study.offsets[:40]
+    plans = [RichPlan(mem, int(o)) for o in offsets]
+    secs, results = _best(lambda: [run(problem, pl, 10**7) for pl in plans], repeat)
+    run_steps = sum(r.steps for r in results)
+    ref = ref or run_steps / secs
+    _row(f"uniplan.engine.run, one walker ({len(plans)} runs)", run_steps, secs, ref)
+
+    for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
+        secs, ts = _best(
+            lambda t=threads: trials(problem, mem, n=args.n, spacing=args.spacing, threads=t),
+            repeat,
+        )
+        assert np.array_equal(ts.steps, ref_study.steps), "thread count changed results"
+        _row(f"trials, {threads} thread(s), digits in memory", trial_steps, secs, ref)
+    secs, _ = _best(lambda: trials(problem, pi, n=args.n, spacing=args.spacing), repeat)
+    _row("trials, all threads, digits read from the pi cache", trial_steps, secs, ref)
+    secs, ts = _best(
+        lambda: trials(problem, mem, n=args.n, spacing=args.spacing, coalesce=True), repeat
+    )
+    assert np.array_equal(ts.steps, ref_study.steps) and np.array_equal(
+        ts.visited, ref_study.visited
+    ), "coalescing changed results"
+    _row("trials, coalesced (trial-steps per second)", trial_steps, secs, ref)
+    print(
+        f"  coalescing executed {ts.executed_steps:,} of {trial_steps:,} trial-steps "
+        f"({100 * ts.executed_steps / trial_steps:.1f}%)"
+    )
+
+    _ = compile_problem(problem, ActionMap.identity(4))
+    _row(
+        "pure Python loop",
+        *python_loop(world.table, problem.goal_mask, digits, problem.start_state, 300_000),
+        ref,
+    )
+    mg = minigrid_rate()
+    if mg:
+        _row("MiniGrid env.step (Empty-16x16, random actions)", *mg, ref)
+    else:
+        print("  MiniGrid not installed")
+    first, second = jit_cache_times()
+    print(
+        f"JIT cache: fresh process, empty numba cache {first:.2f} s; "
+        f"second process, cache reused {second:.2f} s"
+    )
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,376 @@
+"""``uniplan run`` (one execution) and ``uniplan trials`` (a study of n offsets).
+
+Imports only typer/rich/stdlib at import time. Planar worlds (``discs:...``, planar
+``.json``/``.toml``) are delegated to :mod:`uniplan.cli._planar`.
+"""
+
+from __future__ import annotations
+
+import enum
+import sys
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from uniplan.cli._common import (
+    JsonOption,
+    handle_errors,
+    parse_cell,
+    print_json,
+    stderr_console,
+    stdout_console,
+)
+
+DEFAULT_MAX_STEPS = 10_000_000  # = uniplan.engine.DEFAULT_MAX_STEPS (kept light here)
+
+
+class PlanKind(str, enum.Enum):
+    rich = "rich"
+    scale_free = "scale-free"
+    dynamic = "dynamic"
+    fixed = "fixed"
+
+
+class Collision(str, enum.Enum):
+    endpoint = "endpoint"
+    segment = "segment"
+
+
+WorldOpt = Annotated[
+    str, typer.Option("--world", help="World file or spec, e.g. maze:25x25:seed=3.")
+]
+StartOpt = Annotated[str | None, typer.Option("--start", help="Start x,y (default: the map's S).")]
+GoalOpt = Annotated[str | None, typer.Option("--goal", help="Goal x,y (default: the map's G).")]
+SourceOpt = Annotated[str, typer.Option("--source", help="Digit source: pi, e, champernowne, ...")]
+MaxStepsOpt = Annotated[
+    int | None, typer.Option("--max-steps", help=f"Budget per run (default {DEFAULT_MAX_STEPS:,}).")
+]
+PlanOpt = Annotated[PlanKind, typer.Option("--plan", help="rich (grids); others: planar worlds.")]
+WOpt = Annotated[float, typer.Option("--w", help="Scale-free weight w (planar).")]
+S0Opt = Annotated[float | None, typer.Option("--s0", help="Unit step s0 (planar).")]
+CollisionOpt = Annotated[Collision, typer.Option("--collision", help="Planar collision test.")]
+RadiusOpt = Annotated[
+    float | None,
+    typer.Option("--goal-radius", help="Goal region radius (planar; grids: cells within R)."),
+]
+SeedOpt = Annotated[int | None, typer.Option("--seed", help="Seed of the random source.")]
+FigureOpt = Annotated[Path | None, typer.Option("--figure", help="Write a PNG figure.")]
+
+
+def _opts(**kw: Any) -> dict[str, Any]:
+    return kw
+
+
+def _load(world_spec: str):
+    from uniplan.worlds import load_world
+    from uniplan.worlds.base import is_discrete_world
+
+    world = load_world(world_spec)
+    return world, is_discrete_world(world)
+
+
+def _source(name: str, seed: int | None):
+    from uniplan.digits import get_source
+
+    return get_source(name) if seed is None else get_source(name, seed=seed)
+
+
+def _problem(world, start: str | None, goal: str | None, goal_radius: float | None):
+    from uniplan.problem import Problem
+
+    start_cell = parse_cell(start, "--start") if start else None
+    goal_cells: Any = parse_cell(goal, "--goal") if goal else None
+    if goal_radius is not None:
+        goal_cells = _goal_disc(world, goal_cells, goal_radius)
+    return Problem(world, start_cell, goal_cells)
+
+
+def _goal_disc(world, centre, radius: float):
+    """Free cells within Euclidean distance ``radius`` of the goal cell."""
+    import numpy as np
+
+    from uniplan.errors import InputError
+
+    if not radius >= 0:
+        raise InputError(f"--goal-radius: expected a non-negative number, got {radius}")
+    if centre is None:
+        marks = getattr(world, "goal_cells", None)
+        if not marks:
+            raise InputError(f"{world.name}: --goal-radius needs --goal or a G mark")
+        centre = marks[0]
+    if not hasattr(world, "cells"):
+        raise InputError(f"{world.name}: --goal-radius needs a grid world")
+    world.state_of(centre, "--goal")
+    cells = world.cells()
+    near = ((cells - np.asarray(centre)) ** 2).sum(axis=1) <= radius * radius
+    return [tuple(int(v) for v in c) for c in cells[near]]
+
+
+def _require_rich(plan: PlanKind) -> None:
+    from uniplan.errors import InputError
+
+    if plan is not PlanKind.rich:
+        raise InputError(f"--plan {plan.value}: discrete worlds take --plan rich only")
+
+
+def _problem_json(problem) -> dict[str, Any]:
+    return {
+        "start": list(problem.start_cell),
+        "goal": [list(c) for c in problem.goal_cells],
+        "n_states": int(problem.world.n_states),
+        "distance": problem.distance,
+    }
+
+
+@handle_errors
+def run_command(
+    world: WorldOpt,
+    source: SourceOpt = "pi",
+    offset: Annotated[int, typer.Option("--offset", min=0, help="Digit position of u_1.")] = 0,
+    start: StartOpt = None,
+    goal: GoalOpt = None,
+    max_steps: MaxStepsOpt = None,
+    plan: PlanOpt = PlanKind.rich,
+    w: WOpt = 1.0,
+    s0: S0Opt = None,
+    collision: CollisionOpt = Collision.endpoint,
+    goal_radius: RadiusOpt = None,
+    seed: SeedOpt = None,
+    figure: FigureOpt = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Run one universal plan until the goal detector fires."""
+    world_obj, discrete = _load(world)
+    if not discrete:
+        from uniplan.cli._planar import run_planar_cli
+
+        return run_planar_cli(
+            world_obj,
+            **_opts(
+                start=start,
+                goal=goal,
+                goal_radius=goal_radius,
+                source=source,
+                seed=seed,
+                offset=offset,
+                max_steps=max_steps,
+                plan=plan.value,
+                w=w,
+                s0=s0,
+                collision=collision.value,
+                as_json=as_json,
+                figure=figure,
+            ),
+        )
+    from uniplan.engine import DEFAULT_MAX_STEPS as budget
+    from uniplan.engine import run
+    from uniplan.plans import RichPlan
+
+    _require_rich(plan)
+    problem = _problem(world_obj, start, goal, goal_radius)
+    result = run(
+        problem,
+        RichPlan(_source(source, seed), offset),
+        budget if max_steps is None else max_steps,
+        record_trajectory=figure is not None,
+    )
+    out = {**result.to_json(), **_problem_json(problem), "plan": "rich", "world": world}
+    if figure is not None:
+        out["figure"] = str(_run_figure(problem, result, figure))
+    if as_json:
+        print_json(out)
+    else:
+        stdout_console().print(
+            f"{world}, {result.source} from digit {offset}: {result.summary()}", highlight=False
+        )
+
+
+def _run_figure(problem, result, path: Path) -> Path:
+    from uniplan.figures.grid import plot_run
+
+    title = f"{result.source} from digit {result.offset}"
+    plot_run(problem, result, title=title, out=path)
+    return path
+
+
+class _Bar:
+    """A rich progress bar on stderr counting finished trials."""
+
+    def __init__(self, n: int, enabled: bool):
+        self.progress = None
+        if enabled:
+            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+            self.progress = Progress(
+                "trials",
+                BarColumn(),
+                MofNCompleteColumn(),
+                TimeElapsedColumn(),
+                console=stderr_console(),
+                transient=True,
+            )
+            self.task = self.progress.add_task("trials", total=n)
+
+    def __enter__(self):
+        if self.progress is not None:
+            self.progress.start()
+        return self
+
+    def __call__(self, finished: int, total: int) -> None:
+        if self.progress is not None:
+            self.progress.update(self.task, completed=finished)
+
+    def __exit__(self, *exc) -> None:
+        if self.progress is not None:
+            self.progress.stop()
+
+
+@handle_errors
+def trials_command(
+    world: WorldOpt,
+    source: SourceOpt = "pi",
+    n: Annotated[int, typer.Option("--n", min=1, help="Number of trials.")] = 1000,
+    spacing: Annotated[
+        int, typer.Option("--spacing", min=0, help="Trial i reads from (i-1)*spacing.")
+    ] = 100_000,
+    start: StartOpt = None,
+    goal: GoalOpt = None,
+    max_steps: MaxStepsOpt = None,
+    plan: PlanOpt = PlanKind.rich,
+    w: WOpt = 1.0,
+    s0: S0Opt = None,
+    collision: CollisionOpt = Collision.endpoint,
+    goal_radius: RadiusOpt = None,
+    seed: SeedOpt = None,
+    threads: Annotated[int | None, typer.Option("--threads", min=1, help="Threads.")] = None,
+    coalesce: Annotated[
+        bool, typer.Option("--coalesce/--no-coalesce", help="Merge trials sharing digits.")
+    ] = False,
+    csv: Annotated[Path | None, typer.Option("--csv", help="Write per-trial CSV.")] = None,
+    out_json: Annotated[Path | None, typer.Option("--out-json", help="Write JSON.")] = None,
+    parquet: Annotated[Path | None, typer.Option("--parquet", help="Write Parquet.")] = None,
+    figure: FigureOpt = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Run a study: trial i applies the plan read from digit (i-1)*spacing."""
+    world_obj, discrete = _load(world)
+    if not discrete:
+        from uniplan.cli._planar import trials_planar_cli
+
+        return trials_planar_cli(
+            world_obj,
+            **_opts(
+                start=start,
+                goal=goal,
+                goal_radius=goal_radius,
+                source=source,
+                seed=seed,
+                n=n,
+                spacing=spacing,
+                max_steps=max_steps,
+                plan=plan.value,
+                w=w,
+                s0=s0,
+                collision=collision.value,
+                threads=threads,
+                as_json=as_json,
+                figure=figure,
+                csv=csv,
+            ),
+        )
+    from uniplan.engine import DEFAULT_MAX_STEPS as budget
+    from uniplan.engine import TrialsInterrupted, trials
+
+    _require_rich(plan)
+    problem = _problem(world_obj, start, goal, goal_radius)
+    src = _source(source, seed)
+    interrupted = False
+    with _Bar(n, enabled=sys.stderr.isatty()) as bar:
+        try:
+            result = trials(
+                problem,
+                src,
+                n=n,
+                spacing=spacing,
+                max_steps=budget if max_steps is None else max_steps,
+                threads=threads,
+                progress=bar,
+                coalesce=coalesce,
+            )
+        except TrialsInterrupted as exc:
+            result, interrupted = exc.partial, True
+    _report_trials(problem, result, world, csv, out_json, parquet, figure, as_json)
+    if interrupted:
+        stderr_console().print(
+            f"interrupted: {len(result)} of {n} trials had finished", highlight=False
+        )
+        raise typer.Exit(code=130)
+
+
+def _report_trials(problem, result, world, csv, out_json, parquet, figure, as_json) -> None:
+    import json
+
+    out = {**result.to_json(), **_problem_json(problem), "plan": "rich", "world": world}
+    if csv is not None:
+        out["csv"] = str(result.to_csv(csv))
+    if parquet is not None:
+        out["parquet"] = str(result.to_parquet(parquet))
+    if figure is not None and len(result):
+        from uniplan.figures.grid import plot_steps_hist
+
+        plot_steps_hist(result, title=f"{result.source} on {world}", out=figure)
+        out["figure"] = str(figure)
+    if out_json is not None:
+        from uniplan.errors import InputError
+
+        try:
+            out_json.write_text(json.dumps(out) + "\n", encoding="utf-8")
+        except OSError as exc:
+            raise InputError(f"{out_json}: cannot write ({exc.strerror})") from None
+        out["out_json"] = str(out_json)
+    if as_json:
+        print_json(out)
+    else:
+        _print_table(result, world)
+
+
+def _print_table(result, world: str) -> None:
+    from rich.table import Table
+
+    s = result.summary()
+    console = stdout_console()
+    if len(result) <= 30:
+        table = Table(title=f"{result.source} on {world}")
+        for col in ("trial", "offset", "steps", "reached", "visited"):
+            table.add_column(col, justify="right")
+        for i, rec in enumerate(result.records(), 1):
+            steps = "-" if rec["steps"] is None else f"{rec['steps']:,}"
+            table.add_row(
+                str(i), f"{rec['offset']:,}", steps, str(rec["reached"]), f"{rec['visited']:,}"
+            )
+        console.print(table)
+    table = Table(title=f"summary: {result.source} on {world}, {s.n} trials")
+    table.add_column("statistic")
+    table.add_column("steps", justify="right")
+
+    def fmt(v):
+        return "-" if v is None else f"{v:,.1f}" if isinstance(v, float) else f"{v:,}"
+
+    rows = [
+        ("reached", f"{s.n_reached} of {s.n}"),
+        ("mean", fmt(s.mean)),
+        (f"{round(100 * s.ci_level)}% CI of mean", f"{fmt(s.ci_low)} .. {fmt(s.ci_high)}"),
+        ("median", fmt(s.median)),
+        ("min", fmt(s.min)),
+        ("max", fmt(s.max)),
+    ]
+    rows += [(k, fmt(v)) for k, v in s.quantiles.items()]
+    for row in rows:
+        table.add_row(*row)
+    console.print(table)
+
+
+def register(app: typer.Typer) -> None:
+    app.command("run")(run_command)
+    app.command("trials")(trials_command)
