@@ -31,6 +31,7 @@ _COMMAND_MODULES = [
     "bench_cmd",
     "study_cmd",
     "world_cmd",
+    "run_cmd",
 ]
 
 
