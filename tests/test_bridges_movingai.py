@@ -92,3 +92,12 @@ def test_real_room_map_with_two_regions_reports_unsolvable(movingai_dir):
     assert len(bench.results) > 100
     assert all(r.steps == () for r in bench.results)
     assert all(r.optimal4 >= r.scenario.optimal8 - 1e-6 for r in bench.results if r.solvable)
+
+
+def test_json_round_trip(tmp_path):
+    from uniplan.bridges.movingai import MovingAIBench
+
+    bench = run_bench(_folder(tmp_path), n_offsets=2, spacing=1000, per_bucket=None)
+    again = MovingAIBench.from_json(bench.to_json())
+    assert again.to_json()["by_map"] == bench.to_json()["by_map"]
+    assert [b["buckets"] for b in bench.by_bucket_band()] == ["0-4"]

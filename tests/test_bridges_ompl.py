@@ -54,3 +54,11 @@ def test_bad_input():
         run_ompl(geometry, (0.05, 0.95), seed=0)
     with pytest.raises(InputError, match="plan"):
         run_uniplan(PlanarProblem(load_planar_world(WORLD)), "spiral")
+
+
+def test_markdown_table():
+    from uniplan.bridges.ompl import markdown_table
+
+    table = compare_worlds([load_planar_world(WORLD)], n=1, max_steps=50_000)
+    text = markdown_table(table)
+    assert "| RRTConnect | 100% |" in text and text.count("\n|") >= 8

@@ -175,6 +175,37 @@ class MovingAIBench:
     wall_time: float = 0.0
     params: dict = field(default_factory=dict)
 
+    @classmethod
+    def from_json(cls, data: dict[str, Any]) -> MovingAIBench:
+        """Rebuild a bench from :meth:`to_json` output (e.g. to redraw its figure)."""
+        results = []
+        for sc in data["scenarios"]:
+            scenario = Scenario(
+                sc["scen"],
+                sc["line"],
+                sc["bucket"],
+                sc["map"],
+                0,
+                0,
+                tuple(sc["start"]),
+                tuple(sc["goal"]),
+                sc["optimal8"],
+            )
+            offsets = tuple(r["offset"] for r in sc["runs"])
+            steps = tuple(-1 if r["steps"] is None else r["steps"] for r in sc["runs"])
+            results.append(ScenarioResult(scenario, sc["optimal4"], offsets, steps))
+        return cls(
+            data["folder"],
+            data["source"],
+            data["spacing"],
+            data["max_steps"],
+            tuple(results),
+            data["unsolvable_scenarios"],
+            data["interrupted"],
+            data["wall_time"],
+            data.get("params", {}),
+        )
+
     def by_bucket(self) -> list[BucketSummary]:
         """One summary per (map, bucket), maps in name order, buckets ascending."""
         groups: dict[tuple[str, int], list[ScenarioResult]] = {}
@@ -191,6 +222,22 @@ class MovingAIBench:
                 groups.setdefault(r.scenario.map_name, []).append(r)
         return [_summarise((name, -1), groups[name]) for name in sorted(groups)]
 
+    def by_bucket_band(self, edges: Sequence[int] = (0, 5, 10, 25, 50, 100)) -> list[dict]:
+        """steps / d_4 over all maps for bucket bands [edges[i], edges[i+1])."""
+        bands = []
+        for i, lo in enumerate(edges):
+            hi = edges[i + 1] if i + 1 < len(edges) else None
+            mine = [
+                r
+                for r in self.results
+                if r.solvable and r.scenario.bucket >= lo and (hi is None or r.scenario.bucket < hi)
+            ]
+            if mine:
+                label = f"{lo}-{hi - 1}" if hi is not None else f">= {lo}"
+                summary = _summarise(("all", lo), mine).to_json()
+                bands.append({"buckets": label, **summary})
+        return bands
+
     def to_json(self) -> dict[str, Any]:
         return {
             "folder": self.folder,
@@ -203,6 +250,7 @@ class MovingAIBench:
             "params": self.params,
             "by_map": [s.to_json() for s in self.by_map()],
             "by_bucket": [s.to_json() for s in self.by_bucket()],
+            "by_bucket_band": self.by_bucket_band(),
             "scenarios": [r.to_json() for r in self.results],
         }
 

@@ -34,6 +34,7 @@ __all__ = [
     "MethodRun",
     "compare",
     "compare_worlds",
+    "markdown_table",
     "ompl_available",
     "run_ompl",
     "run_uniplan",
@@ -313,3 +314,29 @@ def compare_worlds(
         "ompl_validity_resolution": "OMPL default (1% of the space's maximum extent)",
         "worlds": out,
     }
+
+
+def markdown_table(table: dict[str, Any]) -> str:
+    """The :func:`compare_worlds` result as Markdown (one table per world), for reports."""
+
+    def fmt(value: Any, spec: str) -> str:
+        return "-" if value is None else format(value, spec)
+
+    lines = []
+    for world in table["worlds"]:
+        lines += [
+            f"**{world['world']}**, start {tuple(world['start'])}, goal ball "
+            f"B({tuple(world['goal'])}, {world['goal_radius']:g}), {table['n']} runs per method",
+            "",
+            "| method | success | median checks / steps | mean | median wall ms | "
+            "median path length |",
+            "|---|---:|---:|---:|---:|---:|",
+        ]
+        for r in world["rows"]:
+            lines.append(
+                f"| {r['method']} | {r['success_rate']:.0%} | {fmt(r['median_checks'], ',.0f')} "
+                f"| {fmt(r['mean_checks'], ',.0f')} | {r['median_wall_ms']:.2f} "
+                f"| {fmt(r['median_path_length'], '.2f')} |"
+            )
+        lines.append("")
+    return "\n".join(lines)

@@ -34,7 +34,7 @@ def _family(map_name: str) -> str:
 
 def movingai_figure(bench: Any, out: str | Path | None = None) -> Figure:
     """Moving AI results (a :class:`uniplan.bridges.movingai.MovingAIBench`)."""
-    fig = Figure(figsize=(11.0, 4.2))
+    fig = Figure(figsize=(11.0, 4.6), layout="constrained")
     ax_runs, ax_buckets = fig.subplots(1, 2)
     for family, colour in _FAMILY_COLOURS.items():
         d4, steps = [], []
