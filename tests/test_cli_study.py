@@ -102,3 +102,31 @@ def test_reproduce_only_one_quick_study(tmp_path):
     assert rows[0]["study"] == "discs-dynamic" and rows[0]["paper_mean"] == "741.7"
     result = runner.invoke(app, ["reproduce", "--only", "nope", "--out", str(out)])
     assert result.exit_code == 2 and "unknown study" in result.stderr
+
+
+def test_run_with_scheduler_address(tmp_path, spec_file):
+    distributed = pytest.importorskip("distributed")
+    db_local, db_dask = tmp_path / "l.sqlite", tmp_path / "d.sqlite"
+    assert (
+        runner.invoke(app, ["study", "run", str(spec_file), "--db", str(db_local)]).exit_code == 0
+    )
+    with distributed.LocalCluster(
+        n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+    ) as cluster:
+        args = ["study", "run", str(spec_file), "--db", str(db_dask), "--json",
+                "--scheduler", cluster.scheduler_address]  # fmt: skip
+        result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["executor"] == "dask"
+    out = [tmp_path / "l.csv", tmp_path / "d.csv"]
+    for db, path in zip((db_local, db_dask), out, strict=True):
+        runner.invoke(app, ["study", "export", str(db), "--out", str(path)])
+    assert out[0].read_text() == out[1].read_text()
+
+
+def test_unreachable_scheduler_is_a_clean_error(spec_file, tmp_path):
+    pytest.importorskip("distributed")
+    args = ["study", "run", str(spec_file), "--db", str(tmp_path / "x.sqlite"),
+            "--scheduler", "tcp://127.0.0.1:9"]  # fmt: skip
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2 and "cannot reach the Dask scheduler" in result.stderr

@@ -36,7 +36,7 @@ def run_on_dask(
     own = client is None
     if own:
         try:
-            client = Client(scheduler, timeout="20s")
+            client = Client(scheduler, timeout="10s")
         except (OSError, TimeoutError, ValueError) as exc:
             raise InputError(f"cannot reach the Dask scheduler at {scheduler!r}: {exc}") from None
     futures = [client.submit(run_task, task, pure=False) for task in tasks]
