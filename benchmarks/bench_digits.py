@@ -109,24 +109,44 @@ def _radix_conversion(ndigits: int) -> dict:
     return {"digits": len(a), "gmpy2_s": gmpy2_s, "flint_s": flint_s}
 
 
-def run(count: int, threads: int, mpmath_count: int) -> dict:
+def _raw_and_cold(filled: int, bits: int, threads: int, repeat: int, cache: str) -> dict:
+    """Alternate raw and cold runs (ABBA order, against drift); keep every time."""
+    env = dict(os.environ, UNIPLAN_THREADS=str(threads))
+    raws, colds, phases = [], [], {}
+    for i in range(repeat):
+        for step in ("raw", "cold") if i % 2 == 0 else ("cold", "raw"):
+            if step == "raw":
+                raws.append(float(_python(_RAW, bits, threads, env=env)))
+                continue
+            for name in os.listdir(cache):  # empty cache for every cold run
+                os.unlink(os.path.join(cache, name))
+            cold = json.loads(_python(_COLD, filled, cache, env=env))
+            assert cold["head"] == "30210033312222020", cold["head"]
+            colds.append(cold["cold"])
+            phases = cold["phases"]
+    return {
+        "raw_flint_s": min(raws),
+        "cold_s": min(colds),
+        "raw_all_s": raws,
+        "cold_all_s": colds,
+        "cold_phases": phases,
+        "cold_ratio": min(colds) / min(raws),
+    }
+
+
+def run(count: int, threads: int, mpmath_count: int, repeat: int) -> dict:
     """All measurements; times in seconds."""
     env = dict(os.environ, UNIPLAN_THREADS=str(threads))
     filled = count + 2 * WARM_COUNT
     bits = 2 * (filled - 1)  # base-4 digits after the integer digit 3
     result: dict = {"count": count, "filled": filled, "threads": threads, "bits": bits}
-    result["raw_flint_s"] = float(_python(_RAW, bits, threads, env=env))
     with tempfile.TemporaryDirectory(prefix="uniplan-bench-") as cache:
-        cold = json.loads(_python(_COLD, filled, cache, env=env))
-        assert cold["head"] == "30210033312222020", cold["head"]
-        result.update(cold_s=cold["cold"], cold_phases=cold["phases"])
-        result["cold_ratio"] = cold["cold"] / result["raw_flint_s"]
+        result.update(_raw_and_cold(filled, bits, threads, repeat, cache))
         warm = json.loads(_python(_WARM, count, WARM_COUNT, cache, env=env))
         result.update({f"warm_{k}_s": v for k, v in warm.items()})
     mp_s = float(_python(_MPMATH, mpmath_count))
-    ours = json.loads(
-        _python(_COLD, mpmath_count, tempfile.mkdtemp(prefix="uniplan-bench-"), env=env)
-    )["cold"]
+    with tempfile.TemporaryDirectory(prefix="uniplan-bench-") as cache:
+        ours = json.loads(_python(_COLD, mpmath_count, cache, env=env))["cold"]
     result.update(
         mpmath_count=mpmath_count,
         mpmath_digits_per_s=mpmath_count / mp_s,
@@ -134,6 +154,7 @@ def run(count: int, threads: int, mpmath_count: int) -> dict:
         uniplan_warm_digits_per_s=WARM_COUNT / result["warm_median_s"],
     )
     result["radix_conversion"] = _radix_conversion(min(count, 10**7))
+    result["load_average"] = os.getloadavg()[0]
     return result
 
 
@@ -145,9 +166,12 @@ def report(r: dict) -> str:
         [
             f"pi, base 4, N = {r['count']:,}; cold fill {r['filled']:,} digits "
             f"({r['bits']:,} bits), {r['threads']} thread(s)",
-            f"  raw python-flint arb.pi()     {r['raw_flint_s']:8.2f} s",
-            f"  uniplan cold (empty cache)    {r['cold_s']:8.2f} s   ratio {r['cold_ratio']:.3f}"
-            f"  (goal <= 1.1)   [{phases}]",
+            f"  raw python-flint arb.pi()     {r['raw_flint_s']:8.2f} s   (min of "
+            f"{', '.join(f'{t:.1f}' for t in r['raw_all_s'])})",
+            f"  uniplan cold (empty cache)    {r['cold_s']:8.2f} s   (min of "
+            f"{', '.join(f'{t:.1f}' for t in r['cold_all_s'])})",
+            f"  cold / raw                    {r['cold_ratio']:8.3f}     (goal <= 1.1)  "
+            f"last cold run: {phases}",
             f"  warm read 10^6 at offset N    first {r['warm_first_s'] * 1e3:.2f} ms, "
             f"median {r['warm_median_s'] * 1e3:.3f} ms, min {r['warm_min_s'] * 1e3:.3f} ms"
             "  (goal <= 5 ms)",
@@ -158,6 +182,8 @@ def report(r: dict) -> str:
             f"({r['uniplan_warm_digits_per_s'] / r['mpmath_digits_per_s']:.0f}x)",
             f"  radix conversion of a {rc['digits']:,}-digit integer to base 10: "
             f"gmpy2 {rc['gmpy2_s']:.2f} s, python-flint {rc['flint_s']:.2f} s",
+            f"  (1-minute load average at the end: {r['load_average']:.1f} on "
+            f"{os.cpu_count()} cores)",
         ]
     )
 
@@ -167,9 +193,10 @@ def main() -> None:
     parser.add_argument("--digits", type=int, default=10**8, help="N (default 10^8)")
     parser.add_argument("--threads", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--mpmath-digits", type=int, default=10**7)
+    parser.add_argument("--repeat", type=int, default=2, help="raw/cold pairs (min is kept)")
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     args = parser.parse_args()
-    result = run(args.digits, args.threads, min(args.mpmath_digits, args.digits))
+    result = run(args.digits, args.threads, min(args.mpmath_digits, args.digits), args.repeat)
     print(json.dumps(result) if args.json else report(result))
 
 

@@ -261,3 +261,10 @@ def test_count_zero_and_numpy_ints():
     src = get_source("pi")
     assert src.digits(10, 0).size == 0
     np.testing.assert_array_equal(src.digits(np.int64(3), np.int32(5)), src.digits(3, 5))
+
+
+def test_offsets_beyond_the_cache_limit_are_refused_before_computing():
+    with pytest.raises(DigitSourceError, match="more than the limit"):
+        get_source("pi").digits(10**10, 5, base=4)
+    with pytest.raises(DigitSourceError, match="more than the limit"):
+        get_source("e").digits(2 * 10**9, 5, base=10)

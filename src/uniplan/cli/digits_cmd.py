@@ -43,7 +43,12 @@ def _cache_dir(cache_dir: Path | None) -> Iterator[None]:
 
 
 class _Spinner:
-    """Progress listener: a spinner on stderr while a long step runs, then its time."""
+    """Progress listener: a spinner on stderr while a long step runs, then its time.
+
+    On a terminal the step shows as a spinner line (FLINT holds the GIL during one big
+    computation, so the spinner may pause, but the line stays up); elsewhere (logs,
+    pipes) the step is announced by a plain line. Either way its duration follows.
+    """
 
     def __init__(self) -> None:
         self.console = stderr_console()
@@ -52,8 +57,11 @@ class _Spinner:
     def __call__(self, phase: str, message: str, seconds: float | None) -> None:
         if phase == "start":
             self._stop()
-            self.status = self.console.status(f"{message} ...")
-            self.status.start()
+            if self.console.is_terminal:
+                self.status = self.console.status(f"{message} ...")
+                self.status.start()
+            else:
+                self.console.print(f"{message} ...", highlight=False)
         elif phase in ("end", "abort"):
             self._stop()
             verb = "done" if phase == "end" else "interrupted"

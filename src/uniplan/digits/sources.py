@@ -194,7 +194,8 @@ class ConstantSource(DigitSource):
 
             buf = self._read_bits(byte0, byte1, grow)
             return unpack_bits(buf, first * k - 8 * byte0, stop - first, k)
-        self._check_size(self._bits_bytes(stop, base), f"{stop:,} base-{base} digits")
+        needed = max(self._bits_bytes(stop, base), stop)  # bits file, digits file
+        self._check_size(needed, f"{stop:,} base-{base} fractional digits")
         limits = (MIN_CACHE_BYTES * 2, MAX_CACHE_BYTES)
         builder = self._radix_builder(base)
         return np.array(self.cache.read(self.name, base, first, stop, builder, limits, grow))
