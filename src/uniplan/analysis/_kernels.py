@@ -1,0 +1,324 @@
+"""Private numba kernels of the theory tools (array-in/array-out, no validation).
+
+Every kernel has a slow, obviously correct reference in ``tests/naive_theory.py`` and a
+test comparing the two. The transition table is ``table[x, u] = f(x, u)`` (any unsigned
+integer dtype); states are ``int64`` inside the kernels.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+# --------------------------------------------------------------------------------------
+# Words applied to sets of states
+# --------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def apply_word(table, states, word):
+    """``x . w`` for every ``x`` in ``states`` (duplicates kept, order kept)."""
+    out = np.empty(states.size, dtype=np.int64)
+    for i in range(states.size):
+        s = np.int64(states[i])
+        for j in range(word.size):
+            s = np.int64(table[s, word[j]])
+        out[i] = s
+    return out
+
+
+@njit(cache=True)
+def shortest_word_to_mask(table, source, mask):
+    """Shortest word leading ``source`` into a state ``t != source`` with ``mask[t]``.
+
+    Returns ``(target, word)``; ``target = -1`` (and an empty word) when no such state
+    is reachable. Breadth-first search in the graph of ``f``.
+    """
+    n, k = table.shape
+    parent = np.full(n, -1, dtype=np.int64)
+    via = np.zeros(n, dtype=np.uint8)
+    queue = np.empty(n, dtype=np.int64)
+    parent[source] = source
+    queue[0] = source
+    head, tail = 0, 1
+    target = -1
+    while head < tail and target < 0:
+        x = queue[head]
+        head += 1
+        for a in range(k):
+            y = np.int64(table[x, a])
+            if parent[y] >= 0:
+                continue
+            parent[y] = x
+            via[y] = a
+            if mask[y]:
+                target = y
+                break
+            queue[tail] = y
+            tail += 1
+    if target < 0:
+        return -1, np.empty(0, dtype=np.uint8)
+    length = 0
+    y = target
+    while y != source:
+        length += 1
+        y = parent[y]
+    word = np.empty(length, dtype=np.uint8)
+    y = target
+    for i in range(length - 1, -1, -1):
+        word[i] = via[y]
+        y = parent[y]
+    return target, word
+
+
+# --------------------------------------------------------------------------------------
+# Pair search (merging two or more candidate pairs), with an open-addressing hash set
+# --------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def _hash_slot(keys, key):
+    mask = keys.size - 1
+    h = (key * np.int64(0x9E3779B97F4A7C15)) & mask
+    while keys[h] != -1 and keys[h] != key:
+        h = (h + 1) & mask
+    return h
+
+
+@njit(cache=True)
+def pair_merge_word(table, ps, qs, max_pairs):
+    """Shortest word merging one of the pairs ``(ps[i], qs[i])``: ``p . w = q . w``.
+
+    Multi-source breadth-first search over unordered pairs of states, stopping at the
+    first merge, so the word is the shortest over all given pairs (Eppstein's greedy
+    step). At most ``max_pairs`` pairs are stored. Returns ``(source_index, word,
+    status)`` with status 0 = found, 1 = no pair can ever merge, 2 = budget exceeded.
+    """
+    n, k = table.shape
+    cap = 1
+    while cap < 2 * max_pairs:
+        cap *= 2
+    keys = np.full(cap, -1, dtype=np.int64)
+    qkey = np.empty(max_pairs, dtype=np.int64)
+    qparent = np.empty(max_pairs, dtype=np.int64)
+    qvia = np.empty(max_pairs, dtype=np.uint8)
+    tail = 0
+    for i in range(ps.size):
+        p, q = np.int64(ps[i]), np.int64(qs[i])
+        if p == q:
+            return i, np.empty(0, dtype=np.uint8), 0
+        key = min(p, q) * n + max(p, q)
+        h = _hash_slot(keys, key)
+        if keys[h] == -1 and tail < max_pairs:
+            keys[h] = key
+            qkey[tail] = key
+            qparent[tail] = -1 - i
+            tail += 1
+    head = 0
+    found = -1
+    last_a = 0
+    while head < tail and found < 0:
+        key = qkey[head]
+        p, q = key // n, key % n
+        for a in range(k):
+            x, y = np.int64(table[p, a]), np.int64(table[q, a])
+            if x == y:
+                found = head
+                last_a = a
+                break
+            nkey = min(x, y) * n + max(x, y)
+            h = _hash_slot(keys, nkey)
+            if keys[h] != -1:
+                continue
+            if tail == max_pairs:
+                return -1, np.empty(0, dtype=np.uint8), 2
+            keys[h] = nkey
+            qkey[tail] = nkey
+            qparent[tail] = head
+            qvia[tail] = a
+            tail += 1
+        head += 1
+    if found < 0:
+        return -1, np.empty(0, dtype=np.uint8), 1
+    length = 1
+    i = found
+    while qparent[i] >= 0:
+        length += 1
+        i = qparent[i]
+    word = np.empty(length, dtype=np.uint8)
+    word[length - 1] = last_a
+    i = found
+    pos = length - 2
+    while qparent[i] >= 0:
+        word[pos] = qvia[i]
+        pos -= 1
+        i = qparent[i]
+    return -1 - qparent[i], word, 0
+
+
+# --------------------------------------------------------------------------------------
+# Exact shortest synchronizing word: breadth-first search over subsets (n <= ~22)
+# --------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def subset_bfs(table):
+    """Shortest synchronizing word by BFS over subsets of X encoded as bit masks.
+
+    Returns the word (uint8) and a flag: True when found, False when the automaton is
+    not synchronizing.
+    """
+    n, k = table.shape
+    full = (np.int64(1) << n) - 1
+    size = np.int64(1) << n
+    parent = np.full(size, -1, dtype=np.int64)
+    via = np.zeros(size, dtype=np.uint8)
+    queue = np.empty(size, dtype=np.int64)
+    parent[full] = full
+    queue[0] = full
+    head, tail = 0, 1
+    found = -1
+    if n == 1:
+        found = full
+    while head < tail and found < 0:
+        m = queue[head]
+        head += 1
+        for a in range(k):
+            image = np.int64(0)
+            rest = m
+            while rest:
+                low = rest & -rest
+                bit = 0
+                while (np.int64(1) << bit) != low:
+                    bit += 1
+                image |= np.int64(1) << np.int64(table[bit, a])
+                rest ^= low
+            if parent[image] >= 0:
+                continue
+            parent[image] = m
+            via[image] = a
+            if image & (image - 1) == 0:
+                found = image
+                break
+            queue[tail] = image
+            tail += 1
+    if found < 0:
+        return np.empty(0, dtype=np.uint8), False
+    length = 0
+    m = found
+    while m != full:
+        length += 1
+        m = parent[m]
+    word = np.empty(length, dtype=np.uint8)
+    m = found
+    for i in range(length - 1, -1, -1):
+        word[i] = via[m]
+        m = parent[m]
+    return word, True
+
+
+# --------------------------------------------------------------------------------------
+# Learning optimal plans (Section 5): one pass of the universal plan
+# --------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def learn_scan(table, goal_mask, init_state, actions, t0, carry):
+    """Run ``actions`` (steps ``t0 + 1 ...``) until the recorded plan improves.
+
+    ``carry = [state, last_init, best]``: the current state, the step of the last visit
+    to x_I (-1 while not recording) and the best recorded length (-1 for none); it is
+    updated in place. Returns ``(consumed, length, step)``: the number of actions used,
+    and the new best length and the step it was recorded at (-1, -1 when the chunk ended
+    without an improvement).
+    """
+    s = carry[0]
+    last_init = carry[1]
+    best = carry[2]
+    for i in range(actions.size):
+        t = t0 + i + 1
+        s = np.int64(table[s, actions[i]])
+        if s == init_state:
+            last_init = t
+        elif goal_mask[s] and last_init >= 0:
+            length = t - last_init
+            last_init = -1
+            if best < 0 or length < best:
+                carry[0], carry[1], carry[2] = s, last_init, length
+                return i + 1, length, t
+    carry[0], carry[1], carry[2] = s, last_init, best
+    return actions.size, -1, -1
+
+
+# --------------------------------------------------------------------------------------
+# Digit statistics
+# --------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def word_counts(digits, base, k):
+    """Overlapping k-word counts and the prefix length by which all b^k words appeared.
+
+    Word codes read the word as a base-b numeral (first digit most significant).
+    Returns ``(counts, complete_at)``; ``complete_at = -1`` when some word is missing.
+    """
+    n_words = np.int64(base) ** k
+    counts = np.zeros(n_words, dtype=np.int64)
+    code = np.int64(0)
+    distinct = np.int64(0)
+    complete_at = np.int64(-1)
+    for i in range(digits.size):
+        code = (code * base + np.int64(digits[i])) % n_words
+        if i + 1 < k:
+            continue
+        if counts[code] == 0:
+            distinct += 1
+            if distinct == n_words:
+                complete_at = i + 1
+        counts[code] += 1
+    return counts, complete_at
+
+
+# --------------------------------------------------------------------------------------
+# Reachability (which states can reach the goal set at all)
+# --------------------------------------------------------------------------------------
+
+
+@njit(cache=True)
+def can_reach(table, goal_mask):
+    """Mask of the states from which some word leads into the goal set.
+
+    Breadth-first search backwards from the goal over the reversed graph of ``f``
+    (stored as compressed rows built here).
+    """
+    n, k = table.shape
+    indeg = np.zeros(n + 1, dtype=np.int64)
+    for x in range(n):
+        for a in range(k):
+            indeg[np.int64(table[x, a]) + 1] += 1
+    start = np.cumsum(indeg)
+    fill = start[:-1].copy()
+    preds = np.empty(n * k, dtype=np.int64)
+    for x in range(n):
+        for a in range(k):
+            y = np.int64(table[x, a])
+            preds[fill[y]] = x
+            fill[y] += 1
+    seen = goal_mask.copy()
+    queue = np.empty(n, dtype=np.int64)
+    tail = 0
+    for x in range(n):
+        if seen[x]:
+            queue[tail] = x
+            tail += 1
+    head = 0
+    while head < tail:
+        y = queue[head]
+        head += 1
+        for j in range(start[y], start[y + 1]):
+            x = preds[j]
+            if not seen[x]:
+                seen[x] = True
+                queue[tail] = x
+                tail += 1
+    return seen

@@ -1,0 +1,255 @@
+"""Universality certificates: does a finite plan prefix solve a world from every start?
+
+For a world (X, U, f), a goal set X_G and the first N actions u_1 .. u_N of a plan, we
+compute exactly, for every start x_I in X,
+
+* the hitting time: the first step t with x_I . u_1..u_t in X_G (0 when x_I is in X_G);
+* the cover time: the first step by which every state of X has been visited.
+
+The prefix is *universal* for the world when every start hits X_G within N steps, and
+*covering* when every start covers X within N steps.
+
+Algorithm (all starts at once, with merging). Two trajectories that stand on the same
+state at the same step coincide forever after. We keep one *class* per distinct current
+state (the classes collapse quickly: a plan synchronizes the world after a few thousand
+steps on a 100x100 grid), and per class a linked list of the starts that have not yet
+hit X_G: when the class steps into X_G, they all get the current step. The cost is one
+table load per class and step instead of per start.
+
+Cover times need each start's own visited set, which differ between starts of one
+class. The starts are the leaves of a binary *merge tree*: when two classes meet, a new
+node joins their roots. Each node stores the bit set of states visited by every start
+below it (the intersection). When a class visits state z, we descend from its root only
+into subtrees whose bit set lacks z, mark z there, and count it for each leaf reached;
+a leaf's count reaching |X| gives its cover time. Every (node, state) pair is marked at
+most once, so cover times cost O(|X|^2) bit operations overall (the tree has at most
+2|X| nodes; 12 MB of bits for 7000 states), on top of the per-step work.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from uniplan.analysis import _certify_kernels as ck
+from uniplan.analysis import _kernels
+from uniplan.analysis._inputs import (
+    action_chunks,
+    cell_of,
+    check_count,
+    goal_mask_of,
+    plan_meta,
+    table_of,
+)
+from uniplan.errors import UnreachableGoalError
+
+__all__ = ["MAX_COVER_STATES", "MAX_LENGTH", "Certificate", "CertificateOutcome", "certify"]
+
+#: Largest prefix length accepted.
+MAX_LENGTH = 10**11
+#: Cover times are tracked up to this many states (2|X|^2 bits of merge-tree memory).
+MAX_COVER_STATES = 40_000
+
+
+class CertificateOutcome(enum.StrEnum):
+    """Whether the prefix solves the world from every start."""
+
+    UNIVERSAL = "universal"
+    NOT_UNIVERSAL = "not_universal"
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """Exact hitting and cover times of a plan prefix from every start state.
+
+    Attributes
+    ----------
+    hit : numpy.ndarray
+        Hitting time of X_G per start state (int64, -1 when not within the prefix).
+    cover : numpy.ndarray or None
+        Cover time of X per start (-1 when not within the prefix); None when not tracked.
+    length : int
+        N, the prefix length.
+    steps_simulated : int
+        Steps actually simulated (the run stops once every start is decided).
+    synchronized_at : int or None
+        First step at which all trajectories had merged (the prefix up to there is a
+        synchronizing word), if that happened within the simulated steps.
+    """
+
+    hit: np.ndarray = field(repr=False)
+    cover: np.ndarray | None = field(repr=False)
+    length: int
+    steps_simulated: int
+    synchronized_at: int | None
+    classes_left: int
+    world: Any = field(repr=False)
+    meta: dict = field(default_factory=dict)
+
+    @property
+    def universal(self) -> bool:
+        """Every start hits X_G within N steps."""
+        return bool((self.hit >= 0).all())
+
+    @property
+    def outcome(self) -> CertificateOutcome:
+        """UNIVERSAL or NOT_UNIVERSAL."""
+        return CertificateOutcome.UNIVERSAL if self.universal else CertificateOutcome.NOT_UNIVERSAL
+
+    @property
+    def covering(self) -> bool | None:
+        """Every start visits all of X within N steps (None when not tracked)."""
+        return None if self.cover is None else bool((self.cover >= 0).all())
+
+    def _worst(self, times: np.ndarray) -> tuple[int, int | None]:
+        missing = np.flatnonzero(times < 0)
+        if missing.size:
+            return int(missing[0]), None
+        s = int(np.argmax(times))
+        return s, int(times[s])
+
+    def summary(self) -> str:
+        """One human line."""
+        data = self.to_json()
+        text = (
+            f"{self.outcome.value}: {data['n_reached']}/{data['n_starts']} starts reach the goal "
+            f"within {self.length} steps; worst start {data['worst_start']}"
+        )
+        if self.universal:
+            text += f" ({data['worst_hit']} steps), mean {data['mean_hit']:.1f}"
+        if self.cover is not None:
+            text += f"; covering: {self.covering}"
+        return text
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON keys of ``uniplan certify`` (DESIGN.md, Interfaces)."""
+        worst, worst_hit = self._worst(self.hit)
+        reached = self.hit[self.hit >= 0]
+        out: dict[str, Any] = {
+            "universal": self.universal,
+            "outcome": self.outcome.value,
+            "worst_start": cell_of(self.world, worst),
+            "worst_hit": worst_hit,
+            "mean_hit": float(reached.mean()) if reached.size else None,
+            "median_hit": float(np.median(reached)) if reached.size else None,
+            "n_starts": int(self.hit.size),
+            "n_reached": int(reached.size),
+            "length": self.length,
+            "steps_simulated": self.steps_simulated,
+            "synchronized_at": self.synchronized_at,
+            "classes_left": self.classes_left,
+        }
+        out.update(self._cover_json())
+        out.update(self.meta)
+        return out
+
+    def _cover_json(self) -> dict[str, Any]:
+        if self.cover is None:
+            return {"covering": None, "cover_worst": None, "cover_worst_start": None}
+        worst, worst_cover = self._worst(self.cover)
+        covered = self.cover[self.cover >= 0]
+        return {
+            "covering": self.covering,
+            "cover_worst": worst_cover,
+            "cover_worst_start": cell_of(self.world, worst),
+            "cover_mean": float(covered.mean()) if covered.size else None,
+            "n_covered": int(covered.size),
+        }
+
+
+def certify(
+    world: Any,
+    goal: Any,
+    plan: Any,
+    length: int,
+    *,
+    cover: bool | None = None,
+    progress=None,
+) -> Certificate:
+    """Hitting and cover times of the prefix u_1..u_N of ``plan`` from every start.
+
+    Parameters
+    ----------
+    world : DiscreteWorld
+    goal : cell, iterable of cells, or boolean mask
+        X_G.
+    plan : object with ``actions(start, count, n_actions)``
+        E.g. :class:`uniplan.plans.RichPlan`.
+    length : int
+        N, 1 <= N <= ``MAX_LENGTH``.
+    cover : bool, optional
+        Track cover times (default: when |X| <= ``MAX_COVER_STATES``).
+    progress : callable, optional
+        ``progress(steps_done, length)`` after each chunk of actions.
+
+    Raises
+    ------
+    UnreachableGoalError
+        When some start cannot reach X_G at all (no prefix can be universal).
+    """
+    table = table_of(world)
+    n = table.shape[0]
+    length = check_count(length, "prefix length", 1, MAX_LENGTH)
+    mask = goal_mask_of(world, goal)
+    _require_reachable(world, table, mask)
+    track_cover = (n <= MAX_COVER_STATES) if cover is None else bool(cover)
+    state = _initial_state(n, mask, track_cover)
+    done = 0
+    for t0, actions in action_chunks(plan, length, table.shape[1]):
+        used = ck.certify_chunk(table, mask, actions, t0, state, track_cover)
+        done = t0 + used
+        if progress is not None:
+            progress(done, length)
+        if used < actions.size:
+            break
+    per_start, counters, alive = state[0], state[6], state[2]
+    sync_at = int(counters[ck.SYNC_AT])
+    return Certificate(
+        hit=per_start[ck.HIT].copy(),
+        cover=per_start[ck.COVER].copy() if track_cover else None,
+        length=length,
+        steps_simulated=done,
+        synchronized_at=sync_at if sync_at >= 0 else (0 if n == 1 else None),
+        classes_left=int(alive[0]),
+        world=world,
+        meta={**plan_meta(plan), "world": str(getattr(world, "name", ""))},
+    )
+
+
+def _require_reachable(world: Any, table: np.ndarray, mask: np.ndarray) -> None:
+    ok = _kernels.can_reach(table, mask)
+    if not ok.all():
+        bad = np.flatnonzero(~ok)
+        raise UnreachableGoalError(
+            f"goal is unreachable from {bad.size} of {ok.size} states, e.g. "
+            f"{cell_of(world, int(bad[0]))}: no prefix can be universal"
+        )
+
+
+def _initial_state(n: int, mask: np.ndarray, track_cover: bool) -> tuple:
+    """Step 0: every start is its own class, standing on itself."""
+    starts = np.arange(n, dtype=np.int64)
+    per_start = np.full((4, n), -1, dtype=np.int64)
+    per_start[ck.HIT, mask] = 0
+    per_start[ck.MISSING] = n - 1
+    if n == 1:
+        per_start[ck.COVER] = 0
+    per_class = np.empty((4, n), dtype=np.int64)
+    per_class[ck.STATE] = starts
+    per_class[ck.ROOT] = starts
+    pending = np.where(mask, -1, starts)
+    per_class[ck.HEAD] = pending
+    per_class[ck.TAIL] = pending
+    alive = np.concatenate([[n], starts]).astype(np.int64)
+    n_nodes = 2 * n if track_cover else 1
+    nodes = np.full((3, n_nodes), -1, dtype=np.int64)
+    words = (n + 63) // 64 if track_cover else 1
+    bits = np.zeros((n_nodes, words), dtype=np.uint64)
+    if track_cover:
+        bits[starts, starts >> 6] = np.left_shift(np.uint64(1), (starts & 63).astype(np.uint64))
+    owner = np.full((2, n), -1, dtype=np.int64)
+    counters = np.array([n, int((~mask).sum()), n if n > 1 else 0, -1], dtype=np.int64)
+    return (per_start, per_class, alive, nodes, bits, owner, counters)
