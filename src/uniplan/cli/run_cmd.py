@@ -25,14 +25,14 @@ from uniplan.cli._common import (
 DEFAULT_MAX_STEPS = 10_000_000  # = uniplan.engine.DEFAULT_MAX_STEPS (kept light here)
 
 
-class PlanKind(str, enum.Enum):
+class PlanKind(enum.StrEnum):
     rich = "rich"
     scale_free = "scale-free"
     dynamic = "dynamic"
     fixed = "fixed"
 
 
-class Collision(str, enum.Enum):
+class Collision(enum.StrEnum):
     endpoint = "endpoint"
     segment = "segment"
 
@@ -181,9 +181,11 @@ def run_command(
     if as_json:
         print_json(out)
     else:
-        stdout_console().print(
-            f"{world}, {result.source} from digit {offset}: {result.summary()}", highlight=False
-        )
+        console = stdout_console()
+        text = f"{world}, {result.source} from digit {offset}: {result.summary()}"
+        console.print(text, highlight=False, soft_wrap=True)
+        if figure is not None:
+            console.print(f"figure written to {figure}", highlight=False, soft_wrap=True)
 
 
 def _run_figure(problem, result, path: Path) -> Path:

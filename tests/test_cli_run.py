@@ -1,0 +1,129 @@
+"""``uniplan run`` and ``uniplan trials``: JSON shapes, tables, files, error exits."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from uniplan.cli.main import app
+from uniplan.engine import run, trials
+from uniplan.plans import RichPlan
+from uniplan.problem import Problem
+from uniplan.worlds import load_world
+
+runner = CliRunner()
+WORLD = "maze:5x5:seed=1"
+
+
+def _json(args):
+    result = runner.invoke(app, [*args, "--json"])
+    return result, json.loads(result.stdout)
+
+
+def test_run_json_matches_the_library():
+    result, data = _json(["run", "--world", WORLD, "--source", "pi", "--offset", "7"])
+    assert result.exit_code == 0, result.output
+    expected = run(Problem(load_world(WORLD)), RichPlan("pi", 7), 10_000_000)
+    assert data["steps"] == expected.steps and data["visited"] == expected.visited
+    assert data["reached"] is True and data["offset"] == 7
+    assert data["world"] == WORLD and data["source"] == "pi"
+    assert data["start"] == [1, 1] and data["goal"] == [[9, 9]]
+
+
+def test_run_not_reached_gives_null_steps():
+    result, data = _json(["run", "--world", WORLD, "--max-steps", "3"])
+    assert result.exit_code == 0
+    assert data["steps"] is None and data["reached"] is False
+
+
+def test_run_start_goal_and_radius():
+    result, data = _json(["run", "--world", WORLD, "--start", "9,9", "--goal", "1,1"])
+    assert result.exit_code == 0 and data["start"] == [9, 9] and data["goal"] == [[1, 1]]
+    result, data = _json(["run", "--world", WORLD, "--goal", "9,9", "--goal-radius", "2"])
+    assert result.exit_code == 0 and [9, 9] in data["goal"] and len(data["goal"]) > 1
+
+
+def test_run_human_output_and_figure(tmp_path):
+    fig = tmp_path / "run.png"
+    result = runner.invoke(app, ["run", "--world", WORLD, "--figure", str(fig)])
+    assert result.exit_code == 0, result.output
+    assert "states visited" in result.stdout
+    assert fig.stat().st_size > 0
+
+
+def test_trials_json_shape_and_files(tmp_path):
+    csv_path, out_path = tmp_path / "t.csv", tmp_path / "t.json"
+    result, data = _json(
+        [
+            "trials",
+            "--world",
+            WORLD,
+            "--n",
+            "4",
+            "--spacing",
+            "50",
+            "--csv",
+            str(csv_path),
+            "--out-json",
+            str(out_path),
+        ]
+    )
+    assert result.exit_code == 0, result.output
+    assert [t["offset"] for t in data["trials"]] == [0, 50, 100, 150]
+    assert set(data["trials"][0]) == {"offset", "steps", "reached", "visited"}
+    assert data["summary"]["n"] == 4
+    expected = trials(Problem(load_world(WORLD)), "pi", n=4, spacing=50)
+    assert [t["steps"] for t in data["trials"]] == expected.steps.tolist()
+    assert csv_path.read_text().startswith("offset,steps,reached,visited")
+    assert json.loads(out_path.read_text())["trials"] == data["trials"]
+
+
+def test_trials_coalesced_same_answer():
+    _, plain = _json(["trials", "--world", WORLD, "--n", "20", "--spacing", "30"])
+    _, merged = _json(
+        ["trials", "--world", WORLD, "--n", "20", "--spacing", "30", "--coalesce", "--threads", "1"]
+    )
+    assert plain["trials"] == merged["trials"]
+    assert merged["executed_steps"] < plain["executed_steps"]
+
+
+def test_trials_table_and_figure(tmp_path):
+    fig = tmp_path / "hist.png"
+    result = runner.invoke(
+        app, ["trials", "--world", WORLD, "--n", "3", "--spacing", "10", "--figure", str(fig)]
+    )
+    assert result.exit_code == 0, result.output
+    assert "summary" in result.stdout and "median" in result.stdout
+    assert fig.stat().st_size > 0
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["run", "--world", WORLD, "--max-steps", "0"], "max_steps"),
+        (["run", "--world", WORLD, "--plan", "dynamic"], "--plan rich only"),
+        (["run", "--world", WORLD, "--goal", "0,0"], "blocked"),
+        (["run", "--world", WORLD, "--start", "99,1"], "outside"),
+        (["run", "--world", WORLD, "--start", "a,b"], "expected integers"),
+        (["run", "--world", "nosuch.map"], "nosuch.map"),
+        (["run", "--world", WORLD, "--source", "nosuch"], "nosuch"),
+        (["trials", "--world", WORLD, "--max-steps", "-1"], "max_steps"),
+    ],
+)
+def test_errors_exit_2_with_one_line(args, message):
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2, result.output
+    assert message in result.output
+    assert "Traceback" not in result.output
+    result = runner.invoke(app, [*args, "--json"])
+    assert result.exit_code == 2
+    assert "error" in json.loads(result.stdout.splitlines()[0])
+
+
+def test_unreachable_goal_exit_2(tmp_path):
+    path = tmp_path / "walled.txt"
+    path.write_text("S.#.\n..#G\n")
+    result = runner.invoke(app, ["trials", "--world", str(path), "--n", "2"])
+    assert result.exit_code == 2 and "reach" in result.output
