@@ -40,6 +40,14 @@ def cell_of(world: Any, state: int) -> list[int] | int:
     return int(cell)
 
 
+def state_of(world: Any, cell: Any, what: str) -> int:
+    """``world.state_of(cell)``, naming ``what`` in the error when the world allows it."""
+    try:
+        return int(world.state_of(cell, what))
+    except TypeError:
+        return int(world.state_of(cell))
+
+
 def goal_mask_of(world: Any, goal: Any) -> np.ndarray:
     """X_G as a boolean mask from a cell, an iterable of cells, or a mask."""
     n = int(world.n_states)
@@ -51,7 +59,7 @@ def goal_mask_of(world: Any, goal: Any) -> np.ndarray:
         cells = [goal] if _is_single_cell(goal) else list(goal)
         mask = np.zeros(n, dtype=bool)
         for cell in cells:
-            mask[world.state_of(cell)] = True
+            mask[state_of(world, cell, "goal")] = True
     if not mask.any():
         raise InputError("goal: expected at least one goal state, got an empty set")
     return mask

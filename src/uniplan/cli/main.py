@@ -32,6 +32,7 @@ _COMMAND_MODULES = [
     "study_cmd",
     "world_cmd",
     "run_cmd",
+    "theory_cmd",
 ]
 
 

@@ -1,0 +1,82 @@
+"""``uniplan digits SOURCE --stats``: k-word frequencies, chi-square, richness, runs.
+
+Called by :mod:`uniplan.cli.digits_cmd` (which owns the command and its options);
+imports the library only when called.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from uniplan.cli._common import print_json, stdout_console
+
+
+def stats_command(
+    source: str,
+    base: int,
+    offset: int,
+    count: int,
+    max_k: int,
+    seed: int | None,
+    as_json: bool,
+    figure: Path | None,
+) -> None:
+    """Compute and print the statistics of ``count`` digits of ``source`` from ``offset``.
+
+    Raises :class:`~uniplan.errors.InputError` for k outside 1..8 (or b^k too large),
+    a count below k or above the limit, or a negative offset.
+    """
+    from uniplan.analysis.digitstats import source_stats
+
+    stats = source_stats(source, base, offset, count, max_k, seed)
+    out = stats.to_json()
+    if figure is not None:
+        from uniplan.figures.theory import plot_digit_stats
+
+        out["figure"] = str(plot_digit_stats(stats, figure))
+    if as_json:
+        print_json(out)
+        return
+    _print_table(stats)
+    if figure is not None:
+        stdout_console().print(f"figure: {out['figure']}")
+
+
+def _print_table(stats) -> None:
+    from rich.table import Table
+
+    table = Table(
+        title=f"{stats.source}, base {stats.base}, {stats.count:,} digits from "
+        f"position {stats.offset}"
+    )
+    for col in (
+        "k",
+        "words",
+        "missing",
+        "min..max count",
+        "max rel. dev.",
+        "chi2 (dof)",
+        "p-value",
+        "all words by",
+    ):
+        table.add_column(col, justify="right")
+    for w in stats.words:
+        table.add_row(
+            str(w.k),
+            f"{w.counts.size:,}",
+            str(w.missing),
+            f"{int(w.counts.min()):,}..{int(w.counts.max()):,}",
+            f"{w.max_rel_dev:.4f}",
+            f"{w.chi2:.1f} ({w.dof})",
+            f"{w.p_value:.3g}" + (" *" if w.n_blocks / w.counts.size < 5 else ""),
+            "-" if w.complete_at is None else f"{w.complete_at:,}",
+        )
+    console = stdout_console()
+    console.print(table)
+    r = stats.runs
+    console.print(
+        f"runs: {r.n_runs:,}, mean length {r.mean:.4f} (i.i.d. {r.expected_mean:.4f}), "
+        f"longest {r.longest} at position {stats.offset + r.longest_at:,}"
+    )
+    if any(w.n_blocks / w.counts.size < 5 for w in stats.words):
+        console.print("* fewer than 5 expected blocks per word: the chi-square p-value is rough")

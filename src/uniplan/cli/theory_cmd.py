@@ -1,0 +1,243 @@
+"""``uniplan sync``, ``uniplan certify``, ``uniplan learn``: the paper's theory as tools.
+
+Imports only typer/rich/stdlib at import time (the library is imported inside the
+command bodies, so ``uniplan --help`` stays instant).
+"""
+
+from __future__ import annotations
+
+import enum
+from pathlib import Path
+from typing import Annotated, Any
+
+import typer
+
+from uniplan.cli._common import (
+    JsonOption,
+    handle_errors,
+    parse_cell,
+    print_json,
+    stderr_console,
+    stdout_console,
+)
+
+
+class Method(enum.StrEnum):
+    chase = "chase"
+    greedy = "greedy"
+    exact = "exact"
+
+
+WorldOpt = Annotated[
+    str,
+    typer.Option("--world", help="World file or spec, e.g. random:100x100:density=0.29:seed=1."),
+]
+SourceOpt = Annotated[str, typer.Option("--source", help="Digit source: pi, e, champernowne, ...")]
+OffsetOpt = Annotated[int, typer.Option("--offset", help="Digit position of u_1 (>= 0).")]
+SeedOpt = Annotated[int | None, typer.Option("--seed", help="Seed of the random source.")]
+
+
+def _discrete_world(spec: str):
+    from uniplan.errors import InputError
+    from uniplan.worlds import load_world
+    from uniplan.worlds.base import is_discrete_world
+
+    world = load_world(spec)
+    if not is_discrete_world(world):
+        raise InputError(f"world {spec!r}: expected a discrete world (grid, maze, map, automaton)")
+    return world
+
+
+def _plan(source: str, offset: int, seed: int | None):
+    from uniplan.digits import get_source
+    from uniplan.errors import InputError
+    from uniplan.plans import RichPlan
+
+    if offset < 0:
+        raise InputError(f"--offset: expected an integer >= 0, got {offset}")
+    src = get_source(source) if seed is None else get_source(source, seed=seed)
+    return RichPlan(src, offset)
+
+
+def _goal_cells(world, goal: str | None):
+    from uniplan.errors import InputError
+
+    if goal is not None:
+        return parse_cell(goal, "--goal")
+    marks = getattr(world, "goal_cells", None)
+    if not marks:
+        raise InputError(f"{world.name}: no --goal given and the map has no G mark")
+    return list(marks)
+
+
+class _Progress:
+    """A rich progress bar on stderr, fed by ``callback(done, total)``."""
+
+    def __init__(self, label: str, enabled: bool) -> None:
+        self.label, self.enabled, self._bar, self._task = label, enabled, None, None
+
+    def __enter__(self):
+        if self.enabled:
+            from rich.progress import Progress
+
+            self._bar = Progress(console=stderr_console(), transient=True)
+            self._bar.start()
+        return self
+
+    def __call__(self, done: int, total: int) -> None:
+        if self._bar is None:
+            return
+        if self._task is None:
+            self._task = self._bar.add_task(self.label, total=total)
+        self._bar.update(self._task, completed=done)
+
+    def __exit__(self, *exc: Any) -> None:
+        if self._bar is not None:
+            self._bar.stop()
+
+
+@handle_errors
+def sync_command(
+    world: WorldOpt,
+    method: Annotated[Method, typer.Option("--method", help="chase, greedy or exact.")] = (
+        Method.greedy
+    ),
+    goal: Annotated[
+        str | None, typer.Option("--goal", help="Also build a conformant plan to x,y.")
+    ] = None,
+    as_json: JsonOption = False,
+) -> None:
+    """A synchronizing word w (|X . w| = 1), verified; with --goal, a conformant plan."""
+    from uniplan.analysis._inputs import goal_mask_of
+    from uniplan.analysis.sync import conformant_plan, synchronizing_word
+
+    w = _discrete_world(world)
+    goal_mask = None if goal is None else goal_mask_of(w, parse_cell(goal, "--goal"))
+    with _Progress("merging states", not as_json) as progress:
+        result = synchronizing_word(w, method.value, progress=lambda m, n: progress(n - m, n - 1))
+    out = result.to_json()
+    plan = None
+    if goal_mask is not None:
+        plan = conformant_plan(w, goal_mask, result)
+        out["conformant_plan"] = plan.to_json()
+    if as_json:
+        print_json(out)
+        return
+    console = stdout_console()
+    console.print(result.summary())
+    console.print(f"word: {out['word']}", soft_wrap=True)
+    if plan is not None:
+        console.print(plan.summary())
+
+
+@handle_errors
+def certify_command(
+    world: WorldOpt,
+    goal: Annotated[
+        str | None, typer.Option("--goal", help="Goal x,y (default: the map's G).")
+    ] = None,
+    source: SourceOpt = "pi",
+    offset: OffsetOpt = 0,
+    length: Annotated[int, typer.Option("--length", help="Prefix length N.")] = 1_000_000,
+    no_cover: Annotated[bool, typer.Option("--no-cover", help="Skip cover times.")] = False,
+    seed: SeedOpt = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Exact hitting and cover times of a plan prefix from every start state."""
+    from uniplan.analysis.certify import certify
+
+    w = _discrete_world(world)
+    plan = _plan(source, offset, seed)
+    with _Progress("certifying", not as_json) as progress:
+        cert = certify(
+            w,
+            _goal_cells(w, goal),
+            plan,
+            length,
+            cover=False if no_cover else None,
+            progress=progress,
+        )
+    if as_json:
+        print_json(cert.to_json())
+        return
+    _print_certificate(cert)
+
+
+def _print_certificate(cert) -> None:
+    from rich.table import Table
+
+    data = cert.to_json()
+    table = Table(title=cert.summary(), show_header=True)
+    table.add_column("quantity")
+    table.add_column("value", justify="right")
+    for key in (
+        "universal",
+        "worst_start",
+        "worst_hit",
+        "mean_hit",
+        "median_hit",
+        "n_reached",
+        "covering",
+        "cover_worst",
+        "cover_worst_start",
+        "cover_mean",
+        "synchronized_at",
+        "steps_simulated",
+    ):
+        if key in data:
+            table.add_row(key, str(data[key]))
+    stdout_console().print(table)
+
+
+@handle_errors
+def learn_command(
+    world: WorldOpt,
+    start: Annotated[
+        str | None, typer.Option("--start", help="Start x,y (default: the map's S).")
+    ] = None,
+    goal: Annotated[
+        str | None, typer.Option("--goal", help="Goal x,y (default: the map's G).")
+    ] = None,
+    source: SourceOpt = "pi",
+    offset: OffsetOpt = 0,
+    max_steps: Annotated[int, typer.Option("--max-steps", help="Steps M to execute.")] = 1_000_000,
+    seed: SeedOpt = None,
+    figure: Annotated[
+        Path | None, typer.Option("--figure", help="PNG: best length vs steps.")
+    ] = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Learn an optimal plan while executing a universal one (Section 5)."""
+    from uniplan.analysis.learn import learn_optimal_plan
+    from uniplan.problem import Problem
+
+    w = _discrete_world(world)
+    problem = Problem(
+        w,
+        parse_cell(start, "--start") if start else None,
+        parse_cell(goal, "--goal") if goal else None,
+    )
+    plan = _plan(source, offset, seed)
+    with _Progress("learning", not as_json) as progress:
+        result = learn_optimal_plan(problem, plan, max_steps, progress=progress)
+    out = result.to_json()
+    if figure is not None:
+        from uniplan.figures.theory import plot_learning
+
+        out["figure"] = str(plot_learning(result, figure))
+    if as_json:
+        print_json(out)
+        return
+    console = stdout_console()
+    console.print(result.summary())
+    if result.best_plan is not None:
+        console.print(f"best plan: {out['best_plan']}", soft_wrap=True)
+    if figure is not None:
+        console.print(f"figure: {out['figure']}")
+
+
+def register(app: typer.Typer) -> None:
+    """Add ``sync``, ``certify`` and ``learn`` to the ``uniplan`` app."""
+    app.command("sync")(sync_command)
+    app.command("certify")(certify_command)
+    app.command("learn")(learn_command)
