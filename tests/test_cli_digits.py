@@ -133,3 +133,11 @@ def test_stats_runs_for_real():
     result = run("digits", "pi", "--stats", "-n", 20_000, "--max-k", 2, "--json")
     assert result.exit_code == 0, result.output
     json.loads(result.stdout)
+
+
+def test_unusable_cache_folder_exits_2(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    result = run("digits", "e", "--cache-dir", blocker)
+    assert result.exit_code == 2 and "Not a directory" in result.stderr
+    assert result.stderr.count("\n") == 1

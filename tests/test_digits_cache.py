@@ -195,3 +195,10 @@ def test_cache_dir_keyword_and_environment(tmp_path, monkeypatch):
     monkeypatch.setenv("UNIPLAN_CACHE_DIR", str(tmp_path / "b"))
     get_source("sqrt2").digits(0, 5)
     assert (tmp_path / "b" / "sqrt2-bits.udc").exists()
+
+
+def test_unusable_cache_folder_is_a_clear_error(tmp_path):
+    blocker = tmp_path / "not-a-folder"
+    blocker.write_text("x")
+    with pytest.raises(CacheError, match=r"cannot (read cache file|use this digit cache folder)"):
+        get_source("pi", cache_dir=blocker).digits(0, 5)

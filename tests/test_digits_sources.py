@@ -268,3 +268,14 @@ def test_offsets_beyond_the_cache_limit_are_refused_before_computing():
         get_source("pi").digits(10**10, 5, base=4)
     with pytest.raises(DigitSourceError, match="more than the limit"):
         get_source("e").digits(2 * 10**9, 5, base=10)
+
+
+def test_an_uncertain_ball_is_never_floored():
+    """Bits are accepted only when the whole arb ball has one floor (guard bits checked)."""
+    from flint import arb
+
+    from uniplan.digits.constants import _arb_fraction
+
+    assert _arb_fraction(lambda: arb(0.75, 1e-30), 0, 1) == 1  # [0.75 +/- eps] * 2 -> 1
+    with pytest.raises(ArithmeticError, match="certify"):
+        _arb_fraction(lambda: arb(0.5, 1e-30), 0, 1)  # 1 +/- 2e-30 straddles 1

@@ -182,8 +182,12 @@ def _file_lock(path: Path) -> Iterator[None]:
     except ImportError:  # Windows: atomic replace still keeps readers safe
         yield
         return
-    path.parent.mkdir(parents=True, exist_ok=True)
-    with open(path.with_name(path.name + ".lock"), "a+b") as handle:
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        handle = open(path.with_name(path.name + ".lock"), "a+b")
+    except OSError as exc:
+        raise CacheError(f"{path.parent}: cannot use this digit cache folder: {exc}") from None
+    with handle:
         fcntl.flock(handle.fileno(), fcntl.LOCK_EX)
         try:
             yield
