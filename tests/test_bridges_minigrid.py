@@ -9,6 +9,7 @@ pytest.importorskip("gymnasium")
 pytest.importorskip("minigrid")
 
 from uniplan.bridges import minigrid as mg
+from uniplan.bridges.minigrid_bench import bench_env, median_steps
 
 pytestmark = pytest.mark.filterwarnings("ignore::DeprecationWarning")
 
@@ -43,6 +44,23 @@ def test_automaton_reproduces_minigrid_step(env_id, k):
         assert mg.run_native(env, actions, native, seed=1) == expected
 
 
+def test_seven_action_automaton_reproduces_minigrid_random_agent():
+    env = mg.make_env("MiniGrid-MultiRoom-N2-S4-v0", seed=2)
+    problem, actions = mg.native_automaton(mg.read_layout(env), full=True)
+    assert actions == mg.ALL_ACTIONS
+    rng = np.random.default_rng(1)
+    for _ in range(3):
+        word = rng.integers(0, 7, 30_000)
+        assert mg.run_native(env, word, actions, seed=2) == _automaton_steps(problem, word)
+
+
+def test_random_policy_in_the_real_env_is_seeded():
+    env = mg.make_env("MiniGrid-Empty-5x5-v0", seed=0)
+    a = mg.random_policy_steps(env, 0, 5000, action_seed=3)
+    assert a is not None and a == mg.random_policy_steps(env, 0, 5000, action_seed=3)
+    assert mg.random_policy_steps(env, 0, 5000, native=(0, 1, 2), action_seed=3) is not None
+
+
 def test_absolute_conversion_keeps_the_layout():
     env = mg.make_env("MiniGrid-FourRooms-v0", seed=1)
     layout = mg.read_layout(env)
@@ -66,16 +84,17 @@ def test_absolute_conversion_keeps_the_layout():
     ],
 )
 def test_unsupported_envs_are_skipped_with_reason(env_id, reason):
-    report = mg.bench_env(env_id, n_offsets=1, max_steps=1000)
+    report = bench_env(env_id, n_offsets=1, max_steps=1000)
     assert report.status == "skipped" and reason in report.reason and env_id in report.reason
 
 
 def test_bench_env_small():
-    report = mg.bench_env("MiniGrid-Empty-5x5-v0", n_offsets=2, spacing=1000, max_steps=50_000)
+    report = bench_env("MiniGrid-Empty-5x5-v0", n_offsets=2, spacing=1000, max_steps=50_000)
+    assert report.random_native and report.random_full
     assert report.status == "ok" and report.n_actions == 3
     assert report.agree  # gym-driven steps == compiled-automaton steps, per offset
     assert all(s is not None for s in report.plan_native + report.plan_absolute)
     assert all(s >= report.optimal_native for s in report.plan_native)
     data = report.to_json()
     assert data["agree"] is True and isinstance(data["plan_native"], list)
-    assert mg.median_steps([None, 1, 2]) == 2.0
+    assert median_steps([None, 1, 2]) == 2.0

@@ -29,12 +29,9 @@ from uniplan.errors import InputError, UniplanError
 __all__ = [
     "DEFAULT_ENV_IDS",
     "MiniGridLayout",
-    "MiniGridReport",
     "MiniGridSkip",
     "absolute_gridworld",
-    "bench_env",
     "make_env",
-    "median_steps",
     "native_automaton",
     "random_policy_steps",
     "read_layout",
@@ -61,6 +58,8 @@ DEFAULT_ENV_IDS = (
 LEFT, RIGHT, FORWARD, TOGGLE = 0, 1, 2, 5
 _DIR_TO_VEC = ((1, 0), (0, 1), (-1, 0), (0, -1))  # heading 0 east, 1 south, 2 west, 3 north
 _MAX_DOORS = 12
+_NO_OPS = (3, 4, 6)  # pickup, drop, done: nothing to pick up or drop in supported layouts
+ALL_ACTIONS = (0, 1, 2, 3, 4, 5, 6)
 
 
 def registered_env_ids() -> list[str]:
@@ -72,12 +71,6 @@ def registered_env_ids() -> list[str]:
     except ImportError as exc:
         raise InputError(f"minigrid is not installed (pip install 'uniplan[gym]'): {exc}") from None
     return sorted(k for k in gym.registry if k.startswith("MiniGrid-"))
-
-
-def median_steps(steps: Any) -> float | None:
-    """Median of step counts, a run that did not reach the goal counting as inf."""
-    values = [np.inf if s is None else float(s) for s in steps]
-    return float(np.median(values)) if values else None
 
 
 class MiniGridSkip(UniplanError):
@@ -171,6 +164,8 @@ def read_layout(env: Any, env_id: str = "") -> MiniGridLayout:
 def _native_step(layout: MiniGridLayout, door_index: dict, state: tuple, action: int) -> tuple:
     """MiniGrid's step rule on (x, y, heading, open-door mask), for one native action."""
     x, y, heading, mask = state
+    if action in _NO_OPS:
+        return state
     if action == LEFT:
         return (x, y, (heading - 1) % 4, mask)
     if action == RIGHT:
@@ -189,17 +184,19 @@ def _native_step(layout: MiniGridLayout, door_index: dict, state: tuple, action:
     return (fx, fy, heading, mask) if passable else state
 
 
-def native_automaton(layout: MiniGridLayout):
+def native_automaton(layout: MiniGridLayout, full: bool = False):
     """The native-action automaton on the states reachable from the start.
 
     Returns ``(problem, native_actions)``: a uniplan ``Problem`` on an ``Automaton``
     whose action u is MiniGrid action ``native_actions[u]``, start state 0, goal set the
-    states on a goal square (any heading, any doors).
+    states on a goal square (any heading, any doors). ``full=True`` uses all seven
+    MiniGrid actions (pickup, drop and done change nothing in supported layouts), the
+    action set of MiniGrid's usual random agent.
     """
     from uniplan.problem import Problem
     from uniplan.worlds import Automaton
 
-    native = (LEFT, RIGHT, FORWARD, TOGGLE)[: layout.n_native_actions]
+    native = ALL_ACTIONS if full else (LEFT, RIGHT, FORWARD, TOGGLE)[: layout.n_native_actions]
     door_index = {cell: i for i, cell in enumerate(layout.doors)}
     mask0 = sum(1 << i for i, is_open in enumerate(layout.door_open) if is_open)
     first = (*layout.start, layout.heading, mask0)
@@ -288,107 +285,3 @@ def random_policy_steps(
         if truncated:
             return None
     return None
-
-
-@dataclass(frozen=True)
-class MiniGridReport:
-    """Steps to the goal on one MiniGrid env (one list entry per trial; None: not reached).
-
-    ``plan_native``: the universal plan through MiniGrid's own step (gym), which must
-    equal ``plan_native_engine`` (the same digits on the compiled automaton);
-    ``random_native`` / ``random_full``: seeded uniform random actions over the same
-    native actions / over MiniGrid's whole ``Discrete(7)``; ``plan_absolute``: the
-    universal plan on the ``GridWorld`` with absolute moves.
-    """
-
-    env_id: str
-    status: str  # "ok" or "skipped"
-    reason: str = ""
-    n_actions: int = 0
-    n_states: int = 0
-    optimal_native: int | None = None
-    optimal_absolute: int | None = None
-    plan_native: tuple = ()
-    plan_native_engine: tuple = ()
-    random_native: tuple = ()
-    random_full: tuple = ()
-    plan_absolute: tuple = ()
-    gym_steps_per_s: float | None = None
-    engine_steps_per_s: float | None = None
-
-    @property
-    def agree(self) -> bool:
-        return self.plan_native == self.plan_native_engine
-
-    def to_json(self) -> dict[str, Any]:
-        out = dict(self.__dict__)
-        out.update({k: list(v) for k, v in out.items() if isinstance(v, tuple)})
-        out["agree"] = self.agree if self.status == "ok" else None
-        return out
-
-
-def _engine_steps(problem: Any, source: Any, offsets: list[int], max_steps: int):
-    import time
-
-    from uniplan.engine import trials
-
-    began = time.perf_counter()
-    result = trials(problem, source, n=len(offsets), max_steps=max_steps, offsets=offsets)
-    wall = time.perf_counter() - began
-    steps = tuple(None if s < 0 else int(s) for s in np.asarray(result.steps))
-    taken = sum(max_steps if s is None else s for s in steps)
-    return steps, taken, wall
-
-
-def bench_env(
-    env_id: str,
-    source: Any = "pi",
-    n_offsets: int = 3,
-    spacing: int = 100_000,
-    seed: int = 0,
-    max_steps: int = 200_000,
-) -> MiniGridReport:
-    """All five measurements of :class:`MiniGridReport` on one MiniGrid id."""
-    import time
-
-    from uniplan.plans import RichPlan
-
-    try:
-        env = make_env(env_id, seed=seed, max_steps=max_steps)
-        layout = read_layout(env, env_id)
-        native_problem, native = native_automaton(layout)
-    except (MiniGridSkip, UniplanError) as exc:
-        return MiniGridReport(env_id, "skipped", str(exc))
-    offsets = [i * int(spacing) for i in range(int(n_offsets))]
-    engine, taken, engine_wall = _engine_steps(native_problem, source, offsets, max_steps)
-    gym_steps, gym_taken, gym_wall = [], 0, 0.0
-    for offset, expected in zip(offsets, engine, strict=True):
-        length = max_steps if expected is None else expected
-        actions = RichPlan(source, offset=offset).actions(0, length, len(native))
-        began = time.perf_counter()
-        gym_steps.append(run_native(env, actions, native, seed))
-        gym_wall += time.perf_counter() - began
-        gym_taken += length
-    absolute_problem = absolute_gridworld(layout)
-    absolute, _, _ = _engine_steps(absolute_problem, source, offsets, max_steps)
-    trial_seeds = [seed + i for i in range(len(offsets))]
-    return MiniGridReport(
-        env_id,
-        "ok",
-        n_actions=len(native),
-        n_states=int(native_problem.world.n_states),
-        optimal_native=native_problem.distance,
-        optimal_absolute=absolute_problem.distance,
-        plan_native=tuple(gym_steps),
-        plan_native_engine=engine,
-        random_native=tuple(_random_runs(env, seed, trial_seeds, max_steps, native)),
-        random_full=tuple(_random_runs(env, seed, trial_seeds, max_steps, None)),
-        plan_absolute=absolute,
-        gym_steps_per_s=gym_taken / gym_wall if gym_wall > 0 else None,
-        engine_steps_per_s=taken / engine_wall if engine_wall > 0 else None,
-    )
-
-
-def _random_runs(env, seed, trial_seeds, max_steps, native):
-    # the layout is fixed by `seed` (as for the plan); the actions by each trial's seed
-    return [random_policy_steps(env, seed, max_steps, native, action_seed=s) for s in trial_seeds]

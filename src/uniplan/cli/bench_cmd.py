@@ -134,17 +134,23 @@ def minigrid(
     spacing: SpacingOption = 100_000,
     seed: Annotated[int, typer.Option("--seed", help="Layout seed (env.reset).")] = 0,
     max_steps: Annotated[int, typer.Option("--max-steps", min=1)] = 200_000,
+    gym_max_steps: Annotated[
+        int, typer.Option("--gym-max-steps", min=0, help="Replay trials up to this long in gym.")
+    ] = 50_000,
     as_json: JsonOption = False,
 ) -> None:
     """Universal plan on MiniGrid: native actions vs random policy vs absolute moves."""
-    from uniplan.bridges.minigrid import DEFAULT_ENV_IDS, bench_env, registered_env_ids
+    from uniplan.bridges.minigrid import DEFAULT_ENV_IDS, registered_env_ids
+    from uniplan.bridges.minigrid_bench import bench_env
 
     ids = list(env_ids or (registered_env_ids() if all_envs else DEFAULT_ENV_IDS))
     bar, update = _progress("minigrid")
     reports = []
     with bar:
         for done, env_id in enumerate(ids, start=1):
-            reports.append(bench_env(env_id, source, offsets, spacing, seed, max_steps))
+            reports.append(
+                bench_env(env_id, source, offsets, spacing, seed, max_steps, gym_max_steps)
+            )
             update(done, len(ids), env_id)
     err = stderr_console()
     for r in reports:
@@ -160,7 +166,7 @@ def minigrid(
             }
         )
         return
-    from uniplan.bridges.minigrid import median_steps
+    from uniplan.bridges.minigrid_bench import median_steps
 
     rows = [
         [

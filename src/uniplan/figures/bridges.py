@@ -28,6 +28,14 @@ def _save(fig: Figure, out: str | Path | None) -> Figure:
     return fig
 
 
+def _hbox(ax: Any, data: list, **style: Any) -> dict:
+    """Horizontal box plot (``orientation=`` from matplotlib 3.10, ``vert=`` before)."""
+    try:
+        return ax.boxplot(data, orientation="horizontal", **style)
+    except TypeError:
+        return ax.boxplot(data, vert=False, **style)
+
+
 def _family(map_name: str) -> str:
     return map_name.split("-", 1)[0]
 
@@ -64,7 +72,7 @@ def movingai_figure(bench: Any, out: str | Path | None = None) -> Figure:
         data.append(finite or [np.nan])
         failed = len(ratios) - len(finite)
         labels.append(name.removesuffix(".map") + (f" ({failed} over budget)" if failed else ""))
-    box = ax_buckets.boxplot(data, vert=False, widths=0.6, patch_artist=True)
+    box = _hbox(ax_buckets, data, widths=0.6, patch_artist=True)
     for patch, name in zip(box["boxes"], names, strict=True):
         patch.set_facecolor(_FAMILY_COLOURS.get(_family(name), "0.8"))
         patch.set_alpha(0.6)
@@ -94,7 +102,7 @@ def ompl_figure(table: dict, out: str | Path | None = None) -> Figure:
             ]
             data.append(checks or [np.nan])
             labels.append(f"{row['method']}\n{row['success_rate']:.0%}")
-        ax.boxplot(data, vert=False, widths=0.6)
+        _hbox(ax, data, widths=0.6)
         ax.set_yticks(range(1, len(methods) + 1), labels if k % ncols == 0 else [], fontsize=7)
         ax.set(
             xscale="log",

@@ -1,0 +1,167 @@
+"""MiniGrid benchmark: the universal plan vs random policies vs absolute moves.
+
+For one MiniGrid id (layout fixed by ``env.reset(seed)``): the universal plan on the
+compiled native-action automaton (uniplan engine), the same trials replayed through
+MiniGrid's own ``step`` (they must agree), uniform random policies over the native
+actions and over MiniGrid's seven actions, and the universal plan with absolute moves on
+the converted ``GridWorld``. See :mod:`uniplan.bridges.minigrid`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from uniplan.bridges.minigrid import (
+    MiniGridSkip,
+    absolute_gridworld,
+    make_env,
+    native_automaton,
+    read_layout,
+    run_native,
+)
+from uniplan.errors import UniplanError
+
+__all__ = ["MiniGridReport", "bench_env", "median_steps"]
+
+
+def median_steps(steps: Any) -> float | None:
+    """Median of step counts, a run that did not reach the goal counting as inf."""
+    values = [np.inf if s is None else float(s) for s in steps]
+    return float(np.median(values)) if values else None
+
+
+@dataclass(frozen=True)
+class MiniGridReport:
+    """Steps to the goal on one MiniGrid env (one list entry per trial; None: not reached).
+
+    ``plan_native_engine``: the universal plan on the compiled native automaton;
+    ``plan_native``: the same trials replayed through MiniGrid's own step (those short
+    enough, see ``gym_max_steps``; the others repeat the engine's count), which must agree;
+    ``random_native`` / ``random_full``: seeded uniform random actions over the same
+    native actions / over MiniGrid's whole ``Discrete(7)``; ``plan_absolute``: the
+    universal plan on the ``GridWorld`` with absolute moves.
+    """
+
+    env_id: str
+    status: str  # "ok" or "skipped"
+    reason: str = ""
+    n_actions: int = 0
+    n_states: int = 0
+    optimal_native: int | None = None
+    optimal_absolute: int | None = None
+    plan_native: tuple = ()
+    plan_native_engine: tuple = ()
+    random_native: tuple = ()
+    random_full: tuple = ()
+    plan_absolute: tuple = ()
+    gym_steps_per_s: float | None = None
+    engine_steps_per_s: float | None = None
+
+    @property
+    def agree(self) -> bool:
+        return self.plan_native == self.plan_native_engine
+
+    def to_json(self) -> dict[str, Any]:
+        out = dict(self.__dict__)
+        out.update({k: list(v) for k, v in out.items() if isinstance(v, tuple)})
+        out["agree"] = self.agree if self.status == "ok" else None
+        return out
+
+
+def _engine_steps(problem: Any, source: Any, offsets: list[int], max_steps: int):
+    import time
+
+    from uniplan.engine import trials
+
+    began = time.perf_counter()
+    result = trials(problem, source, n=len(offsets), max_steps=max_steps, offsets=offsets)
+    wall = time.perf_counter() - began
+    steps = tuple(None if s < 0 else int(s) for s in np.asarray(result.steps))
+    taken = sum(max_steps if s is None else s for s in steps)
+    return steps, taken, wall
+
+
+def bench_env(
+    env_id: str,
+    source: Any = "pi",
+    n_offsets: int = 3,
+    spacing: int = 100_000,
+    seed: int = 0,
+    max_steps: int = 200_000,
+    gym_max_steps: int = 50_000,
+) -> MiniGridReport:
+    """All measurements of :class:`MiniGridReport` on one MiniGrid id.
+
+    Trials whose plan needs at most ``gym_max_steps`` steps are re-run through MiniGrid's
+    own ``step`` (slow: it renders an observation per step) and must agree.
+    """
+    try:
+        env = make_env(env_id, seed=seed, max_steps=max_steps)
+        layout = read_layout(env, env_id)
+        native_problem, native = native_automaton(layout)
+        full_problem, _ = native_automaton(layout, full=True)
+    except (MiniGridSkip, UniplanError) as exc:
+        return MiniGridReport(env_id, "skipped", str(exc))
+    offsets = [i * int(spacing) for i in range(int(n_offsets))]
+    engine, taken, engine_wall = _engine_steps(native_problem, source, offsets, max_steps)
+    gym_steps, gym_rate = _gym_replay(env, source, offsets, engine, native, seed, gym_max_steps)
+    absolute_problem = absolute_gridworld(layout)
+    absolute, _, _ = _engine_steps(absolute_problem, source, offsets, max_steps)
+    return MiniGridReport(
+        env_id,
+        "ok",
+        n_actions=len(native),
+        n_states=int(native_problem.world.n_states),
+        optimal_native=native_problem.distance,
+        optimal_absolute=absolute_problem.distance,
+        plan_native=tuple(gym_steps),
+        plan_native_engine=engine,
+        random_native=_random_runs(native_problem, seed, len(offsets), max_steps),
+        random_full=_random_runs(full_problem, seed, len(offsets), max_steps),
+        plan_absolute=absolute,
+        gym_steps_per_s=gym_rate,
+        engine_steps_per_s=taken / engine_wall if engine_wall > 0 else None,
+    )
+
+
+def _gym_replay(env, source, offsets, engine, native, seed, gym_max_steps):
+    """Re-run the plan's trials in the real env (those within ``gym_max_steps``)."""
+    import time
+
+    from uniplan.plans import RichPlan
+
+    steps, taken, wall = [], 0, 0.0
+    for offset, expected in zip(offsets, engine, strict=True):
+        length = max_steps_of(expected, gym_max_steps)
+        if length is None:
+            steps.append(expected)  # too long to replay: the engine's count stands
+            continue
+        actions = RichPlan(source, offset=offset).actions(0, length, len(native))
+        began = time.perf_counter()
+        steps.append(run_native(env, actions, native, seed))
+        wall += time.perf_counter() - began
+        taken += length
+    return steps, (taken / wall if wall > 0 else None)
+
+
+def max_steps_of(expected: int | None, budget: int) -> int | None:
+    """Actions to replay for a trial the engine counted ``expected`` (None: over budget)."""
+    if expected is None or expected > budget:
+        return None
+    return expected
+
+
+def _random_runs(problem: Any, seed: int, n: int, max_steps: int) -> tuple:
+    """Uniform random policies: trial i draws iid actions from PCG64 seeded seed + i.
+
+    Run on the automaton that reproduces MiniGrid's step exactly (see the tests), which is
+    the same distribution as MiniGrid's random agent, at engine speed.
+    """
+    out = []
+    for i in range(n):
+        steps, _, _ = _engine_steps(problem, f"random:seed={seed + i}", [0], max_steps)
+        out.append(steps[0])
+    return tuple(out)
