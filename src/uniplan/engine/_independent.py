@@ -1,8 +1,11 @@
-"""Trials run independently: four walkers in lockstep per task, tasks over threads.
+"""Trials run independently: eight walkers in lockstep per task, tasks over threads.
 
-The digits are streamed through a sliding window ``[w0, w0 + CHUNK)`` starting at the
+The digits are streamed through a sliding window ``[w0, w0 + L)`` starting at the
 smallest position any unfinished trial needs; every trial whose next digit lies in the
-window advances until the window ends, its budget ends, or it reaches X_G.
+window advances until the window ends, its budget ends, or it reaches X_G. The window
+reaches CHUNK digits past the furthest running trial (at most MAX_WINDOW digits), so all
+trials of a study such as the paper's (offsets up to ~10^8) run concurrently in one
+window: a task is then never left waiting on one long trial while its other slots idle.
 """
 
 from __future__ import annotations
@@ -18,10 +21,18 @@ from uniplan.errors import DigitSourceError
 
 RUNNING, REACHED, EXHAUSTED = 0, 1, 2
 
+MAX_WINDOW = 1 << 27
+"""At most this many digits (128 MiB) are held at once."""
+
+
+def _window_length(w0: int, pos: np.ndarray, running: np.ndarray) -> int:
+    furthest = int(pos[running].max())
+    return int(min(MAX_WINDOW, max(CHUNK, furthest - w0 + CHUNK)))
+
 
 def _tasks(active: np.ndarray, n_threads: int) -> np.ndarray:
     """Deal the active trials round-robin into tasks (rows padded with -1)."""
-    n_tasks = max(1, min(4 * n_threads, active.size // 8))
+    n_tasks = max(1, min(4 * n_threads, active.size // (2 * _kernels.SLOTS)))
     width = -(-active.size // n_tasks)
     tasks = np.full((n_tasks, width), -1, dtype=np.int64)
     for i in range(n_tasks):
@@ -60,7 +71,7 @@ def run_independent(
             if not running.any():
                 break
             w0 = int(pos[running].min())
-            digits = read(w0, CHUNK)
+            digits = read(w0, _window_length(w0, pos, running))
             if digits.size == 0:
                 raise DigitSourceError(f"digit source: no digits at position {w0}")
             active = np.flatnonzero(running & (pos < w0 + digits.size))

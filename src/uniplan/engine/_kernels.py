@@ -66,6 +66,10 @@ def walk_record(table, sh, goal_row, digits, row, seen, traj, counts, record_tra
     return r, j
 
 
+SLOTS = 8
+"""Independent walkers per task, interleaved so their dependent loads overlap."""
+
+
 @njit(cache=True)
 def _fill_slot(k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s_lim):
     """Put the next runnable trial of ``queue`` (from index nxt) into slot k; park if none."""
@@ -86,66 +90,83 @@ def _fill_slot(k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s
 
 
 @njit(cache=True)
-def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, stride, queue):
-    """Run the trials of ``queue`` through the digit window, four walkers in lockstep.
+def _lockstep(table, s, g, digits, seen, r, q, b, n):
+    """Eight walkers, walker k on its own digits ``digits[q[k]:]``, for up to n steps.
 
-    The four walkers are independent trials (each reads its own digit position); a slot
-    whose trial finishes or leaves the window is refilled from the queue at once.
+    Walker k marks ``seen[b[k] + state]``. Stops after the step on which some walker
+    enters the goal. Rows are written back to ``r``; returns the number of steps taken.
+    """
+    r0, r1, r2, r3, r4, r5, r6, r7 = r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]
+    q0, q1, q2, q3, q4, q5, q6, q7 = q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]
+    b0, b1, b2, b3, b4, b5, b6, b7 = b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]
+    j = U0
+    while j < n:
+        r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
+        r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
+        r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
+        r3 = np.uint64(table[r3 + np.uint64(digits[q3 + j])])
+        r4 = np.uint64(table[r4 + np.uint64(digits[q4 + j])])
+        r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
+        r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
+        r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
+        seen[b0 + (r0 >> s)] = 1
+        seen[b1 + (r1 >> s)] = 1
+        seen[b2 + (r2 >> s)] = 1
+        seen[b3 + (r3 >> s)] = 1
+        seen[b4 + (r4 >> s)] = 1
+        seen[b5 + (r5 >> s)] = 1
+        seen[b6 + (r6 >> s)] = 1
+        seen[b7 + (r7 >> s)] = 1
+        j += U1
+        if (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (r4 >= g or r5 >= g or r6 >= g or r7 >= g):
+            break
+    r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7] = r0, r1, r2, r3, r4, r5, r6, r7
+    return j
+
+
+@njit(cache=True)
+def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, stride, queue):
+    """Run the trials of ``queue`` through the digit window, SLOTS walkers in lockstep.
+
+    The walkers are independent trials (each reads its own digit position); a slot whose
+    trial finishes or leaves the window is refilled from the queue at once. A parked slot
+    walks the parking state (row 0) and marks column 0 of the first trial's map.
     """
     if queue.size == 0:
         return
     g = np.uint64(goal_row)
     s = np.uint64(sh)
     wend = w0 + digits.size
-    s_t = np.full(4, -1, np.int64)
-    s_r = np.zeros(4, np.uint64)
-    s_q = np.zeros(4, np.uint64)
-    s_lim = np.zeros(4, np.uint64)
+    s_t = np.full(SLOTS, -1, np.int64)
+    s_r = np.zeros(SLOTS, np.uint64)
+    s_q = np.zeros(SLOTS, np.uint64)
+    s_lim = np.zeros(SLOTS, np.uint64)
+    s_b = np.zeros(SLOTS, np.uint64)
     park = np.uint64(queue[0]) * np.uint64(stride)
     nxt = 0
-    for k in range(4):
+    for k in range(SLOTS):
         nxt = _fill_slot(k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s_lim)
-    while s_t[0] >= 0 or s_t[1] >= 0 or s_t[2] >= 0 or s_t[3] >= 0:
-        n = min(
-            min(s_lim[0] - s_q[0], s_lim[1] - s_q[1]), min(s_lim[2] - s_q[2], s_lim[3] - s_q[3])
-        )
-        r0, r1, r2, r3 = s_r[0], s_r[1], s_r[2], s_r[3]
-        q0, q1, q2, q3 = s_q[0], s_q[1], s_q[2], s_q[3]
-        b0 = np.uint64(s_t[0]) * np.uint64(stride) if s_t[0] >= 0 else park
-        b1 = np.uint64(s_t[1]) * np.uint64(stride) if s_t[1] >= 0 else park
-        b2 = np.uint64(s_t[2]) * np.uint64(stride) if s_t[2] >= 0 else park
-        b3 = np.uint64(s_t[3]) * np.uint64(stride) if s_t[3] >= 0 else park
-        j = U0
-        while j < n:
-            r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
-            r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
-            r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
-            r3 = np.uint64(table[r3 + np.uint64(digits[q3 + j])])
-            seen[b0 + (r0 >> s)] = 1
-            seen[b1 + (r1 >> s)] = 1
-            seen[b2 + (r2 >> s)] = 1
-            seen[b3 + (r3 >> s)] = 1
-            j += U1
-            if r0 >= g or r1 >= g or r2 >= g or r3 >= g:
-                break
-        s_r[0], s_r[1], s_r[2], s_r[3] = r0, r1, r2, r3
-        for k in range(4):
+    while (s_t >= 0).any():
+        n = (s_lim - s_q).min()
+        for k in range(SLOTS):
+            s_b[k] = np.uint64(s_t[k]) * np.uint64(stride) if s_t[k] >= 0 else park
+        j = _lockstep(table, s, g, digits, seen, s_r, s_q, s_b, n)
+        for k in range(SLOTS):
             t = s_t[k]
             if t < 0:
                 continue
             s_q[k] += j
-            p = w0 + np.int64(s_q[k])
             done = False
             if s_r[k] >= g:
                 status[t] = 1
                 done = True
             elif s_q[k] == s_lim[k]:
                 done = True
-                if p == end[t]:
+                if w0 + np.int64(s_q[k]) == end[t]:
                     status[t] = 2
             if done:
                 rows[t] = s_r[k]
-                pos[t] = p
+                pos[t] = w0 + np.int64(s_q[k])
                 nxt = _fill_slot(
                     k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s_lim
                 )
