@@ -50,6 +50,7 @@ def chunk(request, monkeypatch):
     """Run with the normal chunk size and with a tiny one (many window boundaries)."""
     for mod in (run_mod, _independent, _coalesced):
         monkeypatch.setattr(mod, "CHUNK", request.param)
+    monkeypatch.setattr(_independent, "MAX_WINDOW", max(request.param, 2000))
     return request.param
 
 

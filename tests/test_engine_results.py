@@ -112,6 +112,7 @@ def test_bad_trial_arguments(problem, source, kwargs):
 def test_interrupt_keeps_finished_trials(problem, coalesce, monkeypatch):
     for mod in (_independent, _coalesced):
         monkeypatch.setattr(mod, "CHUNK", 50_000)  # many windows, many progress calls
+    monkeypatch.setattr(_independent, "MAX_WINDOW", 100_000)
     digits = np.random.default_rng(1).integers(0, 4, 3_000_000).astype(np.uint8)
     calls = []
 
