@@ -198,21 +198,23 @@ def certify(
     track_cover = (n <= MAX_COVER_STATES) if cover is None else bool(cover)
     state = _initial_state(n, mask, track_cover)
     done = 0
-    for t0, actions in action_chunks(plan, length, table.shape[1]):
+    counters = state[6]
+    decided = counters[ck.N_PENDING] == 0 and (not track_cover or counters[ck.N_UNCOVERED] == 0)
+    for t0, actions in () if decided else action_chunks(plan, length, table.shape[1]):
         used = ck.certify_chunk(table, mask, actions, t0, state, track_cover)
         done = t0 + used
         if progress is not None:
             progress(done, length)
         if used < actions.size:
             break
-    per_start, counters, alive = state[0], state[6], state[2]
-    sync_at = int(counters[ck.SYNC_AT])
+    per_start, alive = state[0], state[2]
+    sync_at = 0 if n == 1 else int(counters[ck.SYNC_AT])
     return Certificate(
         hit=per_start[ck.HIT].copy(),
         cover=per_start[ck.COVER].copy() if track_cover else None,
         length=length,
         steps_simulated=done,
-        synchronized_at=sync_at if sync_at >= 0 else (0 if n == 1 else None),
+        synchronized_at=sync_at if sync_at >= 0 else None,
         classes_left=int(alive[0]),
         world=world,
         meta={**plan_meta(plan), "world": str(getattr(world, "name", ""))},

@@ -1,0 +1,143 @@
+"""``uniplan sync``, ``certify``, ``learn`` and ``digits --stats``: JSON shapes and errors."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from uniplan.cli.main import app
+
+runner = CliRunner()
+WORLD = "random:20x20:density=0.25:seed=1"
+
+
+def _json(args):
+    result = runner.invoke(app, [*args, "--json"])
+    assert result.exit_code == 0, result.output
+    return json.loads(result.stdout)
+
+
+def _error(args, match):
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2, result.output
+    assert match in result.stderr and "Traceback" not in result.output
+    assert len(result.stderr.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("method", ["chase", "greedy"])
+def test_sync_json(method):
+    data = _json(["sync", "--world", WORLD, "--method", method, "--goal", "0,0"])
+    assert data["verified"] is True and data["method"] == method
+    assert data["length"] == len(data["word"]) and set(data["word"]) <= set("0123")
+    assert data["cerny_bound"] == (data["n_states"] - 1) ** 2
+    assert len(data["state"]) == 2
+    plan = data["conformant_plan"]
+    assert plan["verified"] is True and plan["final_state"] == [0, 0]
+    assert plan["word"].startswith(data["word"])
+
+
+def test_sync_exact_on_a_tiny_world(tmp_path):
+    path = tmp_path / "tiny.txt"
+    path.write_text("...\n.#.\n")
+    data = _json(["sync", "--world", str(path), "--method", "exact"])
+    assert data["verified"] is True and data["n_states"] == 5
+
+
+def test_sync_errors():
+    _error(["sync", "--world", WORLD, "--method", "exact"], "use --method greedy")
+    _error(["sync", "--world", WORLD, "--goal", "1"], "--goal")
+
+
+def test_certify_json():
+    data = _json(
+        [
+            "certify",
+            "--world",
+            WORLD,
+            "--goal",
+            "0,0",
+            "--source",
+            "pi",
+            "--offset",
+            "100",
+            "--length",
+            "200000",
+        ]
+    )
+    for key in ("universal", "worst_start", "worst_hit", "mean_hit", "cover_worst"):
+        assert key in data
+    assert data["source"] == "pi" and data["offset"] == 100 and data["length"] == 200000
+    if data["universal"]:
+        assert data["worst_hit"] >= data["mean_hit"]
+
+
+def test_certify_human_table():
+    result = runner.invoke(app, ["certify", "--world", WORLD, "--goal", "0,0", "--length", "1000"])
+    assert result.exit_code == 0 and "worst_start" in result.stdout
+
+
+def test_certify_errors(tmp_path):
+    _error(["certify", "--world", WORLD, "--goal", "0,0", "--length", "0"], "prefix length")
+    two = tmp_path / "two.txt"
+    two.write_text("..#..\n")
+    _error(["certify", "--world", str(two), "--goal", "0,0", "--length", "10"], "unreachable")
+    result = runner.invoke(
+        app, ["certify", "--world", WORLD, "--goal", "0,0", "--length", "-1", "--json"]
+    )
+    assert result.exit_code == 2 and "error" in json.loads(result.stdout)
+
+
+def test_learn_json_and_figure(tmp_path):
+    fig = tmp_path / "learn.png"
+    data = _json(
+        [
+            "learn",
+            "--world",
+            WORLD,
+            "--start",
+            "0,0",
+            "--goal",
+            "3,0",
+            "--source",
+            "pi",
+            "--max-steps",
+            "300000",
+            "--figure",
+            str(fig),
+        ]
+    )
+    assert data["optimal_length"] >= 3
+    assert all(len(h) == 2 for h in data["history"])
+    if data["best_length"] is not None:
+        assert data["best_length"] == len(data["best_plan"]) >= data["optimal_length"]
+    assert fig.stat().st_size > 0
+
+
+def test_learn_errors(tmp_path):
+    _error(
+        ["learn", "--world", WORLD, "--start", "0,0", "--goal", "3,0", "--max-steps", "0"],
+        "max steps",
+    )
+    two = tmp_path / "two.txt"
+    two.write_text("..#..\n")
+    _error(["learn", "--world", str(two), "--start", "0,0", "--goal", "4,0"], "unreachable")
+
+
+def test_digit_stats_json_and_figure(tmp_path):
+    fig = tmp_path / "stats.png"
+    data = _json(
+        ["digits", "pi", "--stats", "--count", "20000", "--max-k", "3", "--figure", str(fig)]
+    )
+    assert data["source"] == "pi" and len(data["words"]) == 3
+    assert {"chi2", "p_value", "complete_at", "max_rel_dev"} <= set(data["words"][0])
+    assert len(data["richness_profile"]) == 3 and "runs" in data
+    assert fig.stat().st_size > 0
+
+
+def test_digit_stats_table_and_errors():
+    result = runner.invoke(app, ["digits", "e", "--stats", "--count", "5000", "--max-k", "2"])
+    assert result.exit_code == 0 and "p-value" in result.stdout
+    _error(["digits", "pi", "--stats", "--max-k", "9"], "max k")
+    _error(["digits", "pi", "--stats", "--max-k", "3", "--count", "2"], "count")
