@@ -28,26 +28,35 @@ def _timed(func, *args, repeat: int = 3):
 
 
 def bench_minigrid(quick: bool) -> None:
+    import numpy as np
+
     from uniplan.bridges import minigrid as mg
-    from uniplan.engine import run
+    from uniplan.engine import trials
     from uniplan.plans import RichPlan
 
-    print("MiniGrid (native actions): gym step vs uniplan engine, pi, offset 0")
-    print(f"{'env':34s} {'steps':>9s} {'gym steps/s':>12s} {'engine steps/s':>15s} {'ratio':>8s}")
-    for env_id in ("MiniGrid-FourRooms-v0", "MiniGrid-MultiRoom-N4-S5-v1"):
+    n = 20 if quick else 100
+    print(f"MiniGrid (native actions): gym step vs uniplan engine, pi, {n} trials")
+    print(f"{'env':30s} {'steps':>11s} {'gym steps/s':>12s} {'engine steps/s':>15s} {'ratio':>8s}")
+    for env_id in ("MiniGrid-FourRooms-v0", "MiniGrid-MultiRoom-N6-v0"):
         env = mg.make_env(env_id, seed=0)
         problem, native = mg.native_automaton(mg.read_layout(env, env_id))
-        budget = 200_000 if quick else 2_000_000
-        plan = RichPlan("pi", offset=0)
-        run(problem, plan, 10)  # compile
-        t_engine, result = _timed(run, problem, plan, budget)
-        steps = result.steps if result.reached else budget
-        actions = plan.actions(0, steps, len(native))
-        t_gym, gym_steps = _timed(mg.run_native, env, actions, native, 0, repeat=1)
-        assert gym_steps == result.steps, (gym_steps, result.steps)
+        trials(problem, "pi", n=2, max_steps=1000)  # compile
+        t_engine, result = _timed(trials, problem, "pi", n, 100_000, 10**7)
+        steps = np.asarray(result.steps)
+        assert (steps >= 0).all()
+        gym_steps, t_gym = 0, 0.0
+        for i in range(n):  # replay trials through MiniGrid's own step, about 30k steps
+            actions = RichPlan("pi", offset=i * 100_000).actions(0, int(steps[i]), len(native))
+            began = time.perf_counter()
+            assert mg.run_native(env, actions, native, 0) == steps[i]
+            t_gym += time.perf_counter() - began
+            gym_steps += int(steps[i])
+            if gym_steps > 30_000:
+                break
+        gym_rate, engine_rate = gym_steps / t_gym, steps.sum() / t_engine
         print(
-            f"{env_id:34s} {steps:9,d} {steps / t_gym:12,.0f} {steps / t_engine:15,.0f} "
-            f"{t_gym / t_engine:8,.0f}x"
+            f"{env_id:30s} {int(steps.sum()):11,d} {gym_rate:12,.0f} {engine_rate:15,.0f} "
+            f"{engine_rate / gym_rate:8,.0f}x"
         )
 
 

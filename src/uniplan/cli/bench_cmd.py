@@ -140,6 +140,8 @@ def minigrid(
     as_json: JsonOption = False,
 ) -> None:
     """Universal plan on MiniGrid: native actions vs random policy vs absolute moves."""
+    from rich.markup import escape
+
     from uniplan.bridges.minigrid import DEFAULT_ENV_IDS, registered_env_ids
     from uniplan.bridges.minigrid_bench import bench_env
 
@@ -155,7 +157,7 @@ def minigrid(
     err = stderr_console()
     for r in reports:
         if r.status != "ok":
-            err.print(f"[yellow]skipped[/yellow] {r.reason}", markup=True, highlight=False)
+            err.print(f"[yellow]skipped[/yellow] {escape(r.reason)}", highlight=False)
     if as_json:
         print_json(
             {
