@@ -49,7 +49,9 @@ int main(int argc, char **argv) {
   long total = 0; struct timespec a, b; clock_gettime(CLOCK_MONOTONIC, &a);
   for (long i0 = 0; i0 < n; i0 += W) {
     uint32_t s[8]; long p[8], steps[8]; int live[8], m = (n - i0 < W) ? (int)(n - i0) : W;
-    for (int k = 0; k < m; k++) { s[k] = start; p[k] = (i0 + k) * spacing; steps[k] = 0; live[k] = 1; }
+    for (int k = 0; k < m; k++) {
+      s[k] = start; p[k] = (i0 + k) * spacing; steps[k] = 0; live[k] = 1;
+    }
     int alive = m;
     while (alive) {
       for (int k = 0; k < m; k++) {
@@ -198,8 +200,7 @@ def main() -> None:
 
     from uniplan.digits import get_source
     from uniplan.engine import run, trials
-    from uniplan.engine._compile import compile_problem
-    from uniplan.plans import ActionMap, RichPlan
+    from uniplan.plans import RichPlan
     from uniplan.problem import Problem
     from uniplan.worlds import load_world
 
@@ -278,7 +279,21 @@ def main() -> None:
         f"({100 * ts.executed_steps / trial_steps:.1f}%)"
     )
 
-    _ = compile_problem(problem, ActionMap.identity(4))
+    dense = max(1, args.spacing // 100)
+    secs_i, plain = _best(lambda: trials(problem, mem, n=args.n, spacing=dense), repeat)
+    secs_c, merged = _best(
+        lambda: trials(problem, mem, n=args.n, spacing=dense, coalesce=True), repeat
+    )
+    assert np.array_equal(plain.steps, merged.steps), "coalescing changed results"
+    dense_steps = plain.total_steps
+    print(f"  dense offsets (spacing {dense}): {dense_steps:,} trial-steps")
+    _row(f"trials, spacing {dense}, independent, all threads", dense_steps, secs_i, ref)
+    _row(f"trials, spacing {dense}, coalesced", dense_steps, secs_c, ref)
+    print(
+        f"  coalescing executed {merged.executed_steps:,} of {dense_steps:,} trial-steps "
+        f"({100 * merged.executed_steps / dense_steps:.2f}%)"
+    )
+
     _row(
         "pure Python loop",
         *python_loop(world.table, problem.goal_mask, digits, problem.start_state, 300_000),

@@ -41,65 +41,55 @@ def _tasks(active: np.ndarray, n_threads: int) -> np.ndarray:
     return tasks
 
 
-def run_independent(
-    cp: CompiledProblem,
-    read: Callable[[int, int], np.ndarray],
-    offsets: np.ndarray,
-    max_steps: int,
-    n_threads: int,
-    on_window: Callable[[np.ndarray], None] | None = None,
-):
-    """Run every trial; returns ``(end_pos, status, seen, executed)``.
+class IndependentStudy:
+    """State of one study run trial by trial (the arrays survive an interruption).
 
-    ``read(position, count)`` returns digits; ``on_window(status)`` is called after each
-    window (progress). On KeyboardInterrupt the arrays so far are attached to the
-    exception as ``exc.engine_state``.
+    Attributes
+    ----------
+    final_pos : int64 array, the digit position each trial has read up to.
+    status : int8 array, RUNNING / REACHED / EXHAUSTED.
+    seen : flat byte maps, one of length ``cp.stride`` per trial.
+    executed : int, steps simulated so far.
     """
-    n = offsets.size
-    rows = np.full(n, cp.start_row, dtype=np.int64)
-    pos = offsets.astype(np.int64).copy()
-    end = pos + max_steps
-    status = np.zeros(n, dtype=np.int8)
-    seen = np.zeros(n * cp.stride, dtype=np.uint8)
-    seen[np.arange(n) * cp.stride + (cp.start_row >> cp.sh)] = 1
-    if cp.start_in_goal:
-        status[:] = REACHED
-    executed = 0
-    try:
+
+    def __init__(
+        self, cp: CompiledProblem, read: Callable, offsets: np.ndarray, max_steps: int,
+        n_threads: int = 1,
+    ):  # fmt: skip
+        n = offsets.size
+        self.cp, self.read, self.n, self.n_threads = cp, read, n, n_threads
+        self.rows = np.full(n, cp.start_row, dtype=np.int64)
+        self.final_pos = offsets.astype(np.int64).copy()
+        self.end = self.final_pos + max_steps
+        self.status = np.zeros(n, dtype=np.int8)
+        self.seen = np.zeros(n * cp.stride, dtype=np.uint8)
+        self.seen[np.arange(n) * cp.stride + (cp.start_row >> cp.sh)] = 1
+        if cp.start_in_goal:
+            self.status[:] = REACHED
+        self.executed = 0
+
+    def run(self, on_window: Callable[[np.ndarray], None] | None = None) -> None:
+        """Advance window by window until every trial has ended."""
+        cp, pos, status = self.cp, self.final_pos, self.status
         while True:
             running = status == RUNNING
             if not running.any():
-                break
+                return
             w0 = int(pos[running].min())
-            digits = read(w0, _window_length(w0, pos, running))
+            digits = self.read(w0, _window_length(w0, pos, running))
             if digits.size == 0:
                 raise DigitSourceError(f"digit source: no digits at position {w0}")
             active = np.flatnonzero(running & (pos < w0 + digits.size))
             before = int(pos[active].sum())
             _kernels.advance_trials(
-                cp.table,
-                cp.sh,
-                cp.goal_row,
-                digits,
-                w0,
-                rows,
-                pos,
-                end,
-                status,
-                seen,
-                cp.stride,
-                _tasks(active, n_threads),
-            )
-            executed += int(pos[active].sum()) - before
+                cp.table, cp.sh, cp.goal_row, digits, w0, self.rows, pos, self.end, status,
+                self.seen, cp.stride, _tasks(active, self.n_threads),
+            )  # fmt: skip
+            self.executed += int(pos[active].sum()) - before
             if on_window is not None:
                 on_window(status)
-    except KeyboardInterrupt as exc:
-        exc.engine_state = (pos, status, seen, executed)
-        raise
-    return pos, status, seen, executed
 
-
-def visited_counts(seen: np.ndarray, n: int, stride: int) -> np.ndarray:
-    """Distinct states per trial from the flat byte maps (column 0 is scratch)."""
-    maps = seen.reshape(n, stride)
-    return maps[:, 1:].sum(axis=1, dtype=np.int64)
+    def visited(self) -> np.ndarray:
+        """Distinct states per trial (column 0 of each map is scratch)."""
+        maps = self.seen.reshape(self.n, self.cp.stride)
+        return maps[:, 1:].sum(axis=1, dtype=np.int64)

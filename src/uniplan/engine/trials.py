@@ -11,7 +11,7 @@ import numpy as np
 from uniplan.engine._coalesced import Sweep
 from uniplan.engine._common import DEFAULT_MAX_STEPS, check_max_steps, check_problem, world_name
 from uniplan.engine._compile import compile_problem
-from uniplan.engine._independent import REACHED, RUNNING, run_independent, visited_counts
+from uniplan.engine._independent import REACHED, RUNNING, IndependentStudy
 from uniplan.engine.results import TrialSet
 from uniplan.errors import InputError
 from uniplan.plans.action_map import ActionMap
@@ -127,50 +127,29 @@ def trials(
         "coalesced": bool(coalesce),
     }
     with _numba_threads(threads) as n_threads:
+        if coalesce:
+            study = Sweep(cp, read, offs, max_steps)
+        else:
+            study = IndependentStudy(cp, read, offs, max_steps, n_threads)
         try:
-            if coalesce:
-                sweep = Sweep(cp, read, offs, max_steps)
-                try:
-                    sweep.run(tick)
-                finally:
-                    pos, status, executed = sweep.final_pos, sweep.status, sweep.executed
-                visited = sweep.visited()
-            else:
-                pos, status, seen, executed = run_independent(
-                    cp, read, offs, max_steps, n_threads, tick
-                )
-                visited = visited_counts(seen, offs.size, cp.stride)
-        except KeyboardInterrupt as exc:
-            raise _interrupted(exc, offs, meta, coalesce, locals()) from None
-    return _trial_set(offs, pos, status, visited, executed, meta, complete=True)
+            study.run(tick)
+        except KeyboardInterrupt:
+            done = study.status != RUNNING
+            partial = _trial_set(offs, study, meta, complete=False, keep=done)
+            raise TrialsInterrupted(partial) from None
+    return _trial_set(offs, study, meta, complete=True)
 
 
-def _interrupted(exc, offs, meta, coalesce, scope) -> TrialsInterrupted:
-    if coalesce:
-        sweep = scope["sweep"]
-        pos, status, executed, visited = (
-            sweep.final_pos,
-            sweep.status,
-            sweep.executed,
-            sweep.visited(),
-        )
-    else:
-        pos, status, seen, executed = exc.engine_state
-        visited = visited_counts(seen, offs.size, len(seen) // max(offs.size, 1))
-    done = status != RUNNING
-    part = _trial_set(offs[done], pos[done], status[done], visited[done], executed, meta, False)
-    return TrialsInterrupted(part)
-
-
-def _trial_set(offs, pos, status, visited, executed, meta, complete) -> TrialSet:
-    reached = status == REACHED
-    steps = np.where(reached, pos - offs, -1).astype(np.int64)
+def _trial_set(offs, study, meta, complete: bool, keep=None) -> TrialSet:
+    keep = np.ones(offs.size, dtype=bool) if keep is None else keep
+    reached = study.status[keep] == REACHED
+    steps = np.where(reached, study.final_pos[keep] - offs[keep], -1).astype(np.int64)
     return TrialSet(
-        offsets=offs.copy(),
+        offsets=offs[keep].copy(),
         steps=steps,
         reached=reached,
-        visited=np.asarray(visited, dtype=np.int64),
+        visited=study.visited()[keep],
         complete=complete,
-        executed_steps=int(executed),
+        executed_steps=int(study.executed),
         **meta,
     )
