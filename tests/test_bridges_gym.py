@@ -167,3 +167,41 @@ def test_planar_env_bad_input():
         gym_env.PlanarEnv("discs:n=4:seed=1", collision="sweep")
     with pytest.raises(InputError, match="planar world"):
         gym_env.PlanarEnv(GridWorld.from_text(TEXT))
+
+
+@pytest.mark.filterwarnings("ignore::UserWarning")
+def test_grid_env_n_dimensional_world():
+    free = np.ones((3, 3, 3), dtype=bool)
+    env = gym_env.GridEnv(GridWorld(free), start=(0, 0, 0), goal=(2, 2, 2), render_mode="ansi")
+    check_env(env)
+    assert env.action_space == gym.spaces.Discrete(6)
+    policy = UniversalPlanPolicy.for_env(env, "e")
+    assert run_episode(env, policy, max_steps=100_000).reached
+
+
+def test_policy_solves_the_planar_env():
+    env = gym_env.PlanarEnv("discs:n=4:seed=1", n_scales=5)
+    results = [
+        run_episode(env, UniversalPlanPolicy.for_env(env, "pi", offset=o), max_steps=200_000)
+        for o in (0, 100_000)
+    ]
+    assert all(r.reached and r.steps > 0 for r in results)
+
+
+@pytest.mark.parametrize("collision", ["endpoint", "segment"])
+def test_planar_env_matches_the_planar_engine(collision):
+    """One scale of Planar-v0 driven by the policy = FixedStepPlan in uniplan.planar."""
+    from uniplan.planar import FixedStepPlan, PlanarProblem, load_planar_world, run_planar
+
+    world = load_planar_world("discs:n=20:seed=1")
+    env = gym_env.PlanarEnv(world, n_scales=1, s0=1 / 32, collision=collision)
+    for offset in (0, 777):
+        expected = run_planar(
+            PlanarProblem(world, collision=collision),
+            FixedStepPlan("pi", offset=offset, s=1 / 32),
+            200_000,
+        )
+        episode = run_episode(
+            env, UniversalPlanPolicy.for_env(env, "pi", offset=offset), max_steps=200_000
+        )
+        assert expected.reached and episode.steps == expected.steps
