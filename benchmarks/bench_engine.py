@@ -79,7 +79,7 @@ def _best(func, repeat):
 
 def _row(label, steps, seconds, ref):
     rate = steps / seconds
-    print(f"  {label:52s} {rate / 1e9:8.3f} G/s   x{rate / ref:7.2f}")
+    print(f"  {label:52s} {rate:10.3g} steps/s   x{rate / ref:8.3f}")
     return rate
 
 

@@ -67,6 +67,7 @@ class IndependentStudy:
         if cp.start_in_goal:
             self.status[:] = REACHED
         self.executed = 0
+        self._buffer: np.ndarray | None = None
 
     def run(self, on_window: Callable[[np.ndarray], None] | None = None) -> None:
         """Advance window by window until every trial has ended."""
@@ -76,9 +77,7 @@ class IndependentStudy:
             if not running.any():
                 return
             w0 = int(pos[running].min())
-            digits = self.read(w0, _window_length(w0, pos, running))
-            if digits.size == 0:
-                raise DigitSourceError(f"digit source: no digits at position {w0}")
+            digits = self._window(w0, _window_length(w0, pos, running))
             active = np.flatnonzero(running & (pos < w0 + digits.size))
             before = int(pos[active].sum())
             _kernels.advance_trials(
@@ -88,6 +87,22 @@ class IndependentStudy:
             self.executed += int(pos[active].sum()) - before
             if on_window is not None:
                 on_window(status)
+
+    def _window(self, w0: int, length: int) -> np.ndarray:
+        """Digits [w0, w0 + length), read CHUNK at a time into one reused buffer (reading
+        a long stream in chunks is faster than one huge read, and memory is not doubled)."""
+        if self._buffer is None or self._buffer.size < length:
+            self._buffer = np.empty(length, dtype=np.uint8)
+        filled = 0
+        while filled < length:
+            piece = self.read(w0 + filled, min(CHUNK, length - filled))
+            self._buffer[filled : filled + piece.size] = piece
+            filled += piece.size
+            if piece.size == 0:
+                break
+        if filled == 0:
+            raise DigitSourceError(f"digit source: no digits at position {w0}")
+        return self._buffer[:filled]
 
     def visited(self) -> np.ndarray:
         """Distinct states per trial (column 0 of each map is scratch)."""
