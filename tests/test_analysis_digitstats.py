@@ -76,3 +76,13 @@ def test_bad_input(base, max_k, count, match):
 def test_digits_out_of_base():
     with pytest.raises(InputError, match="below base"):
         digit_stats(np.array([0, 5], dtype=np.uint8), 4, 1)
+
+
+def test_drift_of_a_straight_walk_and_of_random_digits():
+    straight = np.ones(4000, dtype=np.uint8)  # always "right": displacement W per window
+    drift = digit_stats(straight, 4, 1).drift
+    assert drift.n_windows == 4 and drift.rms_ratio == pytest.approx(np.sqrt(1000))
+    assert drift.max_displacement == 1000
+    noise = np.random.default_rng(3).integers(0, 4, 400_000).astype(np.uint8)
+    assert 0.85 < digit_stats(noise, 4, 1).drift.rms_ratio < 1.15
+    assert digit_stats(noise % 3, 3, 1).drift is None  # odd base: no lattice walk

@@ -12,8 +12,13 @@ frequency b^-k. For a prefix of n digits in base b we report, for k = 1 .. K:
 * the richness profile: the prefix length by which all b^k words have appeared
   (None when some word is still missing);
 
-and the runs of equal digits (mean, longest, histogram against the geometric law
-P(L = l) = (1 - 1/b) b^-(l-1) of an i.i.d. uniform sequence).
+the runs of equal digits (mean, longest, histogram against the geometric law
+P(L = l) = (1 - 1/b) b^-(l-1) of an i.i.d. uniform sequence); and, for even b = 2n,
+the *drift* of the walk the digits drive on an obstacle-free n-D lattice under the
+default map c (digit 2j moves -1, 2j+1 moves +1 along coordinate j): the RMS net
+displacement over disjoint windows of W steps divided by its i.i.d. value sqrt(W).
+A ratio near 1 means diffusive motion; a large ratio means the plan pushes the robot
+in one direction for long stretches (Champernowne: ~7.7 at W = 1000 in base 4).
 """
 
 from __future__ import annotations
@@ -32,8 +37,10 @@ __all__ = [
     "MAX_K",
     "MAX_WORDS",
     "DigitStats",
+    "DriftStats",
     "KWordStats",
     "RunStats",
+    "compare_sources",
     "digit_stats",
     "source_stats",
 ]
@@ -43,6 +50,7 @@ MAX_K = 8
 MAX_WORDS = 1 << 24
 MAX_COUNT = 200_000_000
 _RUN_BINS = 16
+DRIFT_WINDOW = 1000
 
 
 @dataclass(frozen=True)
@@ -121,6 +129,25 @@ class RunStats:
 
 
 @dataclass(frozen=True)
+class DriftStats:
+    """Net displacement of the digit-driven walk over disjoint windows of W steps."""
+
+    window: int
+    n_windows: int
+    rms_ratio: float  # RMS displacement / sqrt(W); 1 for i.i.d. uniform digits
+    max_displacement: float
+
+    def to_json(self) -> dict[str, Any]:
+        """JSON summary."""
+        return {
+            "window": self.window,
+            "n_windows": self.n_windows,
+            "rms_ratio": self.rms_ratio,
+            "max_displacement": self.max_displacement,
+        }
+
+
+@dataclass(frozen=True)
 class DigitStats:
     """k-word statistics, richness profile and runs of one digit prefix."""
 
@@ -130,6 +157,7 @@ class DigitStats:
     count: int
     words: list[KWordStats]
     runs: RunStats
+    drift: DriftStats | None = None
 
     @property
     def richness_profile(self) -> list[int | None]:
@@ -152,6 +180,7 @@ class DigitStats:
             "words": [w.to_json() for w in self.words],
             "richness_profile": self.richness_profile,
             "runs": self.runs.to_json(),
+            "drift": None if self.drift is None else self.drift.to_json(),
         }
 
 
@@ -175,7 +204,8 @@ def digit_stats(
     if int(digits.max()) >= base:
         raise InputError(f"digits: expected values below base {base}, got {int(digits.max())}")
     words = [_kword_stats(digits, base, k) for k in range(1, max_k + 1)]
-    return DigitStats(source, base, int(offset), int(digits.size), words, _run_stats(digits, base))
+    runs, drift = _run_stats(digits, base), _drift_stats(digits, base, DRIFT_WINDOW)
+    return DigitStats(source, base, int(offset), int(digits.size), words, runs, drift)
 
 
 def source_stats(
@@ -191,6 +221,17 @@ def source_stats(
     src = get_source(source, seed=seed) if seed is not None else get_source(source)
     digits = src.digits(offset, count, base=base)
     return digit_stats(digits, base, max_k, source=src.name, offset=offset)
+
+
+def compare_sources(
+    sources: tuple[str, ...] = ("pi", "e", "sqrt2", "ln2", "golden", "champernowne", "random"),
+    base: int = 4,
+    offset: int = 0,
+    count: int = 1_000_000,
+    max_k: int = 6,
+) -> list[DigitStats]:
+    """:func:`source_stats` of the same prefix of several sources (for side by side)."""
+    return [source_stats(name, base, offset, count, max_k) for name in sources]
 
 
 def _kword_stats(digits: np.ndarray, base: int, k: int) -> KWordStats:
@@ -232,4 +273,21 @@ def _run_stats(digits: np.ndarray, base: int) -> RunStats:
         longest_at=int(starts[longest]),
         histogram=hist,
         expected_histogram=probs * lengths.size,
+    )
+
+
+def _drift_stats(digits: np.ndarray, base: int, window: int) -> DriftStats | None:
+    n_windows = digits.size // window
+    if base % 2 or n_windows == 0:
+        return None
+    blocks = digits[: n_windows * window].reshape(n_windows, window)
+    squared = np.zeros(n_windows, dtype=np.float64)
+    for j in range(base // 2):
+        net = (blocks == 2 * j + 1).sum(axis=1) - (blocks == 2 * j).sum(axis=1)
+        squared += net.astype(np.float64) ** 2
+    return DriftStats(
+        window=window,
+        n_windows=int(n_windows),
+        rms_ratio=float(np.sqrt(squared.mean() / window)),
+        max_displacement=float(np.sqrt(squared.max())),
     )

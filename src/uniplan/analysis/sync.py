@@ -57,7 +57,7 @@ MAX_EXACT_STATES = 20
 #: Pairs stored by one pair search (greedy rounds, or the fallback of a failed chase).
 MAX_PAIRS = 1 << 22
 #: A greedy round whose pair search needs more pairs than this merges by the chase.
-GREEDY_PAIRS = 1 << 16
+GREEDY_PAIRS = 1 << 18
 _ALL_PAIRS_BELOW = 90
 _FIRST_BUDGET = 1 << 12  # most merges need few pairs: grow the search budget only on demand
 

@@ -78,5 +78,11 @@ def _print_table(stats) -> None:
         f"runs: {r.n_runs:,}, mean length {r.mean:.4f} (i.i.d. {r.expected_mean:.4f}), "
         f"longest {r.longest} at position {stats.offset + r.longest_at:,}"
     )
+    if stats.drift is not None:
+        console.print(
+            f"walk drift over {stats.drift.window}-step windows: RMS displacement "
+            f"{stats.drift.rms_ratio:.2f} x the i.i.d. value, "
+            f"largest {stats.drift.max_displacement:.0f}"
+        )
     if any(w.n_blocks / w.counts.size < 5 for w in stats.words):
         console.print("* fewer than 5 expected blocks per word: the chi-square p-value is rough")

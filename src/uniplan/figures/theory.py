@@ -94,7 +94,7 @@ def plot_digit_stats(stats: Any, out: str | Path) -> Path:
 
 def compare_digit_stats(all_stats: Sequence[Any], out: str | Path) -> Path:
     """Sources side by side: richness profile, frequency deviation and p-value per k."""
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4.2))
+    fig, axes = plt.subplots(1, 4, figsize=(19, 4.6))
     for stats in all_stats:
         ks = [w.k for w in stats.words]
         rich = [np.nan if w.complete_at is None else w.complete_at for w in stats.words]
@@ -108,13 +108,22 @@ def compare_digit_stats(all_stats: Sequence[Any], out: str | Path) -> Path:
     axes[0].semilogy(
         ks, ks * base**ks * np.log(base) * 1.0, "k:", label="b^k ln b^k (coupon collector)"
     )
-    axes[0].set_title("richness: digits until all b^k words appeared")
-    axes[1].set_title("largest relative k-word frequency deviation")
-    axes[2].set_title("chi-square p-value (disjoint k-blocks)")
+    axes[0].set_title("richness: digits until all b^k words seen", fontsize=10)
+    axes[1].set_title("max relative k-word frequency deviation", fontsize=10)
+    axes[2].set_title("chi-square p-value, disjoint k-blocks\n(floored at 1e-300)", fontsize=10)
     axes[2].axhline(0.01, ls="--", color="gray")
-    for ax in axes:
+    for ax in axes[:3]:
         ax.set_xlabel("k")
     axes[0].legend(fontsize=8)
+    drifts = [(s.source, s.drift.rms_ratio) for s in all_stats if s.drift is not None]
+    if drifts:
+        axes[3].bar([d[0] for d in drifts], [d[1] for d in drifts], color="tab:purple")
+        axes[3].axhline(1.0, ls="--", color="gray")
+        axes[3].set_title(
+            f"walk drift: RMS displacement / sqrt(W), W = {all_stats[0].drift.window}"
+        )
+        axes[3].tick_params(axis="x", rotation=45)
     n = all_stats[0].count if all_stats else 0
     fig.suptitle(f"Digit statistics, base {base}, {n:,} digits per source")
+    fig.tight_layout()
     return _save(fig, out)
