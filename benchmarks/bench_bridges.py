@@ -39,7 +39,7 @@ def bench_minigrid(quick: bool) -> None:
     print(f"{'env':30s} {'steps':>11s} {'gym steps/s':>12s} {'engine steps/s':>15s} {'ratio':>8s}")
     for env_id in ("MiniGrid-FourRooms-v0", "MiniGrid-MultiRoom-N6-v0"):
         env = mg.make_env(env_id, seed=0)
-        problem, native = mg.native_automaton(mg.read_layout(env, env_id))
+        problem, native, _, _ = mg.native_automaton(mg.read_layout(env, env_id))
         trials(problem, "pi", n=2, max_steps=1000)  # compile
         t_engine, result = _timed(trials, problem, "pi", n, 100_000, 10**7)
         steps = np.asarray(result.steps)

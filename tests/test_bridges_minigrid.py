@@ -34,7 +34,7 @@ def _automaton_steps(problem, actions):
 def test_automaton_reproduces_minigrid_step(env_id, k):
     env = mg.make_env(env_id, seed=1)
     layout = mg.read_layout(env, env_id)
-    problem, native = mg.native_automaton(layout)
+    problem, native, _, _ = mg.native_automaton(layout)
     assert len(native) == k == layout.n_native_actions
     rng = np.random.default_rng(0)
     for _ in range(3):
@@ -46,7 +46,7 @@ def test_automaton_reproduces_minigrid_step(env_id, k):
 
 def test_seven_action_automaton_reproduces_minigrid_random_agent():
     env = mg.make_env("MiniGrid-MultiRoom-N2-S4-v0", seed=2)
-    problem, actions = mg.native_automaton(mg.read_layout(env), full=True)
+    problem, actions, _, _ = mg.native_automaton(mg.read_layout(env), full=True)
     assert actions == mg.ALL_ACTIONS
     rng = np.random.default_rng(1)
     for _ in range(3):
@@ -70,14 +70,14 @@ def test_absolute_conversion_keeps_the_layout():
     assert problem.start_cell == tuple(int(v) for v in base.agent_pos)
     assert problem.distance is not None
     # turning costs steps: the native optimum is never shorter than the absolute one
-    native, _ = mg.native_automaton(layout)
+    native = mg.native_automaton(layout).safe
     assert native.distance >= problem.distance
 
 
 @pytest.mark.parametrize(
     ("env_id", "reason"),
     [
-        ("MiniGrid-LavaCrossingS9N1-v0", "lava"),
+        ("MiniGrid-RedBlueDoors-6x6-v0", "no goal"),
         ("MiniGrid-DoorKey-5x5-v0", "key"),
         ("MiniGrid-WFC-MazeSimple-v0", "failed to build"),
         ("MiniGrid-Nope-v0", "not a registered"),
@@ -98,3 +98,25 @@ def test_bench_env_small():
     data = report.to_json()
     assert data["agree"] is True and isinstance(data["plan_native"], list)
     assert median_steps([None, 1, 2]) == 2.0
+
+
+def test_lava_is_terminal_and_deadly():
+    env = mg.make_env("MiniGrid-LavaGapS5-v0", seed=0)
+    auto = mg.native_automaton(mg.read_layout(env))
+    assert auto.deadly.any() and auto.safe.distance is not None
+    rng = np.random.default_rng(4)
+    outcomes = set()
+    for _ in range(20):
+        word = rng.integers(0, 3, 2000)
+        states = [auto.problem.start_state]
+        for a in word:
+            states.append(int(auto.problem.world.table[states[-1], a]))
+            if auto.problem.goal_mask[states[-1]]:
+                break
+        reached = bool(auto.problem.goal_mask[states[-1]])
+        expected = len(states) - 1 if reached and not auto.deadly[states[-1]] else None
+        outcomes.add(expected is None)
+        assert mg.run_native(env, word, auto.actions, seed=0) == expected
+    assert outcomes == {True, False}  # some words die in the lava, some reach the goal
+    report = bench_env("MiniGrid-LavaGapS5-v0", n_offsets=4, spacing=1000, max_steps=20_000)
+    assert report.status == "ok" and report.agree and len(report.died) == 3

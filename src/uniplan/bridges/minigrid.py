@@ -5,22 +5,23 @@ Two readings of one MiniGrid layout (after ``env.reset(seed=...)``):
 * **native actions**: the robot turns left, turns right or moves forward (base-3 digits;
   with closed doors also ``toggle``, base 4). Its state is (cell, heading, open doors),
   still a finite automaton: :func:`native_automaton` compiles exactly MiniGrid's step
-  rule for walls, floor, goal and unlocked doors into a uniplan ``Automaton`` so the
-  fast engine runs it; :func:`run_native` drives the real MiniGrid env with the same
-  digits (both give the same step counts, which the tests check);
+  rule for walls, floor, goal, lava (the episode ends there, unrewarded) and unlocked
+  doors into a uniplan ``Automaton`` so the fast engine runs it; :func:`run_native`
+  drives the real MiniGrid env with the same digits (both give the same step counts,
+  which the tests check);
 * **absolute moves**: :func:`absolute_gridworld` turns the layout into a ``GridWorld``
-  (walls blocked, doors passable) with the paper's moves v_l, v_r, v_u, v_d.
+  (walls and lava blocked, doors passable) with the paper's moves v_l, v_r, v_u, v_d.
 
-Layouts with objects the automaton does not model (keys, balls, boxes, lava, locked
-doors) or without a goal square are refused with :class:`MiniGridSkip`, as are ids that
-fail to build (the WFC environments of minigrid 3.2.0 need an extra dependency).
+Layouts with objects the automaton does not model (keys, balls, boxes, locked doors) or
+without a goal square are refused with :class:`MiniGridSkip`, as are ids that fail to
+build (the WFC environments of minigrid 3.2.0 need an extra dependency).
 """
 
 from __future__ import annotations
 
 from collections import deque
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -30,6 +31,7 @@ __all__ = [
     "DEFAULT_ENV_IDS",
     "MiniGridLayout",
     "MiniGridSkip",
+    "NativeAutomaton",
     "absolute_gridworld",
     "make_env",
     "native_automaton",
@@ -49,6 +51,7 @@ DEFAULT_ENV_IDS = (
     "MiniGrid-SimpleCrossingS9N1-v0",
     "MiniGrid-SimpleCrossingS9N3-v0",
     "MiniGrid-SimpleCrossingS11N5-v0",
+    "MiniGrid-LavaGapS5-v0",
     "MiniGrid-LavaCrossingS9N1-v0",
     "MiniGrid-DoorKey-8x8-v0",
     "MiniGrid-WFC-MazeSimple-v0",
@@ -106,7 +109,7 @@ def make_env(env_id: str, seed: int = 0, max_steps: int | None = None) -> Any:
 class MiniGridLayout:
     """A MiniGrid grid reduced to what the automaton needs.
 
-    ``kind[y, x]``: 0 empty/floor, 1 wall, 2 goal, 3 door (unlocked);
+    ``kind[y, x]``: 0 empty/floor, 1 wall, 2 goal, 3 door (unlocked), 4 lava;
     ``doors``: door cells (x, y), in row-major order; ``door_open``: their initial state.
     """
 
@@ -144,6 +147,8 @@ def read_layout(env: Any, env_id: str = "") -> MiniGridLayout:
                 kind[y, x] = 1
             elif obj.type == "goal":
                 kind[y, x] = 2
+            elif obj.type == "lava":
+                kind[y, x] = 4
             elif obj.type == "door" and not obj.is_locked:
                 kind[y, x] = 3
                 doors.append((x, y))
@@ -164,8 +169,8 @@ def read_layout(env: Any, env_id: str = "") -> MiniGridLayout:
 def _native_step(layout: MiniGridLayout, door_index: dict, state: tuple, action: int) -> tuple:
     """MiniGrid's step rule on (x, y, heading, open-door mask), for one native action."""
     x, y, heading, mask = state
-    if action in _NO_OPS:
-        return state
+    if action in _NO_OPS or layout.kind[y, x] == 4:
+        return state  # no-ops; on lava the episode has ended: absorbing
     if action == LEFT:
         return (x, y, (heading - 1) % 4, mask)
     if action == RIGHT:
@@ -180,18 +185,32 @@ def _native_step(layout: MiniGridLayout, door_index: dict, state: tuple, action:
         if kind == 3:
             return (x, y, heading, mask ^ (1 << door_index[(fx, fy)]))
         return state
-    passable = kind in (0, 2) or (kind == 3 and mask >> door_index[(fx, fy)] & 1)
+    passable = kind in (0, 2, 4) or (kind == 3 and mask >> door_index[(fx, fy)] & 1)
     return (fx, fy, heading, mask) if passable else state
 
 
-def native_automaton(layout: MiniGridLayout, full: bool = False):
-    """The native-action automaton on the states reachable from the start.
+class NativeAutomaton(NamedTuple):
+    """MiniGrid's native-action dynamics as a uniplan problem.
 
-    Returns ``(problem, native_actions)``: a uniplan ``Problem`` on an ``Automaton``
-    whose action u is MiniGrid action ``native_actions[u]``, start state 0, goal set the
-    states on a goal square (any heading, any doors). ``full=True`` uses all seven
-    MiniGrid actions (pickup, drop and done change nothing in supported layouts), the
-    action set of MiniGrid's usual random agent.
+    ``problem``: an ``Automaton`` on the states (cell, heading, open doors) reachable from
+    the start (state 0), whose action u is MiniGrid action ``actions[u]``; its goal set is
+    every *terminal* state: on a goal square, or on lava (where MiniGrid ends the episode
+    without reward; such states are absorbing). ``deadly[x]``: x is on lava.
+    ``safe``: the same automaton with the goal squares only as X_G (its BFS distance
+    is the optimum that avoids lava).
+    """
+
+    problem: Any
+    actions: tuple[int, ...]
+    deadly: np.ndarray
+    safe: Any
+
+
+def native_automaton(layout: MiniGridLayout, full: bool = False) -> NativeAutomaton:
+    """Compile MiniGrid's step rule on the layout into a :class:`NativeAutomaton`.
+
+    ``full=True`` uses all seven MiniGrid actions (pickup, drop and done change nothing in
+    supported layouts), the action set of MiniGrid's usual random agent.
     """
     from uniplan.problem import Problem
     from uniplan.worlds import Automaton
@@ -213,23 +232,30 @@ def native_automaton(layout: MiniGridLayout, full: bool = False):
                 queue.append(nxt)
             row.append(index[nxt])
         rows.append(row)
-    goal_kind = layout.kind == 2
-    goals = [(i,) for i, (x, y, _, _) in enumerate(states) if goal_kind[y, x]]
+    kinds = np.array([layout.kind[y, x] for x, y, _, _ in states])
+    goals = [(i,) for i in np.flatnonzero(kinds == 2).tolist()]
     if not goals:
         raise UniplanError(f"{layout.env_id}: the goal is not reachable with native actions")
+    terminal = [(i,) for i in np.flatnonzero((kinds == 2) | (kinds == 4)).tolist()]
     world = Automaton(np.asarray(rows, dtype=np.int64), name=f"minigrid-native:{layout.env_id}")
-    return Problem(world, 0, goals), native
+    safe = Problem(world, 0, goals)
+    if safe.distance is None:
+        raise UniplanError(f"{layout.env_id}: the goal cannot be reached without crossing lava")
+    return NativeAutomaton(Problem(world, 0, terminal), native, kinds == 4, safe)
 
 
 def absolute_gridworld(layout: MiniGridLayout):
     """The layout as a ``GridWorld`` with absolute moves; returns a ``Problem``.
 
-    Walls are blocked; doors are passable (a robot with absolute moves has no toggle).
+    Walls are blocked; doors are passable (a robot with absolute moves has no toggle);
+    lava is blocked (a ``GridWorld`` has no deadly cells: this robot is told where lava is).
     """
     from uniplan.problem import Problem
     from uniplan.worlds import GridWorld
 
-    world = GridWorld(layout.kind != 1, name=f"minigrid-absolute:{layout.env_id}")
+    world = GridWorld(
+        (layout.kind != 1) & (layout.kind != 4), name=f"minigrid-absolute:{layout.env_id}"
+    )
     return Problem(world, layout.start, layout.goal_cells)
 
 

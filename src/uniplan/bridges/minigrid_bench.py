@@ -57,6 +57,7 @@ class MiniGridReport:
     random_native: tuple = ()
     random_full: tuple = ()
     plan_absolute: tuple = ()
+    died: tuple = (0, 0, 0)  # trials ended on lava: plan, random (k), random (7)
     gym_steps_per_s: float | None = None
     engine_steps_per_s: float | None = None
 
@@ -71,7 +72,8 @@ class MiniGridReport:
         return out
 
 
-def _engine_steps(problem: Any, source: Any, offsets: list[int], max_steps: int):
+def _engine_steps(problem: Any, source: Any, offsets: list[int], max_steps: int, deadly=None):
+    """Engine trials; steps per offset (None: over budget, or died on lava) and deaths."""
     import time
 
     from uniplan.engine import trials
@@ -79,9 +81,22 @@ def _engine_steps(problem: Any, source: Any, offsets: list[int], max_steps: int)
     began = time.perf_counter()
     result = trials(problem, source, n=len(offsets), max_steps=max_steps, offsets=offsets)
     wall = time.perf_counter() - began
-    steps = tuple(None if s < 0 else int(s) for s in np.asarray(result.steps))
+    steps = [None if s < 0 else int(s) for s in np.asarray(result.steps)]
     taken = sum(max_steps if s is None else s for s in steps)
-    return steps, taken, wall
+    died = 0
+    if deadly is not None and deadly.any():
+        for i, (offset, count) in enumerate(zip(offsets, steps, strict=True)):
+            if count is not None and deadly[_final_state(problem, source, offset, count)]:
+                steps[i], died = None, died + 1
+    return tuple(steps), died, taken, wall
+
+
+def _final_state(problem: Any, source: Any, offset: int, steps: int) -> int:
+    from uniplan.engine import run
+    from uniplan.plans import RichPlan
+
+    result = run(problem, RichPlan(source, offset=offset), max(steps, 1), record_trajectory=True)
+    return int(result.trajectory[-1])
 
 
 def bench_env(
@@ -101,29 +116,34 @@ def bench_env(
     try:
         env = make_env(env_id, seed=seed, max_steps=max_steps)
         layout = read_layout(env, env_id)
-        native_problem, native = native_automaton(layout)
-        full_problem, _ = native_automaton(layout, full=True)
+        auto = native_automaton(layout)
+        full = native_automaton(layout, full=True)
     except (MiniGridSkip, UniplanError) as exc:
         return MiniGridReport(env_id, "skipped", str(exc))
     offsets = [i * int(spacing) for i in range(int(n_offsets))]
-    engine, taken, engine_wall = _engine_steps(native_problem, source, offsets, max_steps)
-    gym_steps, gym_rate = _gym_replay(env, source, offsets, engine, native, seed, gym_max_steps)
+    engine, died, taken, wall = _engine_steps(auto.problem, source, offsets, max_steps, auto.deadly)
+    gym_steps, gym_rate = _gym_replay(
+        env, source, offsets, engine, auto.actions, seed, gym_max_steps
+    )
     absolute_problem = absolute_gridworld(layout)
-    absolute, _, _ = _engine_steps(absolute_problem, source, offsets, max_steps)
+    absolute = _engine_steps(absolute_problem, source, offsets, max_steps)[0]
+    random_native, random_native_died = _random_runs(auto, seed, len(offsets), max_steps)
+    random_full, random_full_died = _random_runs(full, seed, len(offsets), max_steps)
     return MiniGridReport(
         env_id,
         "ok",
-        n_actions=len(native),
-        n_states=int(native_problem.world.n_states),
-        optimal_native=native_problem.distance,
+        n_actions=len(auto.actions),
+        n_states=int(auto.problem.world.n_states),
+        optimal_native=auto.safe.distance,
         optimal_absolute=absolute_problem.distance,
         plan_native=tuple(gym_steps),
         plan_native_engine=engine,
-        random_native=_random_runs(native_problem, seed, len(offsets), max_steps),
-        random_full=_random_runs(full_problem, seed, len(offsets), max_steps),
+        random_native=random_native,
+        random_full=random_full,
         plan_absolute=absolute,
+        died=(died, random_native_died, random_full_died),
         gym_steps_per_s=gym_rate,
-        engine_steps_per_s=taken / engine_wall if engine_wall > 0 else None,
+        engine_steps_per_s=taken / wall if wall > 0 else None,
     )
 
 
@@ -154,14 +174,17 @@ def max_steps_of(expected: int | None, budget: int) -> int | None:
     return expected
 
 
-def _random_runs(problem: Any, seed: int, n: int, max_steps: int) -> tuple:
+def _random_runs(auto: Any, seed: int, n: int, max_steps: int) -> tuple[tuple, int]:
     """Uniform random policies: trial i draws iid actions from PCG64 seeded seed + i.
 
     Run on the automaton that reproduces MiniGrid's step exactly (see the tests), which is
     the same distribution as MiniGrid's random agent, at engine speed.
     """
-    out = []
+    out, died = [], 0
     for i in range(n):
-        steps, _, _ = _engine_steps(problem, f"random:seed={seed + i}", [0], max_steps)
+        steps, dead, _, _ = _engine_steps(
+            auto.problem, f"random:seed={seed + i}", [0], max_steps, auto.deadly
+        )
         out.append(steps[0])
-    return tuple(out)
+        died += dead
+    return tuple(out), died

@@ -178,10 +178,10 @@ def minigrid(
             median_steps(r.plan_native),
             median_steps(r.random_native),
             median_steps(r.random_full),
+            "/".join(str(d) for d in r.died),
             r.optimal_absolute,
             median_steps(r.plan_absolute),
-            r.gym_steps_per_s,
-            r.engine_steps_per_s,
+            "yes" if r.agree else "NO",
         ]
         for r in reports
         if r.status == "ok"
@@ -193,10 +193,10 @@ def minigrid(
         "plan",
         "random (k)",
         "random (7)",
+        "died p/k/7",
         "d abs",
         "plan abs",
-        "gym steps/s",
-        "engine steps/s",
+        "gym agrees",
     ]
     _table(f"MiniGrid, median steps to goal over {offsets} trials ({source})", cols, rows)
 
