@@ -16,7 +16,7 @@ are the states 0..n-1, and a *class* is named after the start it began with):
 ``bits[v, :]``
     bit set of the states visited by *every* start below node ``v``.
 ``owner[CLASS|STAMP, x]`` which class stands on x at step STAMP.
-``counters[N_NODES|N_PENDING|N_UNCOVERED|SYNC_AT]``.
+``counters[N_NODES|N_PENDING|N_UNCOVERED|SYNC_AT|STEP]`` (STEP: last step simulated).
 """
 
 from __future__ import annotations
@@ -28,7 +28,7 @@ HIT, COVER, MISSING, NEXT = 0, 1, 2, 3
 STATE, ROOT, HEAD, TAIL = 0, 1, 2, 3
 LEFT, RIGHT, STACK = 0, 1, 2
 CLASS, STAMP = 0, 1
-N_NODES, N_PENDING, N_UNCOVERED, SYNC_AT = 0, 1, 2, 3
+N_NODES, N_PENDING, N_UNCOVERED, SYNC_AT, STEP = 0, 1, 2, 3, 4
 
 
 @njit(cache=True)
@@ -129,6 +129,7 @@ def certify_chunk(table, goal_mask, actions, t0, state, track_cover):
                 _hit(per_start, per_class, counters, c, t)
             if track_cover:
                 _visit(per_start, nodes, bits, counters, per_class[ROOT, c], y, t)
+        counters[STEP] = t
         if m == 1 and counters[SYNC_AT] < 0:
             counters[SYNC_AT] = t
         if counters[N_PENDING] == 0 and (not track_cover or counters[N_UNCOVERED] == 0):

@@ -226,8 +226,9 @@ def subset_bfs(table):
 def learn_scan(table, goal_mask, init_state, actions, t0, carry):
     """Run ``actions`` (steps ``t0 + 1 ...``) until the recorded plan improves.
 
-    ``carry = [state, last_init, best]``: the current state, the step of the last visit
-    to x_I (-1 while not recording) and the best recorded length (-1 for none); it is
+    ``carry = [state, last_init, best, best_step, steps_done]``: the current state, the
+    step of the last visit to x_I (-1 while not recording), the best recorded length
+    (-1 for none), the step it was recorded at, and the last step executed; it is
     updated in place. Returns ``(consumed, length, step)``: the number of actions used,
     and the new best length and the step it was recorded at (-1, -1 when the chunk ended
     without an improvement).
@@ -244,9 +245,9 @@ def learn_scan(table, goal_mask, init_state, actions, t0, carry):
             length = t - last_init
             last_init = -1
             if best < 0 or length < best:
-                carry[0], carry[1], carry[2] = s, last_init, length
+                carry[0], carry[1], carry[2], carry[3], carry[4] = s, last_init, length, t, t
                 return i + 1, length, t
-    carry[0], carry[1], carry[2] = s, last_init, best
+    carry[0], carry[1], carry[2], carry[4] = s, last_init, best, t0 + actions.size
     return actions.size, -1, -1
 
 

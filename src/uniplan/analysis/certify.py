@@ -51,7 +51,7 @@ __all__ = ["MAX_COVER_STATES", "MAX_LENGTH", "Certificate", "CertificateOutcome"
 #: Largest prefix length accepted.
 MAX_LENGTH = 10**11
 #: Cover times are tracked up to this many states (2|X|^2 bits of merge-tree memory).
-MAX_COVER_STATES = 40_000
+MAX_COVER_STATES = 20_000
 
 
 class CertificateOutcome(enum.StrEnum):
@@ -59,6 +59,7 @@ class CertificateOutcome(enum.StrEnum):
 
     UNIVERSAL = "universal"
     NOT_UNIVERSAL = "not_universal"
+    INTERRUPTED = "interrupted"  # stopped before every start was decided
 
 
 @dataclass(frozen=True)
@@ -88,16 +89,21 @@ class Certificate:
     classes_left: int
     world: Any = field(repr=False)
     meta: dict = field(default_factory=dict)
+    interrupted: bool = False
 
     @property
     def universal(self) -> bool:
-        """Every start hits X_G within N steps."""
+        """Every start hits X_G within N steps (False for an interrupted, undecided run)."""
         return bool((self.hit >= 0).all())
 
     @property
     def outcome(self) -> CertificateOutcome:
-        """UNIVERSAL or NOT_UNIVERSAL."""
-        return CertificateOutcome.UNIVERSAL if self.universal else CertificateOutcome.NOT_UNIVERSAL
+        """UNIVERSAL, NOT_UNIVERSAL, or INTERRUPTED (undecided)."""
+        if self.universal:
+            return CertificateOutcome.UNIVERSAL
+        if self.interrupted:
+            return CertificateOutcome.INTERRUPTED
+        return CertificateOutcome.NOT_UNIVERSAL
 
     @property
     def covering(self) -> bool | None:
@@ -141,6 +147,7 @@ class Certificate:
             "steps_simulated": self.steps_simulated,
             "synchronized_at": self.synchronized_at,
             "classes_left": self.classes_left,
+            "interrupted": self.interrupted,
         }
         out.update(self._cover_json())
         out.update(self.meta)
@@ -197,28 +204,42 @@ def certify(
     _require_reachable(world, table, mask)
     track_cover = (n <= MAX_COVER_STATES) if cover is None else bool(cover)
     state = _initial_state(n, mask, track_cover)
-    done = 0
-    counters = state[6]
-    decided = counters[ck.N_PENDING] == 0 and (not track_cover or counters[ck.N_UNCOVERED] == 0)
-    for t0, actions in () if decided else action_chunks(plan, length, table.shape[1]):
-        used = ck.certify_chunk(table, mask, actions, t0, state, track_cover)
-        done = t0 + used
-        if progress is not None:
-            progress(done, length)
-        if used < actions.size:
-            break
-    per_start, alive = state[0], state[2]
+    interrupted = _simulate(table, mask, plan, length, state, track_cover, progress)
+    per_start, alive, counters = state[0], state[2], state[6]
     sync_at = 0 if n == 1 else int(counters[ck.SYNC_AT])
     return Certificate(
         hit=per_start[ck.HIT].copy(),
         cover=per_start[ck.COVER].copy() if track_cover else None,
         length=length,
-        steps_simulated=done,
+        steps_simulated=int(counters[ck.STEP]),
         synchronized_at=sync_at if sync_at >= 0 else None,
         classes_left=int(alive[0]),
         world=world,
         meta={**plan_meta(plan), "world": str(getattr(world, "name", ""))},
+        interrupted=interrupted,
     )
+
+
+def _simulate(table, mask, plan, length, state, track_cover, progress) -> bool:
+    """Feed the prefix chunk by chunk; returns True when interrupted (Ctrl-C).
+
+    On interruption the state stays consistent (a chunk is applied whole by the kernel,
+    which records the last step it simulated), so the partial certificate is exact for
+    the steps simulated.
+    """
+    counters = state[6]
+    if counters[ck.N_PENDING] == 0 and (not track_cover or counters[ck.N_UNCOVERED] == 0):
+        return False
+    try:
+        for t0, actions in action_chunks(plan, length, table.shape[1]):
+            used = ck.certify_chunk(table, mask, actions, t0, state, track_cover)
+            if progress is not None:
+                progress(t0 + used, length)
+            if used < actions.size:
+                break
+    except KeyboardInterrupt:
+        return True
+    return False
 
 
 def _require_reachable(world: Any, table: np.ndarray, mask: np.ndarray) -> None:
@@ -253,5 +274,5 @@ def _initial_state(n: int, mask: np.ndarray, track_cover: bool) -> tuple:
     if track_cover:
         bits[starts, starts >> 6] = np.left_shift(np.uint64(1), (starts & 63).astype(np.uint64))
     owner = np.full((2, n), -1, dtype=np.int64)
-    counters = np.array([n, int((~mask).sum()), n if n > 1 else 0, -1], dtype=np.int64)
+    counters = np.array([n, int((~mask).sum()), n if n > 1 else 0, -1, 0], dtype=np.int64)
     return (per_start, per_class, alive, nodes, bits, owner, counters)

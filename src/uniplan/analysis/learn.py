@@ -58,6 +58,8 @@ class LearnResult:
     history: list[tuple[int, int]]
     max_steps: int
     meta: dict = field(default_factory=dict)
+    steps_done: int | None = None  # steps executed (fewer than M when stopped early)
+    interrupted: bool = False
 
     @property
     def best_length(self) -> int | None:
@@ -95,6 +97,8 @@ class LearnResult:
             "history": [[int(s), int(length)] for s, length in self.history],
             "best_plan": None if self.best_plan is None else word_text(self.best_plan),
             "max_steps": self.max_steps,
+            "steps_done": self.steps_done,
+            "interrupted": self.interrupted,
             **self.meta,
         }
 
@@ -131,38 +135,44 @@ def learn_optimal_plan(problem: Any, plan: Any, max_steps: int, *, progress=None
     meta = {**plan_meta(plan), "world": str(getattr(world, "name", ""))}
     if mask[init]:
         empty = np.empty(0, dtype=np.uint8)
-        return LearnResult(empty, 0, 0, [(0, 0)], max_steps, meta)
-    history = _scan(table, mask, init, plan, max_steps, optimal, progress)
+        return LearnResult(empty, 0, 0, [(0, 0)], max_steps, meta, 0)
+    history, done, interrupted = _scan(table, mask, init, plan, max_steps, optimal, progress)
     best_plan = None
     if history:
         step, length = history[-1]
         best_plan = plan.actions(step - length, length, table.shape[1]).astype(np.uint8)
     found = next((s for s, length in history if length == optimal), None)
-    return LearnResult(best_plan, optimal, found, history, max_steps, meta)
+    return LearnResult(best_plan, optimal, found, history, max_steps, meta, done, interrupted)
 
 
-def _scan(table, mask, init, plan, max_steps, optimal, progress) -> list[tuple[int, int]]:
-    """All improvements (step, length) of the record over steps 1..M.
+def _scan(table, mask, init, plan, max_steps, optimal, progress):
+    """All improvements (step, length) over steps 1..M, steps done, interrupted flag.
 
     Stops once the record is optimal: no later record can be shorter, so the rest of
-    the execution cannot change the history.
+    the execution cannot change the history. On Ctrl-C the history so far is kept
+    (the kernel stores its last improvement in ``carry`` before returning).
     """
-    carry = np.array([init, 0, -1], dtype=np.int64)  # state, last visit of x_I, best
+    carry = np.array([init, 0, -1, -1, 0], dtype=np.int64)
     history: list[tuple[int, int]] = []
-    for t0, actions in action_chunks(plan, max_steps, table.shape[1]):
-        pos = 0
-        while pos < actions.size:
-            used, length, step = _kernels.learn_scan(
-                table, mask, init, actions[pos:], t0 + pos, carry
-            )
-            pos += used
-            if length >= 0:
-                history.append((int(step), int(length)))
-                if length == optimal:
-                    return history
-        if progress is not None:
-            progress(t0 + actions.size, max_steps)
-    return history
+    try:
+        for t0, actions in action_chunks(plan, max_steps, table.shape[1]):
+            pos = 0
+            while pos < actions.size:
+                used, length, _ = _kernels.learn_scan(
+                    table, mask, init, actions[pos:], t0 + pos, carry
+                )
+                pos += used
+                if length >= 0:
+                    history.append((int(carry[3]), int(carry[2])))
+                    if length == optimal:
+                        return history, int(carry[4]), False
+            if progress is not None:
+                progress(t0 + actions.size, max_steps)
+    except KeyboardInterrupt:
+        if carry[2] >= 0 and (not history or history[-1][1] != carry[2]):
+            history.append((int(carry[3]), int(carry[2])))
+        return history, int(carry[4]), True
+    return history, int(carry[4]), False
 
 
 def _bfs_distance(table: np.ndarray, source: int, mask: np.ndarray) -> int | None:

@@ -141,6 +141,9 @@ def certify_command(
     length: Annotated[int, typer.Option("--length", help="Prefix length N.")] = 1_000_000,
     no_cover: Annotated[bool, typer.Option("--no-cover", help="Skip cover times.")] = False,
     seed: SeedOpt = None,
+    figure: Annotated[
+        Path | None, typer.Option("--figure", help="PNG: hitting time from every start.")
+    ] = None,
     as_json: JsonOption = False,
 ) -> None:
     """Exact hitting and cover times of a plan prefix from every start state."""
@@ -157,10 +160,28 @@ def certify_command(
             cover=False if no_cover else None,
             progress=progress,
         )
+    out = cert.to_json()
+    if figure is not None:
+        from uniplan.errors import InputError
+        from uniplan.figures.theory import plot_certificate
+
+        if getattr(w, "ndim", None) != 2:
+            raise InputError("--figure: expected a 2-D grid world")
+        out["figure"] = str(plot_certificate(cert, w, figure))
     if as_json:
-        print_json(cert.to_json())
-        return
-    _print_certificate(cert)
+        print_json(out)
+    else:
+        _print_certificate(cert)
+        if figure is not None:
+            stdout_console().print(f"figure: {out['figure']}")
+    _exit_if_interrupted(cert.interrupted)
+
+
+def _exit_if_interrupted(interrupted: bool) -> None:
+    """After printing a partial result of a Ctrl-C'd run: exit 130, as for SIGINT."""
+    if interrupted:
+        stderr_console().print("interrupted: the result above covers the steps simulated")
+        raise typer.Exit(code=130)
 
 
 def _print_certificate(cert) -> None:
@@ -185,7 +206,8 @@ def _print_certificate(cert) -> None:
         "steps_simulated",
     ):
         if key in data:
-            table.add_row(key, str(data[key]))
+            value = data[key]
+            table.add_row(key, f"{value:,.1f}" if isinstance(value, float) else str(value))
     stdout_console().print(table)
 
 
@@ -227,13 +249,14 @@ def learn_command(
         out["figure"] = str(plot_learning(result, figure))
     if as_json:
         print_json(out)
-        return
-    console = stdout_console()
-    console.print(result.summary())
-    if result.best_plan is not None:
-        console.print(f"best plan: {out['best_plan']}", soft_wrap=True)
-    if figure is not None:
-        console.print(f"figure: {out['figure']}")
+    else:
+        console = stdout_console()
+        console.print(result.summary())
+        if result.best_plan is not None:
+            console.print(f"best plan: {out['best_plan']}", soft_wrap=True)
+        if figure is not None:
+            console.print(f"figure: {out['figure']}")
+    _exit_if_interrupted(result.interrupted)
 
 
 def register(app: typer.Typer) -> None:

@@ -60,11 +60,19 @@ def plot_certificate(cert: Any, world: Any, out: str | Path) -> Path:
     hit[hit < 0] = np.nan
     image[cells[:, 1], cells[:, 0]] = hit
     fig, ax = plt.subplots(figsize=(6.0, 5.0))
-    shown = ax.imshow(image, cmap="viridis", interpolation="nearest")
+    # blocked cells (and starts that never hit) in dark gray
+    cmap = plt.get_cmap("viridis").with_extremes(bad="0.25")
+    shown = ax.imshow(np.ma.masked_invalid(image), cmap=cmap, interpolation="nearest")
     fig.colorbar(shown, ax=ax, label="hitting time (steps)")
     ws = cert.to_json()["worst_start"]
     ax.plot(ws[0], ws[1], "rx", ms=10, label="worst start")
-    ax.set_title(f"{cert.summary()[:60]}...", fontsize=8)
+    data = cert.to_json()
+    mean = "-" if data["mean_hit"] is None else f"{data['mean_hit']:.0f}"
+    ax.set_title(
+        f"hitting time of X_G from every start ({data['source']}, N = {cert.length:,})\n"
+        f"universal: {cert.universal}, worst {data['worst_hit']}, mean {mean}",
+        fontsize=9,
+    )
     ax.legend(loc="lower right")
     return _save(fig, out)
 
