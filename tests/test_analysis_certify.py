@@ -117,3 +117,32 @@ def test_real_world_and_pi(movingai_dir):
     hit, cover = hit_and_cover(world.table, _goal(world.n_states, world.state_of((7, 7))), actions)
     assert cert.hit.tolist() == hit.tolist() and cert.cover.tolist() == cover.tolist()
     assert cert.to_json()["source"] == "pi"
+
+
+class _InterruptedPlan(ArrayPlan):
+    """Raises KeyboardInterrupt when asked for actions beyond ``stop`` (a Ctrl-C)."""
+
+    def __init__(self, actions, stop):
+        super().__init__(actions)
+        self.stop = stop
+
+    def actions(self, start, count, n_actions):
+        if start >= self.stop:
+            raise KeyboardInterrupt
+        return super().actions(start, count, n_actions)
+
+
+def test_interrupt_keeps_an_exact_partial_certificate(monkeypatch):
+    from uniplan.analysis import _inputs
+
+    monkeypatch.setattr(_inputs.action_chunks, "__defaults__", (10,))
+    world = random_grid(7, 5, 0.2, 2)
+    actions = np.random.default_rng(2).integers(0, 4, 5000).astype(np.uint8)
+    goal = _goal(world.n_states, world.n_states - 1)
+    cert = certify(world, goal, _InterruptedPlan(actions, 30), 5000)
+    assert cert.interrupted and cert.steps_simulated == 30
+    hit, cover = hit_and_cover(world.table, goal, actions[:30])
+    assert cert.hit.tolist() == hit.tolist() and cert.cover.tolist() == cover.tolist()
+    if not cert.universal:
+        assert cert.outcome is CertificateOutcome.INTERRUPTED
+    assert cert.to_json()["interrupted"] is True

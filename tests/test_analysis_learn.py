@@ -102,3 +102,24 @@ def test_real_problem_and_pi(movingai_dir):
     naive = learn(world.table, problem.start_state, problem.goal_mask, plan.actions(0, 200_000, 4))
     assert result.history[: len(naive)] == naive[: len(result.history)]
     assert result.found_optimal_at is not None and result.best_length == 5
+
+
+def test_interrupt_keeps_the_history(monkeypatch):
+    from uniplan.analysis import _inputs
+
+    monkeypatch.setattr(_inputs.action_chunks, "__defaults__", (100,))
+    world = random_grid(6, 5, 0.2, 1)
+    problem = _Problem(world, 0, [world.n_states - 1])
+    actions = np.random.default_rng(1).integers(0, 4, 30_000).astype(np.uint8)
+
+    class Stopping(ArrayPlan):
+        def actions(self, start, count, n_actions):
+            if start >= 20_000:
+                raise KeyboardInterrupt
+            return super().actions(start, count, n_actions)
+
+    result = learn_optimal_plan(problem, Stopping(actions), 30_000)
+    naive = learn(world.table, 0, problem.goal_mask, actions[:20_000])
+    assert result.found_optimal_at is None  # optimum 9, best within 20000 steps is 19
+    assert result.interrupted and result.steps_done == 20_000
+    assert result.history == naive and result.best_length == 19
