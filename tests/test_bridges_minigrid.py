@@ -120,3 +120,17 @@ def test_lava_is_terminal_and_deadly():
     assert outcomes == {True, False}  # some words die in the lava, some reach the goal
     report = bench_env("MiniGrid-LavaGapS5-v0", n_offsets=4, spacing=1000, max_steps=20_000)
     assert report.status == "ok" and report.agree and len(report.died) == 3
+
+
+@pytest.mark.parametrize("env_id", ["MiniGrid-FourRooms-v0", "MiniGrid-MultiRoom-N2-S4-v0"])
+def test_native_automaton_without_lava_is_strongly_connected(env_id):
+    """Every native move can be undone, so the paper's argument applies (docs/bridges.md)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    auto = mg.native_automaton(mg.read_layout(mg.make_env(env_id, seed=0)))
+    table = np.asarray(auto.problem.world.table, dtype=np.int64)
+    rows = np.repeat(np.arange(table.shape[0]), table.shape[1])
+    graph = coo_matrix((np.ones(rows.size), (rows, table.ravel())), shape=(len(table),) * 2)
+    n_components, _ = connected_components(graph, directed=True, connection="strong")
+    assert n_components == 1 and not auto.deadly.any()
