@@ -26,16 +26,13 @@ _MAX_CELLS_PER_SIDE = 512
 class CompiledWorld(NamedTuple):
     """Flat arrays of a planar world (the numba kernels' view of it)."""
 
-    box: np.ndarray  # float64[4]: xmin, ymin, xmax, ymax
-    discs: np.ndarray  # float64[nd, 3]
-    rects: np.ndarray  # float64[nr, 4]
-    poly_start: np.ndarray  # int64[np + 1]: vertex ranges of the polygons
-    poly_verts: np.ndarray  # float64[nv, 2]
-    grid: np.ndarray  # float64[4]: xmin, ymin, 1/cell width, 1/cell height
+    gp: np.ndarray  # float64[8]: xmin, ymin, xmax, ymax, grid x0, y0, 1/cell w, 1/cell h
     dims: np.ndarray  # int64[2]: gx, gy
     cell_start: np.ndarray  # int64[gx*gy + 1]: CSR ranges into cell_items
-    cell_items: np.ndarray  # int32[...]: obstacle ids (discs, then rects, then polygons)
+    cell_items: np.ndarray  # int64[...]: obstacle ids (discs, then rects, then polygons)
     cell_full: np.ndarray  # uint8[gx*gy]: 1 if the closed cell lies inside one obstacle
+    shapes: np.ndarray  # float64[n, 5]: kind (0 disc, 1 rect, 2 polygon) and parameters
+    poly_verts: np.ndarray  # float64[nv, 2]: polygon vertices (ranges in shapes)
 
 
 def _grid_shape(world: PlanarWorld, n_obstacles: int) -> tuple[int, int]:
@@ -98,18 +95,24 @@ def compile_world(world: PlanarWorld) -> CompiledWorld:
     cell_start = np.zeros(gx * gy + 1, dtype=np.int64)
     cell_start[1:] = np.cumsum([len(items) for items in lists])
     flat = [k for items in lists for k in items]
-    poly_start = np.zeros(len(world.polygons) + 1, dtype=np.int64)
-    poly_start[1:] = np.cumsum([len(p) for p in world.polygons])
-    verts = [v for p in world.polygons for v in p]
     return CompiledWorld(
-        box=np.asarray(world.bounds, dtype=np.float64),
-        discs=np.asarray(world.discs, dtype=np.float64).reshape(-1, 3),
-        rects=np.asarray(world.rects, dtype=np.float64).reshape(-1, 4),
-        poly_start=poly_start,
-        poly_verts=np.asarray(verts, dtype=np.float64).reshape(-1, 2),
-        grid=np.asarray([xmin, ymin, 1.0 / cw, 1.0 / ch], dtype=np.float64),
+        gp=np.asarray([*world.bounds, xmin, ymin, 1.0 / cw, 1.0 / ch], dtype=np.float64),
         dims=np.asarray([gx, gy], dtype=np.int64),
         cell_start=cell_start,
-        cell_items=np.asarray(flat, dtype=np.int32),
+        cell_items=np.asarray(flat, dtype=np.int64),
         cell_full=full,
+        shapes=_shape_table(world),
+        poly_verts=np.asarray([v for p in world.polygons for v in p], dtype=np.float64).reshape(
+            -1, 2
+        ),
     )
+
+
+def _shape_table(world: PlanarWorld) -> np.ndarray:
+    rows = [(0.0, cx, cy, r, 0.0) for cx, cy, r in world.discs]
+    rows += [(1.0, x0, y0, x1, y1) for x0, y0, x1, y1 in world.rects]
+    first = 0
+    for poly in world.polygons:
+        rows.append((2.0, float(first), float(first + len(poly)), 0.0, 0.0))
+        first += len(poly)
+    return np.asarray(rows, dtype=np.float64).reshape(-1, 5)

@@ -23,7 +23,8 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from uniplan.errors import InputError
-from uniplan.planar import _kernels as K
+from uniplan.planar import _kernels
+from uniplan.planar import _walks as K
 from uniplan.planar.plans import DynamicStepPlan, PlanarPlan, resolve_source
 from uniplan.planar.problem import PlanarProblem
 from uniplan.planar.results import PlanarOutcome, PlanarRunResult, PlanarTrialSet
@@ -68,6 +69,7 @@ class _Setup:
         max_steps: int,
         record: bool,
         count_visited: bool,
+        tables: bool = True,
     ) -> None:
         world = problem.world
         self.s0 = plan.unit_step(world)
@@ -78,7 +80,8 @@ class _Setup:
         self.fp = np.array([x_i, y_i, self.h, x_g, y_g, r * r], dtype=np.float64)
         mode = 0 if problem.collision == "endpoint" else 1
         self.ip = np.array(
-            [self.depth, max_steps, mode, int(record), int(count_visited)], dtype=np.int64
+            [self.depth, max_steps, mode, int(record), int(count_visited), int(tables)],
+            dtype=np.int64,
         )
         self.dynamic = isinstance(plan, DynamicStepPlan)
         if not self.dynamic:
@@ -97,7 +100,7 @@ def _advance(setup: _Setup, digits: np.ndarray, state, keys, traj):
 
 def _execute(setup: _Setup, plan: PlanarPlan, source, max_steps: int, record: bool):
     state = np.zeros(8, dtype=np.int64)
-    keys, count = K.visit(K.new_visit_set(1024), 0, 0, 0)
+    keys, count = _kernels.visit(_kernels.new_visit_set(1024), 0, 0, 0)
     state[6] = count
     chunks: list[np.ndarray] = []
     if setup.start_in_goal:
@@ -153,6 +156,7 @@ def run_planar(
     max_steps: int | None = DEFAULT_MAX_STEPS,
     record_trajectory: bool = False,
     count_visited: bool = True,
+    tables: bool = True,
 ) -> PlanarRunResult:
     """Execute a planar plan from x_I until x enters X_G = B_r(x_G) ∩ int X.
 
@@ -166,11 +170,14 @@ def run_planar(
         Keep positions, lattice coordinates and step sizes of every step.
     count_visited : bool
         Count distinct positions (a hash set; costs some speed).
+    tables : bool
+        Tabulate long segments of a schedule plan on their coset lattice (same results,
+        faster; ``False`` forces a direct collision test per step).
     """
     if not isinstance(plan, PlanarPlan):
         raise InputError(f"plan: expected a planar plan, got {type(plan).__name__}")
     max_steps = _check_budget(max_steps)
-    setup = _Setup(problem, plan, max_steps, record_trajectory, count_visited)
+    setup = _Setup(problem, plan, max_steps, record_trajectory, count_visited, tables)
     state, chunks = _execute(setup, plan, resolve_source(plan.source), max_steps, record_trajectory)
     return _result(setup, plan, state, chunks, max_steps, record_trajectory)
 
@@ -198,6 +205,7 @@ def planar_trials(
     threads: int | None = None,
     progress: Callable[[int, int], None] | None = None,
     count_visited: bool = True,
+    tables: bool = True,
 ) -> PlanarTrialSet:
     """Run trial i = 1..n from digit offset plan.offset + (i - 1) * spacing (DESIGN conv. 5).
 
@@ -215,7 +223,7 @@ def planar_trials(
     offsets = np.asarray(offsets, dtype=np.int64)
     if offsets.ndim != 1 or offsets.size == 0 or (offsets < 0).any():
         raise InputError("offsets: expected a non-empty list of integers >= 0")
-    setup = _Setup(problem, plan, max_steps, False, count_visited)
+    setup = _Setup(problem, plan, max_steps, False, count_visited, tables)
     source = _LockedSource(resolve_source(plan.source))
     steps = np.full(offsets.size, -1, dtype=np.int64)
     reached = np.zeros(offsets.size, dtype=bool)
