@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import argparse
 import time
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -128,7 +129,7 @@ def _timed(fn, *args, **kw):
 
 def bench_sync(sizes, big):
     print("sync: ours (chase, greedy) vs Eppstein greedy over the full pair graph")
-    print(f"{'world':>38} {'|X|':>6} {'chase':>14} {'greedy':>14} {'full-pair ref':>16} ratio")
+    print(f"{'world':>38} {'|X|':>6} {'chase':>14} {'greedy':>14} {'full-pair ref':>16} ref/greedy")
     for spec in [f"random:{s}x{s}:density=0.29:seed=1" for s in sizes] + [big]:
         world = load_world(spec)
         chase, t_chase = _timed(synchronizing_word, world, "chase")
@@ -146,9 +147,9 @@ def bench_sync(sizes, big):
         assert chase.verified and greedy.verified
 
 
-def bench_certify(spec, length, stride):
+def bench_certify(spec, length, stride, goal=None):
     world = load_world(spec)
-    goal = world.goal_cells[0]
+    goal = goal or world.goal_cells[0]
     plan = RichPlan("pi", offset=0)
     actions = plan.actions(0, length, 4)  # read once so both sides time only simulation
 
@@ -201,6 +202,9 @@ def main() -> None:
         return
     bench_sync([20, 30, 40], big)
     bench_certify(big, 10**7, 20)
+    maze = Path(__file__).resolve().parents[2] / "shared/data/maps/movingai/maze-128-128-10.map"
+    if maze.exists():  # real Moving AI map, when the shared test data is beside the checkout
+        bench_certify(str(maze), 10**7, 40, goal=(127, 127))
 
 
 if __name__ == "__main__":
