@@ -21,12 +21,7 @@ from uniplan.planar.diagnostics import (
 from uniplan.planar.io import load_planar_world, read_planar_file, write_planar_file
 from uniplan.planar.plans import DynamicStepPlan, FixedStepPlan, PlanarPlan, ScaleFreePlan
 from uniplan.planar.problem import COLLISION_MODES, PlanarProblem
-from uniplan.planar.results import (
-    PlanarOutcome,
-    PlanarRunResult,
-    PlanarTrialSet,
-    PlanarTrialSummary,
-)
+from uniplan.planar.results import PlanarOutcome, PlanarRunResult
 from uniplan.planar.run import DEFAULT_MAX_STEPS, lattice_depth, planar_trials, run_planar
 from uniplan.planar.schedules import L_w, beta, eta_w, phi, segment_table
 from uniplan.planar.world import PlanarWorld, random_discs
@@ -41,8 +36,6 @@ __all__ = [
     "PlanarPlan",
     "PlanarProblem",
     "PlanarRunResult",
-    "PlanarTrialSet",
-    "PlanarTrialSummary",
     "PlanarWorld",
     "ScaleFreePlan",
     "beta",

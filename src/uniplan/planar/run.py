@@ -19,6 +19,7 @@ import math
 import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,7 +28,10 @@ from uniplan.planar import _kernels
 from uniplan.planar import _walks as K
 from uniplan.planar.plans import DynamicStepPlan, PlanarPlan, resolve_source
 from uniplan.planar.problem import PlanarProblem
-from uniplan.planar.results import PlanarOutcome, PlanarRunResult, PlanarTrialSet
+from uniplan.planar.results import PlanarOutcome, PlanarRunResult
+
+if TYPE_CHECKING:
+    from uniplan.engine.results import TrialSet
 
 __all__ = ["DEFAULT_MAX_STEPS", "lattice_depth", "planar_trials", "run_planar"]
 
@@ -206,15 +210,18 @@ def planar_trials(
     progress: Callable[[int, int], None] | None = None,
     count_visited: bool = True,
     tables: bool = True,
-) -> PlanarTrialSet:
+) -> TrialSet:
     """Run trial i = 1..n from digit offset plan.offset + (i - 1) * spacing (DESIGN conv. 5).
 
-    ``offsets`` overrides the offsets; ``threads`` defaults to the number of CPUs;
-    ``progress(done, total)`` is called from the calling thread as trials finish.
+    Returns a :class:`uniplan.engine.TrialSet` (steps -1 where not reached) whose
+    ``extra`` holds the plan parameters and the problem. ``offsets`` overrides the
+    offsets; ``threads`` defaults to the number of CPUs; ``progress(done, total)`` is
+    called from the calling thread as trials finish (in order).
     """
     if not isinstance(plan, PlanarPlan):
         raise InputError(f"plan: expected a planar plan, got {type(plan).__name__}")
     max_steps = _check_budget(max_steps)
+    explicit = offsets is not None
     if offsets is None:
         for value, what in ((n, "n"), (spacing, "spacing")):
             if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
@@ -241,17 +248,19 @@ def planar_trials(
         for done, _ in enumerate(pool.map(one, range(offsets.size)), start=1):
             if progress is not None:
                 progress(done, offsets.size)
-    return PlanarTrialSet(
+    from uniplan.engine.results import TrialSet
+
+    return TrialSet(
         offsets=offsets,
         steps=steps,
         reached=reached,
         visited=visited,
         world=problem.world.name,
         source=source.name,
-        plan=plan.params(),
-        spacing=int(spacing),
+        spacing=None if explicit else int(spacing),
         max_steps=max_steps,
-        meta={"collision": problem.collision, "threads": workers},
+        executed_steps=int(np.where(reached, steps, max_steps).sum()),
+        extra={**plan.params(), **problem.to_json(), "threads": workers},
     )
 
 
