@@ -62,3 +62,11 @@ def test_markdown_table():
     table = compare_worlds([load_planar_world(WORLD)], n=1, max_steps=50_000)
     text = markdown_table(table)
     assert "| RRTConnect | 100% |" in text and text.count("\n|") >= 8
+
+
+def test_ompl_log_level_is_restored():
+    from ompl import util as ou
+
+    before = ou.getLogLevel()
+    run_ompl(PlanarGeometry.of(load_planar_world(WORLD)), (0.05, 0.95), seed=2)
+    assert ou.getLogLevel() == before

@@ -12,8 +12,8 @@ The two kinds of method are measured in the same units where that is honest:
 Both report success within a budget, wall time and the length of the path actually
 travelled (for uniplan: the moves that were not blocked). OMPL runs are seeded with
 ``ompl.util.RNG.setSeed`` before each planner is built, which makes them reproducible
-in one process; uniplan trial i reads the digits from offset ``(i - 1) * spacing``.
-``ompl`` is imported inside the functions that need it.
+(the same checks in any process); uniplan trial i reads the digits from offset
+``(i - 1) * spacing``. ``ompl`` is imported inside the functions that need it.
 """
 
 from __future__ import annotations
@@ -87,7 +87,6 @@ def _require_ompl():
         from ompl import util as ou
     except ImportError as exc:
         raise InputError(f"OMPL is not installed (pip install 'uniplan[ompl]'): {exc}") from None
-    ou.setLogLevel(ou.LogLevel.LOG_NONE)  # setSeed before each run would log an error line
     return ob, og, ou
 
 
@@ -120,7 +119,16 @@ def run_ompl(
     if int(seed) < 1:
         raise InputError(f"seed: OMPL seeds must be >= 1, got {seed}")
     ob, og, ou = _require_ompl()
-    ou.RNG.setSeed(int(seed))
+    previous = ou.getLogLevel()
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)  # re-seeding logs an error line; restored below
+    try:
+        return _solve(ob, og, ou, geometry, start, planner, int(seed), float(time_limit))
+    finally:
+        ou.setLogLevel(previous)
+
+
+def _solve(ob, og, ou, geometry, start, planner: str, seed: int, time_limit: float):
+    ou.RNG.setSeed(seed)
     space = _space(ob, geometry.bounds)
     setup = og.SimpleSetup(space)
     calls = [0]
@@ -136,11 +144,11 @@ def run_ompl(
     setup.setStartAndGoalStates(start_state, goal_state, geometry.goal_radius)
     setup.setPlanner(getattr(og, planner)(setup.getSpaceInformation()))
     began = time.perf_counter()
-    setup.solve(float(time_limit))
+    setup.solve(time_limit)
     wall = time.perf_counter() - began
     solved = bool(setup.haveExactSolutionPath())
     length = float(setup.getSolutionPath().length()) if solved else None
-    return MethodRun(planner, solved, calls[0] if solved else None, wall, length, int(seed))
+    return MethodRun(planner, solved, calls[0] if solved else None, wall, length, seed)
 
 
 def _make_plan(kind: str, source: Any, offset: int):
