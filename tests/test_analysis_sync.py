@@ -160,3 +160,16 @@ def test_real_movingai_maps(movingai_dir, name):
         result = synchronizing_word(world, method)
         assert result.verified
         assert is_synchronizing(world.table, result.word)
+
+
+def test_real_automaton_class():
+    from uniplan.worlds import Automaton
+
+    table = cerny_automaton(5).table
+    world = Automaton(table, names=[f"q{i}" for i in range(5)])
+    exact = synchronizing_word(world, "exact")
+    assert exact.length == 16 and exact.cell == [exact.state]
+    plan = conformant_plan(world, "q3", exact)
+    assert plan.verified and plan.final_cell == [3]
+    for method in ("chase", "greedy"):
+        assert synchronizing_word(world, method).verified

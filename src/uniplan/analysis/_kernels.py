@@ -79,7 +79,9 @@ def shortest_word_to_mask(table, source, mask):
 @njit(cache=True)
 def _hash_slot(keys, key):
     mask = keys.size - 1
-    h = (key * np.int64(0x9E3779B97F4A7C15)) & mask
+    # Knuth's multiplicative hash; no int64 overflow while keys (< |X|^2) stay below 2^31
+    # for |X| < 46341 (beyond, numba wraps around, which is still a valid hash).
+    h = ((key * np.int64(2654435761)) >> 16) & mask
     while keys[h] != -1 and keys[h] != key:
         h = (h + 1) & mask
     return h
