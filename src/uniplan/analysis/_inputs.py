@@ -66,7 +66,7 @@ def goal_mask_of(world: Any, goal: Any) -> np.ndarray:
 
 
 def _is_single_cell(goal: Any) -> bool:
-    if isinstance(goal, int | np.integer):
+    if isinstance(goal, str | int | np.integer):  # a str is an automaton state name
         return True
     if (
         isinstance(goal, tuple | list)
