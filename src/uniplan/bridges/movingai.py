@@ -293,6 +293,33 @@ def _run_scenario(world: Any, scenario: Scenario, source: Any, offsets, max_step
     return ScenarioResult(scenario, int(problem.distance), tuple(offsets), steps)
 
 
+def _selected_scenarios(folder: Path, per_bucket: int | None, maps) -> list[Scenario]:
+    wanted = None if maps is None else {m.removesuffix(".map") + ".map" for m in maps}
+    jobs = [
+        s
+        for scen in find_scenario_files(folder)
+        for s in select_scenarios(read_scen(scen), per_bucket)
+        if wanted is None or s.map_name in wanted
+    ]
+    if not jobs:
+        raise InputError(f"{folder}: no scenarios selected (maps={list(maps or [])})")
+    return jobs
+
+
+def _world_of(folder: Path, scenario: Scenario, cache: dict[str, Any]) -> Any:
+    """The scenario's map as a GridWorld (loaded once per map)."""
+    from uniplan.worlds import GridWorld
+
+    if scenario.map_name not in cache:
+        map_path = folder / scenario.map_name
+        if not map_path.is_file():
+            raise InputError(
+                f"{scenario.scen_file}, line {scenario.line}: map {map_path} not found"
+            )
+        cache[scenario.map_name] = GridWorld.from_movingai(map_path)
+    return cache[scenario.map_name]
+
+
 def run_bench(
     folder: str | Path,
     source: Any = "pi",
@@ -320,33 +347,18 @@ def run_bench(
     import time
 
     from uniplan.plans.rich import resolve_source, source_name
-    from uniplan.worlds import GridWorld
 
     if int(n_offsets) < 0:
         raise InputError(f"n_offsets: expected >= 0, got {n_offsets}")
     folder = Path(folder)
-    wanted = None if maps is None else {m.removesuffix(".map") + ".map" for m in maps}
-    jobs = []
-    for scen in find_scenario_files(folder):
-        for s in select_scenarios(read_scen(scen), per_bucket):
-            if wanted is None or s.map_name in wanted:
-                jobs.append(s)
-    if not jobs:
-        raise InputError(f"{folder}: no scenarios selected (maps={list(maps or [])})")
+    jobs = _selected_scenarios(folder, per_bucket, maps)
     src = resolve_source(source)
     offsets = tuple(i * int(spacing) for i in range(int(n_offsets)))
     worlds: dict[str, Any] = {}
     results, began, interrupted = [], time.perf_counter(), False
     try:
         for done, scenario in enumerate(jobs, start=1):
-            if scenario.map_name not in worlds:
-                map_path = folder / scenario.map_name
-                if not map_path.is_file():
-                    raise InputError(
-                        f"{scenario.scen_file}, line {scenario.line}: map {map_path} not found"
-                    )
-                worlds[scenario.map_name] = GridWorld.from_movingai(map_path)
-            world = worlds[scenario.map_name]
+            world = _world_of(folder, scenario, worlds)
             results.append(_run_scenario(world, scenario, src, offsets, int(max_steps)))
             if progress is not None:
                 progress(done, len(jobs), scenario.map_name)

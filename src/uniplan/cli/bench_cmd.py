@@ -124,6 +124,40 @@ def movingai(
         stderr_console().print(f"{bench.unsolvable} scenario(s) not 4-connected: not run")
 
 
+def _minigrid_rows(reports: list) -> tuple[list, list[str]]:
+    from uniplan.bridges.minigrid_bench import median_steps
+
+    rows = [
+        [
+            r.env_id.removeprefix("MiniGrid-"),
+            r.n_actions,
+            r.optimal_native,
+            median_steps(r.plan_native),
+            median_steps(r.random_native),
+            median_steps(r.random_full),
+            "/".join(str(d) for d in r.died),
+            r.optimal_absolute,
+            median_steps(r.plan_absolute),
+            "yes" if r.agree else "NO",
+        ]
+        for r in reports
+        if r.status == "ok"
+    ]
+    cols = [
+        "env",
+        "k",
+        "d native",
+        "plan",
+        "random (k)",
+        "random (7)",
+        "died p/k/7",
+        "d abs",
+        "plan abs",
+        "gym agrees",
+    ]
+    return rows, cols
+
+
 @bench_app.command("minigrid")
 @handle_errors
 def minigrid(
@@ -168,36 +202,7 @@ def minigrid(
             }
         )
         return
-    from uniplan.bridges.minigrid_bench import median_steps
-
-    rows = [
-        [
-            r.env_id.removeprefix("MiniGrid-"),
-            r.n_actions,
-            r.optimal_native,
-            median_steps(r.plan_native),
-            median_steps(r.random_native),
-            median_steps(r.random_full),
-            "/".join(str(d) for d in r.died),
-            r.optimal_absolute,
-            median_steps(r.plan_absolute),
-            "yes" if r.agree else "NO",
-        ]
-        for r in reports
-        if r.status == "ok"
-    ]
-    cols = [
-        "env",
-        "k",
-        "d native",
-        "plan",
-        "random (k)",
-        "random (7)",
-        "died p/k/7",
-        "d abs",
-        "plan abs",
-        "gym agrees",
-    ]
+    rows, cols = _minigrid_rows(reports)
     _table(f"MiniGrid, median steps to goal over {offsets} trials ({source})", cols, rows)
 
 
