@@ -141,3 +141,15 @@ def test_digit_stats_table_and_errors():
     assert result.exit_code == 0 and "p-value" in result.stdout
     _error(["digits", "pi", "--stats", "--max-k", "9"], "max k")
     _error(["digits", "pi", "--stats", "--max-k", "3", "--count", "2"], "count")
+
+
+def test_certify_csv(tmp_path):
+    path = tmp_path / "cert.csv"
+    data = _json(
+        ["certify", "--world", WORLD, "--goal", "0,0", "--length", "100000", "--csv", str(path)]
+    )
+    rows = path.read_text().splitlines()
+    assert rows[0] == "start,hit,cover" and len(rows) == 1 + data["n_starts"]
+    worst = '"{},{}"'.format(*data["worst_start"])
+    if data["universal"]:
+        assert f"{worst},{data['worst_hit']}," in path.read_text()

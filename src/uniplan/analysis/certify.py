@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import enum
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -129,6 +130,18 @@ class Certificate:
         if self.cover is not None:
             text += f"; covering: {self.covering}"
         return text
+
+    def to_csv(self, path: str | Path) -> Path:
+        """Write one row per start: its cell, hitting time and cover time (-1 = never)."""
+        path = Path(path)
+        cover = self.cover if self.cover is not None else np.full_like(self.hit, -1)
+        with path.open("w", encoding="utf-8") as out:
+            out.write("start,hit,cover\n")
+            for s in range(self.hit.size):
+                cell = cell_of(self.world, s)
+                label = ",".join(map(str, cell)) if isinstance(cell, list) else str(cell)
+                out.write(f'"{label}",{int(self.hit[s])},{int(cover[s])}\n')
+        return path
 
     def to_json(self) -> dict[str, Any]:
         """JSON keys of ``uniplan certify`` (DESIGN.md, Interfaces)."""

@@ -141,6 +141,9 @@ def learn_optimal_plan(problem: Any, plan: Any, max_steps: int, *, progress=None
     if history:
         step, length = history[-1]
         best_plan = plan.actions(step - length, length, table.shape[1]).astype(np.uint8)
+        end = int(_kernels.apply_word(table, np.array([init], dtype=np.int64), best_plan)[0])
+        if not mask[end]:  # cannot happen for a deterministic f: a bug, not bad input
+            raise RuntimeError(f"recorded plan does not reach the goal (ends in state {end})")
     found = next((s for s, length in history if length == optimal), None)
     return LearnResult(best_plan, optimal, found, history, max_steps, meta, done, interrupted)
 

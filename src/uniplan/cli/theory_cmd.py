@@ -144,6 +144,9 @@ def certify_command(
     figure: Annotated[
         Path | None, typer.Option("--figure", help="PNG: hitting time from every start.")
     ] = None,
+    csv: Annotated[
+        Path | None, typer.Option("--csv", help="Write start,hit,cover for every start.")
+    ] = None,
     as_json: JsonOption = False,
 ) -> None:
     """Exact hitting and cover times of a plan prefix from every start state."""
@@ -161,6 +164,8 @@ def certify_command(
             progress=progress,
         )
     out = cert.to_json()
+    if csv is not None:
+        out["csv"] = str(cert.to_csv(csv))
     if figure is not None:
         from uniplan.errors import InputError
         from uniplan.figures.theory import plot_certificate
