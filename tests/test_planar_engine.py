@@ -1,0 +1,203 @@
+"""Planar engine vs the pure-Python reference, collision models, outcomes, determinism."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from naive_planar import naive_run
+
+from uniplan.errors import InputError
+from uniplan.planar import (
+    DynamicStepPlan,
+    FixedStepPlan,
+    PlanarOutcome,
+    PlanarProblem,
+    PlanarWorld,
+    ScaleFreePlan,
+    lattice_depth,
+    planar_trials,
+    random_discs,
+    run_planar,
+)
+
+
+class ArraySource:
+    """Hand-made digits (random access like a DigitSource)."""
+
+    def __init__(self, digits, name="hand"):
+        self.values = np.asarray(digits, dtype=np.uint8)
+        self.name = name
+
+    def digits(self, offset, count, base=4):
+        assert base == 4
+        out = self.values[offset : offset + count]
+        assert out.size == count, "test digits exhausted"
+        return out
+
+
+def random_source(n, seed):
+    return ArraySource(np.random.default_rng(seed).integers(0, 4, size=n))
+
+
+def mixed_world(seed):
+    """Discs, a rectangle and a triangle in a 2 x 1 box (non-square on purpose)."""
+    base = random_discs(6, (0.05, 0.15), seed=seed, bounds=(0, 0, 2, 1))
+    return PlanarWorld(
+        base.bounds,
+        discs=base.discs,
+        rects=((0.9, 0.35, 1.0, 0.7),),
+        polygons=(((1.3, 0.3), (1.6, 0.35), (1.45, 0.6)),),
+        start=base.start,
+        goal=base.goal,
+        goal_radius=base.goal_radius,
+    )
+
+
+def make_plan(kind, source):
+    if kind == "scale-free":
+        return ScaleFreePlan(source, w=1.0)
+    if kind == "dynamic":
+        return DynamicStepPlan(source)
+    return FixedStepPlan(source, s=0.125)
+
+
+@pytest.mark.parametrize("collision", ["endpoint", "segment"])
+@pytest.mark.parametrize("kind", ["scale-free", "dynamic", "fixed"])
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_kernel_matches_naive(kind, collision, seed):
+    world = mixed_world(seed)
+    problem = PlanarProblem(world, collision=collision)
+    source = random_source(6000, seed)
+    plan = make_plan(kind, source)
+    max_steps = 1500
+    s0 = plan.unit_step(world)
+    depth = lattice_depth(world, s0)
+    traj, reached, visited = naive_run(problem, kind, source.values, s0, depth, max_steps)
+    for tables in (True, False):
+        result = run_planar(problem, plan, max_steps, record_trajectory=True, tables=tables)
+        assert result.reached == reached
+        assert result.visited == visited
+        assert result.steps_taken == len(traj)
+        expected = np.array([(0, 0)] + [(i, j) for i, j, _ in traj], dtype=np.int64)
+        np.testing.assert_array_equal(result.lattice, expected)
+        sizes = np.array([np.ldexp(s0, -e) for _, _, e in traj])
+        np.testing.assert_array_equal(result.step_sizes, sizes)
+
+
+def test_positions_are_exact_lattice_points():
+    world = random_discs(20, (0.03, 0.08), seed=1)
+    problem = PlanarProblem(world)
+    plan = ScaleFreePlan(random_source(20000, 5))
+    result = run_planar(problem, plan, 20000, record_trajectory=True)
+    h = np.ldexp(plan.unit_step(world), -result.depth)
+    expected = np.asarray(problem.start) + result.lattice * h
+    np.testing.assert_array_equal(result.positions, expected)
+    # every move is s0 * 2^-e along one axis, exactly, in lattice units
+    moves = np.abs(np.diff(result.lattice, axis=0)).sum(axis=1)
+    units = np.ldexp(1.0, result.depth) * result.step_sizes / plan.unit_step(world)
+    assert np.all((moves == 0) | (moves == units))
+
+
+def thin_wall_world():
+    # a wall of width 0.01 at x = 0.5; the start 0.25 left of it, step 0.5 jumps it
+    return PlanarWorld(
+        (0, 0, 1, 1),
+        rects=((0.495, 0.0, 0.505, 1.0),),
+        start=(0.25, 0.5),
+        goal=(0.75, 0.5),
+        goal_radius=0.05,
+    )
+
+
+def test_endpoint_jumps_thin_wall_segment_does_not():
+    world = thin_wall_world()
+    source = ArraySource([1] * 50)  # always "right"
+    plan = FixedStepPlan(source, s=0.5)
+    jump = run_planar(PlanarProblem(world, collision="endpoint"), plan, 10)
+    assert jump.reached and jump.steps == 1
+    blocked = run_planar(PlanarProblem(world, collision="segment"), plan, 10)
+    assert not blocked.reached
+    assert blocked.outcome is PlanarOutcome.BUDGET_EXHAUSTED
+    assert blocked.visited == 1 and blocked.final_position == (0.25, 0.5)
+
+
+def test_blocked_moves_count_and_border_stays():
+    world = PlanarWorld((0, 0, 1, 1), start=(0.25, 0.25), goal=(0.75, 0.75), goal_radius=0.1)
+    # left (blocked by the border), right, up: 3 steps, 3 positions
+    plan = FixedStepPlan(ArraySource([0, 1, 2, 0, 0]), s=0.5)
+    result = run_planar(PlanarProblem(world), plan, 5, record_trajectory=True)
+    assert result.reached and result.steps == 3 and result.visited == 3
+    np.testing.assert_array_equal(result.positions[-1], [0.75, 0.75])
+
+
+def test_start_in_goal_is_zero_steps():
+    world = PlanarWorld((0, 0, 1, 1), start=(0.5, 0.5), goal=(0.52, 0.5), goal_radius=0.05)
+    result = run_planar(PlanarProblem(world), ScaleFreePlan(ArraySource([])), 10)
+    assert result.reached and result.steps == 0 and result.visited == 1
+
+
+def test_dynamic_plan_reads_two_digits_per_step():
+    world = PlanarWorld((0, 0, 4, 4), start=(1, 1), goal=(3.9, 3.9), goal_radius=0.01)
+    # s0 = 2: right (2 -> x=3), then halve (3); up 1 (y=2); digit 0 doubles back to 2
+    source = ArraySource([1, 3, 2, 0, 0, 1, 0, 0])
+    result = run_planar(PlanarProblem(world), DynamicStepPlan(source), 3, record_trajectory=True)
+    np.testing.assert_array_equal(result.step_sizes, [2.0, 1.0, 2.0])
+    np.testing.assert_array_equal(result.positions, [[1, 1], [3, 1], [3, 2], [1, 2]])
+
+
+def test_depth_limit_outcome():
+    world = PlanarWorld((0, 0, 1, 1), start=(0.5, 0.5), goal=(0.9, 0.9), goal_radius=0.01)
+    plan = DynamicStepPlan(ArraySource([0, 3] * 200))  # keeps halving the step
+    result = run_planar(PlanarProblem(world), plan, 200)
+    assert result.outcome is PlanarOutcome.DEPTH_LIMIT
+    assert result.steps_taken == result.depth + 1
+
+
+def test_trials_deterministic_and_offsets():
+    world = random_discs(20, (0.03, 0.08), seed=1)
+    problem = PlanarProblem(world)
+    source = random_source(400_000, 9)
+    for plan in (ScaleFreePlan(source), DynamicStepPlan(source)):
+        one = planar_trials(problem, plan, n=12, spacing=1000, max_steps=20000, threads=1)
+        two = planar_trials(problem, plan, n=12, spacing=1000, max_steps=20000, threads=2)
+        np.testing.assert_array_equal(one.offsets, np.arange(12) * 1000)
+        np.testing.assert_array_equal(one.steps, two.steps)
+        np.testing.assert_array_equal(one.visited, two.visited)
+        single = run_planar(problem, plan.with_offset(3000), 20000)
+        assert single.steps == (one.steps[3] if one.reached[3] else None)
+        out = one.to_json()
+        assert set(out["trials"][0]) == {"offset", "steps", "reached", "visited"}
+        assert out["plan"] == plan.kind
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"start": (0.5, 1.5)}, "start"),
+        ({"start": (1.0, 0.5)}, "start"),
+        ({"goal_radius": -1}, "goal_radius"),
+        ({"collision": "ray"}, "collision"),
+    ],
+)
+def test_problem_errors(kwargs, match):
+    world = PlanarWorld((0, 0, 1, 1), discs=((0.5, 0.5, 0.1),))
+    with pytest.raises(InputError, match=match):
+        PlanarProblem(world, **kwargs)
+
+
+def test_start_inside_obstacle():
+    world = PlanarWorld((0, 0, 1, 1), discs=((0.5, 0.5, 0.1),))
+    with pytest.raises(InputError, match=r"discs\[0\]"):
+        PlanarProblem(world, start=(0.5, 0.52))
+
+
+@pytest.mark.parametrize("bad", [{"w": 0}, {"w": -2}, {"s0": 0}, {"s0": -1.0}, {"offset": -1}])
+def test_plan_errors(bad):
+    with pytest.raises(InputError):
+        ScaleFreePlan(ArraySource([]), **bad)
+
+
+def test_budget_error():
+    world = PlanarWorld((0, 0, 1, 1))
+    with pytest.raises(InputError, match="max_steps"):
+        run_planar(PlanarProblem(world), FixedStepPlan(ArraySource([])), 0)
