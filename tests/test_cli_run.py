@@ -80,13 +80,15 @@ def test_trials_json_shape_and_files(tmp_path):
     assert json.loads(out_path.read_text())["trials"] == data["trials"]
 
 
-def test_trials_coalesced_same_answer():
-    _, plain = _json(["trials", "--world", WORLD, "--n", "20", "--spacing", "30"])
-    _, merged = _json(
-        ["trials", "--world", WORLD, "--n", "20", "--spacing", "30", "--coalesce", "--threads", "1"]
-    )
+@pytest.mark.parametrize("mode", ["merge", "sweep"])
+def test_trials_coalesced_same_answer(mode):
+    args = ["trials", "--world", WORLD, "--n", "20", "--spacing", "30"]
+    _, plain = _json(args)
+    _, merged = _json([*args, "--coalesce", mode, "--threads", "1"])
     assert plain["trials"] == merged["trials"]
-    assert merged["executed_steps"] < plain["executed_steps"]
+    assert merged["coalesced"] == mode
+    if mode == "sweep":
+        assert merged["executed_steps"] < plain["executed_steps"]
 
 
 def test_trials_table_and_figure(tmp_path):

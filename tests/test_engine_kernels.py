@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from naive_engine import ArraySource, naive_run, naive_trials
-from uniplan.engine import Outcome, _coalesced, _independent, run, trials
+from uniplan.engine import Outcome, _coalesced, _independent, _merging, run, trials
 from uniplan.plans import ActionMap, RichPlan
 from uniplan.problem import Problem
 from uniplan.worlds import Automaton, GridWorld
@@ -47,10 +47,17 @@ PROBLEMS = [("grid", _grid, 4)] + [(f"automaton{s}", lambda s=s: _automaton(s), 
 
 @pytest.fixture(params=[1 << 22, 777], ids=["chunk4M", "chunk777"])
 def chunk(request, monkeypatch):
-    """Run with the normal chunk size and with a tiny one (many window boundaries)."""
-    for mod in (run_mod, _independent, _coalesced):
+    """Run with the normal chunk size and with a tiny one (many window boundaries).
+
+    The merging engine checks every 8 digits (instead of 8192) and keeps short records,
+    so that merges, chains of merges and records running out all happen on small worlds.
+    """
+    for mod in (run_mod, _independent, _coalesced, _merging):
         monkeypatch.setattr(mod, "CHUNK", request.param)
     monkeypatch.setattr(_independent, "MAX_WINDOW", max(request.param, 2000))
+    monkeypatch.setattr(_merging, "MAX_WINDOW", max(request.param, 2000))
+    monkeypatch.setattr(_merging, "CHECK_EVERY", 8)
+    monkeypatch.setattr(_merging, "RECORD_SPAN", 400)
     return request.param
 
 
@@ -126,6 +133,8 @@ def test_start_in_goal_is_zero_steps():
     for coalesce in (False, True):
         out = trials(problem, src, n=3, spacing=7, max_steps=10, coalesce=coalesce)
         assert out.steps.tolist() == [0, 0, 0] and out.visited.tolist() == [1, 1, 1]
+        out = trials(problem, src, n=3, spacing=7, max_steps=10, coalesce="sweep")
+        assert out.steps.tolist() == [0, 0, 0] and out.visited.tolist() == [1, 1, 1]
 
 
 def _check_trials(problem, digits, base, offsets, max_steps, **kw):
@@ -146,18 +155,18 @@ def _check_trials(problem, digits, base, offsets, max_steps, **kw):
     return out
 
 
-@pytest.mark.parametrize("coalesce", [False, True], ids=["independent", "coalesced"])
+@pytest.mark.parametrize("coalesce", [False, True, "sweep"], ids=["independent", "merge", "sweep"])
 @pytest.mark.parametrize(("name", "make", "base"), PROBLEMS, ids=[p[0] for p in PROBLEMS])
 def test_trials_match_naive(name, make, base, coalesce, chunk):
     problem = make()
     digits = _digits(11, base, 80_000)
     offsets = [int(o) for o in np.arange(37) * 61] + [5, 5, 2000, 0]  # overlaps, repeats
     out = _check_trials(problem, digits, base, offsets, 1500, coalesce=coalesce)
-    assert out.coalesced == coalesce
+    assert out.coalesced == {False: False, True: "merge", "sweep": "sweep"}[coalesce]
     assert 0 < out.executed_steps <= out.total_steps
 
 
-@pytest.mark.parametrize("coalesce", [False, True], ids=["independent", "coalesced"])
+@pytest.mark.parametrize("coalesce", [False, True, "sweep"], ids=["independent", "merge", "sweep"])
 def test_trials_with_action_map_and_tight_budget(coalesce):
     problem = _grid()
     digits = _digits(3, 6, 50_000)
@@ -168,21 +177,23 @@ def test_trials_with_action_map_and_tight_budget(coalesce):
     assert not out.reached.all()
 
 
-def test_coalescing_executes_fewer_steps_on_overlapping_offsets():
+@pytest.mark.parametrize("coalesce", [True, "sweep"], ids=["merge", "sweep"])
+def test_coalescing_executes_fewer_steps_on_overlapping_offsets(coalesce, monkeypatch):
+    monkeypatch.setattr(_merging, "CHECK_EVERY", 16)
     problem = _grid()
     digits = _digits(4, 4, 200_000)
-    plain = trials(problem, ArraySource(digits, 4), n=200, spacing=50, max_steps=20_000)
-    merged = trials(
-        problem, ArraySource(digits, 4), n=200, spacing=50, max_steps=20_000, coalesce=True
-    )
+    src = ArraySource(digits, 4)
+    plain = trials(problem, src, n=200, spacing=50, max_steps=20_000)
+    merged = trials(problem, src, n=200, spacing=50, max_steps=20_000, coalesce=coalesce)
     for field in ("offsets", "steps", "reached", "visited"):
         assert np.array_equal(getattr(plain, field), getattr(merged, field))
     assert plain.executed_steps == plain.total_steps
     assert merged.executed_steps < plain.executed_steps / 2
 
 
-@pytest.mark.parametrize("coalesce", [False, True], ids=["independent", "coalesced"])
-def test_results_do_not_depend_on_thread_count(coalesce):
+@pytest.mark.parametrize("coalesce", [False, True, "sweep"], ids=["independent", "merge", "sweep"])
+def test_results_do_not_depend_on_thread_count(coalesce, monkeypatch):
+    monkeypatch.setattr(_merging, "CHECK_EVERY", 16)  # merges happen (timing-dependent)
     problem = _automaton(7, n=200, k=4)
     src = ArraySource(_digits(9, 4, 400_000), 4)
     runs = [

@@ -14,6 +14,7 @@ from uniplan.engine import (
     TrialsInterrupted,
     _coalesced,
     _independent,
+    _merging,
     run,
     summarize,
     trials,
@@ -108,11 +109,13 @@ def test_bad_trial_arguments(problem, source, kwargs):
         trials(problem, source, max_steps=10, **{"n": 3, "spacing": 1, **kwargs})
 
 
-@pytest.mark.parametrize("coalesce", [False, True])
+@pytest.mark.parametrize("coalesce", [False, True, "sweep"])
 def test_interrupt_keeps_finished_trials(problem, coalesce, monkeypatch):
-    for mod in (_independent, _coalesced):
+    for mod in (_independent, _coalesced, _merging):
         monkeypatch.setattr(mod, "CHUNK", 50_000)  # many windows, many progress calls
     monkeypatch.setattr(_independent, "MAX_WINDOW", 100_000)
+    monkeypatch.setattr(_merging, "MAX_WINDOW", 100_000)
+    monkeypatch.setattr(_merging, "CHECK_EVERY", 64)
     digits = np.random.default_rng(1).integers(0, 4, 3_000_000).astype(np.uint8)
     calls = []
 

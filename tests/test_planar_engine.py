@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from naive_planar import naive_run
 
+from naive_planar import naive_run
 from uniplan.errors import InputError
 from uniplan.planar import (
     DynamicStepPlan,

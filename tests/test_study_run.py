@@ -238,3 +238,48 @@ def test_steps_are_stored_as_exact_integers(tmp_path):
     with ResultStore(tmp_path / "t.sqlite", spec) as store:
         steps = np.array([r.steps for r in store.rows() if r.reached])
     assert steps.dtype.kind == "i" and (steps > 0).all()
+
+
+INTERRUPT = """\
+name = "interrupt-me"
+trials = 40
+spacing = 5_000
+max_steps = 3_000_000
+batch = 40
+coalesce = true
+sources = ["pi"]
+
+[[worlds]]
+spec = "random:60x60:density=0.25:seed=3"
+"""
+
+
+def test_ctrl_c_inside_a_batch_keeps_its_finished_trials(tmp_path):
+    """A real Ctrl-C (SIGALRM raising KeyboardInterrupt) lands inside the engine's batch."""
+    spec = parse_spec(INTERRUPT)
+    clean_db = tmp_path / "clean.sqlite"
+    run_study(spec, clean_db, progress=False)
+    with ResultStore(clean_db, spec) as store:
+        clean = store.table()
+
+    def interrupt(signum, frame):
+        raise KeyboardInterrupt
+
+    old = signal.signal(signal.SIGALRM, interrupt)
+    db = tmp_path / "cut.sqlite"
+    try:
+        signal.setitimer(signal.ITIMER_REAL, 0.3)
+        first = run_study(spec, db, progress=False)
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, old)
+    if first.outcome is RunOutcome.COMPLETE:
+        pytest.skip("the machine finished the batch before the interrupt")
+    with ResultStore(db, spec) as store:
+        partial = store.table()
+    assert first.n_done == len(partial) < 40
+    assert all(row in clean for row in partial)  # finished trials kept, exactly
+    resumed = run_study(spec, db, progress=False)
+    assert resumed.n_new == 40 - len(partial)
+    with ResultStore(db, spec) as store:
+        assert store.table() == clean
