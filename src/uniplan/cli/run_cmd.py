@@ -32,6 +32,12 @@ class PlanKind(enum.StrEnum):
     fixed = "fixed"
 
 
+class Coalesce(enum.StrEnum):
+    none = "none"
+    merge = "merge"
+    sweep = "sweep"
+
+
 class Collision(enum.StrEnum):
     endpoint = "endpoint"
     segment = "segment"
@@ -247,8 +253,12 @@ def trials_command(
     seed: SeedOpt = None,
     threads: Annotated[int | None, typer.Option("--threads", min=1, help="Threads.")] = None,
     coalesce: Annotated[
-        bool, typer.Option("--coalesce/--no-coalesce", help="Merge trials sharing digits.")
-    ] = False,
+        Coalesce,
+        typer.Option(
+            "--coalesce",
+            help="Merge trials that share digits (exact): merge (multi-threaded) or sweep.",
+        ),
+    ] = Coalesce.none,
     csv: Annotated[Path | None, typer.Option("--csv", help="Write per-trial CSV.")] = None,
     out_json: Annotated[Path | None, typer.Option("--out-json", help="Write JSON.")] = None,
     parquet: Annotated[Path | None, typer.Option("--parquet", help="Write Parquet.")] = None,
@@ -298,7 +308,7 @@ def trials_command(
                 max_steps=budget if max_steps is None else max_steps,
                 threads=threads,
                 progress=bar,
-                coalesce=coalesce,
+                coalesce=_coalesce_arg(coalesce),
             )
         except TrialsInterrupted as exc:
             result, interrupted = exc.partial, True
@@ -308,6 +318,10 @@ def trials_command(
             f"interrupted: {len(result)} of {n} trials had finished", highlight=False
         )
         raise typer.Exit(code=130)
+
+
+def _coalesce_arg(coalesce: Coalesce) -> bool | str:
+    return False if coalesce is Coalesce.none else coalesce.value
 
 
 def _report_trials(problem, result, world, csv, out_json, parquet, figure, as_json) -> None:

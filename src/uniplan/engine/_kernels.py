@@ -90,15 +90,16 @@ def _fill_slot(k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s
 
 
 @njit(cache=True)
-def _lockstep(table, s, g, digits, seen, r, q, b, n):
+def _lockstep(table, s, g, digits, seen, r, q, b, v, n):
     """Eight walkers, walker k on its own digits ``digits[q[k]:]``, for up to n steps.
 
-    Walker k marks ``seen[b[k] + state]``. Stops after the step on which some walker
+    Walker k writes ``seen[b[k] + state] = v[k]``. Stops after the step on which some walker
     enters the goal. Rows are written back to ``r``; returns the number of steps taken.
     """
     r0, r1, r2, r3, r4, r5, r6, r7 = r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]
     q0, q1, q2, q3, q4, q5, q6, q7 = q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]
     b0, b1, b2, b3, b4, b5, b6, b7 = b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]
+    v0, v1, v2, v3, v4, v5, v6, v7 = v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]
     j = U0
     while j < n:
         r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
@@ -109,14 +110,14 @@ def _lockstep(table, s, g, digits, seen, r, q, b, n):
         r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
         r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
         r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
-        seen[b0 + (r0 >> s)] = 1
-        seen[b1 + (r1 >> s)] = 1
-        seen[b2 + (r2 >> s)] = 1
-        seen[b3 + (r3 >> s)] = 1
-        seen[b4 + (r4 >> s)] = 1
-        seen[b5 + (r5 >> s)] = 1
-        seen[b6 + (r6 >> s)] = 1
-        seen[b7 + (r7 >> s)] = 1
+        seen[b0 + (r0 >> s)] = v0
+        seen[b1 + (r1 >> s)] = v1
+        seen[b2 + (r2 >> s)] = v2
+        seen[b3 + (r3 >> s)] = v3
+        seen[b4 + (r4 >> s)] = v4
+        seen[b5 + (r5 >> s)] = v5
+        seen[b6 + (r6 >> s)] = v6
+        seen[b7 + (r7 >> s)] = v7
         j += U1
         if (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (r4 >= g or r5 >= g or r6 >= g or r7 >= g):
             break
@@ -142,6 +143,7 @@ def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, s
     s_q = np.zeros(SLOTS, np.uint64)
     s_lim = np.zeros(SLOTS, np.uint64)
     s_b = np.zeros(SLOTS, np.uint64)
+    ones = np.ones(SLOTS, seen.dtype)
     park = np.uint64(queue[0]) * np.uint64(stride)
     nxt = 0
     for k in range(SLOTS):
@@ -150,7 +152,7 @@ def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, s
         n = (s_lim - s_q).min()
         for k in range(SLOTS):
             s_b[k] = np.uint64(s_t[k]) * np.uint64(stride) if s_t[k] >= 0 else park
-        j = _lockstep(table, s, g, digits, seen, s_r, s_q, s_b, n)
+        j = _lockstep(table, s, g, digits, seen, s_r, s_q, s_b, ones, n)
         for k in range(SLOTS):
             t = s_t[k]
             if t < 0:

@@ -110,7 +110,7 @@ class TrialSet:
     max_steps: int = 0
     complete: bool = True
     executed_steps: int = 0
-    coalesced: bool = False
+    coalesced: bool | str = False
     extra: dict[str, Any] = field(default_factory=dict)
 
     def __len__(self) -> int:

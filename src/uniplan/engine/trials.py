@@ -11,7 +11,8 @@ import numpy as np
 from uniplan.engine._coalesced import Sweep
 from uniplan.engine._common import DEFAULT_MAX_STEPS, check_max_steps, check_problem, world_name
 from uniplan.engine._compile import compile_problem
-from uniplan.engine._independent import REACHED, RUNNING, IndependentStudy
+from uniplan.engine._independent import EXHAUSTED, REACHED, RUNNING, IndependentStudy
+from uniplan.engine._merging import MergingStudy
 from uniplan.engine.results import TrialSet
 from uniplan.errors import InputError
 from uniplan.plans.action_map import ActionMap
@@ -44,6 +45,16 @@ def _check_offsets(offsets: Any, n: Any, spacing: Any) -> tuple[np.ndarray, int 
     return np.arange(int(n), dtype=np.int64) * int(spacing), int(spacing)
 
 
+def _coalesce_mode(coalesce: bool | str) -> str | None:
+    if coalesce is True or coalesce == "merge":
+        return "merge"
+    if coalesce == "sweep":
+        return "sweep"
+    if coalesce is False or coalesce is None:
+        return None
+    raise InputError(f"coalesce: expected True, False, 'merge' or 'sweep', got {coalesce!r}")
+
+
 @contextlib.contextmanager
 def _numba_threads(threads: int | None):
     import numba
@@ -72,7 +83,7 @@ def trials(
     offsets: Sequence[int] | np.ndarray | None = None,
     threads: int | None = None,
     progress: Progress | None = None,
-    coalesce: bool = False,
+    coalesce: bool | str = False,
 ) -> TrialSet:
     """Run a study: trial i applies the rich plan read from digit ``offsets[i]``.
 
@@ -93,9 +104,12 @@ def trials(
         Numba threads (default: all). Results are identical for any thread count.
     progress : callable(finished, n), optional
         Called as trials finish.
-    coalesce : bool
+    coalesce : bool or {"merge", "sweep"}
         Merge trials that stand on the same state at the same digit position (exact:
-        identical results, fewer executed steps; single-threaded). See docs/engine.md.
+        identical results, fewer executed steps). ``True``/``"merge"``: in the
+        multi-threaded lockstep kernel, each trial merging into a later one;
+        ``"sweep"``: one thread sweeping the digit positions (merges every pair, best
+        when trials share most digits). See docs/engine.md.
 
     Returns
     -------
@@ -103,6 +117,7 @@ def trials(
         On Ctrl-C, :class:`TrialsInterrupted` is raised carrying the finished trials.
     """
     max_steps = check_max_steps(max_steps)
+    mode = _coalesce_mode(coalesce)
     offs, spacing_used = _check_offsets(offsets, n, spacing)
     check_problem(problem)
     src = resolve_source(source)
@@ -124,17 +139,19 @@ def trials(
         "source": source_name(src),
         "spacing": spacing_used,
         "max_steps": max_steps,
-        "coalesced": bool(coalesce),
+        "coalesced": mode or False,
     }
     with _numba_threads(threads) as n_threads:
-        if coalesce:
+        if mode == "sweep":
             study = Sweep(cp, read, offs, max_steps)
+        elif mode == "merge":
+            study = MergingStudy(cp, read, offs, max_steps, n_threads)
         else:
             study = IndependentStudy(cp, read, offs, max_steps, n_threads)
         try:
             study.run(tick)
         except KeyboardInterrupt:
-            done = study.status != RUNNING
+            done = (study.status == REACHED) | (study.status == EXHAUSTED)
             partial = _trial_set(offs, study, meta, complete=False, keep=done)
             raise TrialsInterrupted(partial) from None
     return _trial_set(offs, study, meta, complete=True)
