@@ -223,9 +223,9 @@ def planar_trials(
     max_steps = _check_budget(max_steps)
     explicit = offsets is not None
     if offsets is None:
-        for value, what in ((n, "n"), (spacing, "spacing")):
-            if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < 1:
-                raise InputError(f"{what}: expected an integer >= 1, got {value!r}")
+        for value, what, least in ((n, "n", 1), (spacing, "spacing", 0)):
+            if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < least:
+                raise InputError(f"{what}: expected an integer >= {least}, got {value!r}")
         offsets = [plan.offset + k * spacing for k in range(n)]
     offsets = np.asarray(offsets, dtype=np.int64)
     if offsets.ndim != 1 or offsets.size == 0 or (offsets < 0).any():
