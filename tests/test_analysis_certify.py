@@ -146,3 +146,17 @@ def test_interrupt_keeps_an_exact_partial_certificate(monkeypatch):
     if not cert.universal:
         assert cert.outcome is CertificateOutcome.INTERRUPTED
     assert cert.to_json()["interrupted"] is True
+
+
+def test_merge_profile_counts_distinct_states():
+    world = random_grid(8, 6, 0.2, 4)
+    actions = np.random.default_rng(4).integers(0, 4, 600).astype(np.uint8)
+    cert = certify(world, _goal(world.n_states, 0), ArrayPlan(actions), 600, cover=True)
+    states = list(range(world.n_states))
+    expected = {0: len(states)}
+    for t, a in enumerate(actions[: cert.steps_simulated], start=1):
+        states = [int(world.table[s, a]) for s in states]
+        if t & (t - 1) == 0:
+            expected[t] = len(set(states))
+    assert cert.merge_profile == expected
+    assert cert.to_json()["classes_at"]["1"] == expected[1]

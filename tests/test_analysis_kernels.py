@@ -120,3 +120,12 @@ def test_word_counts_match_counter(base, k):
         assert counts[code] == naive.get(word, 0)
     expected = complete_at(digits.tolist(), base, k)
     assert done == (-1 if expected is None else expected)
+
+
+@pytest.mark.parametrize("seed", range(3))
+def test_image_sizes_match_naive(seed):
+    table = random_automaton(10, 3, seed)
+    word = np.random.default_rng(seed).integers(0, 3, 30).astype(np.uint8)
+    sizes = _kernels.image_sizes(table, word)
+    expected = [len({run(table, s, word[:i]) for s in range(10)}) for i in range(31)]
+    assert sizes.tolist() == expected

@@ -153,3 +153,9 @@ def test_certify_csv(tmp_path):
     worst = '"{},{}"'.format(*data["worst_start"])
     if data["universal"]:
         assert f"{worst},{data['worst_hit']}," in path.read_text()
+
+
+def test_sync_figure(tmp_path):
+    fig = tmp_path / "sync.png"
+    data = _json(["sync", "--world", WORLD, "--method", "chase", "--figure", str(fig)])
+    assert data["figure"] == str(fig) and fig.stat().st_size > 1000

@@ -24,6 +24,7 @@ from uniplan.analysis.sync import (
     apply_word,
     cerny_bound,
     conformant_plan,
+    image_sizes,
     synchronizing_word,
     verify_synchronizing,
 )
@@ -45,6 +46,7 @@ __all__ = [
     "certify",
     "conformant_plan",
     "digit_stats",
+    "image_sizes",
     "learn_optimal_plan",
     "source_stats",
     "synchronizing_word",

@@ -17,6 +17,7 @@ are the states 0..n-1, and a *class* is named after the start it began with):
     bit set of the states visited by *every* start below node ``v``.
 ``owner[CLASS|STAMP, x]`` which class stands on x at step STAMP.
 ``counters[N_NODES|N_PENDING|N_UNCOVERED|SYNC_AT|STEP]`` (STEP: last step simulated).
+``profile[j]`` number of live classes after step 2^j (-1 until reached).
 """
 
 from __future__ import annotations
@@ -101,11 +102,11 @@ def _hit(per_start, per_class, counters, c, t):
 def certify_chunk(table, goal_mask, actions, t0, state, track_cover):
     """Apply ``actions`` (steps t0+1, t0+2, ...) to every start at once.
 
-    ``state = (per_start, per_class, alive, nodes, bits, owner, counters)`` is updated
-    in place. Returns the number of actions consumed (fewer than ``actions.size`` when
+    ``state = (per_start, per_class, alive, nodes, bits, owner, counters, profile)`` is
+    updated in place. Returns the number of actions consumed (fewer than ``actions.size`` when
     every start has hit the goal and, if tracked, covered X).
     """
-    per_start, per_class, alive, nodes, bits, owner, counters = state
+    per_start, per_class, alive, nodes, bits, owner, counters, profile = state
     for i in range(actions.size):
         t = t0 + i + 1
         a = actions[i]
@@ -130,6 +131,8 @@ def certify_chunk(table, goal_mask, actions, t0, state, track_cover):
             if track_cover:
                 _visit(per_start, nodes, bits, counters, per_class[ROOT, c], y, t)
         counters[STEP] = t
+        if t & (t - 1) == 0:
+            profile[np.int64(np.log2(t) + 0.5)] = m
         if m == 1 and counters[SYNC_AT] < 0:
             counters[SYNC_AT] = t
         if counters[N_PENDING] == 0 and (not track_cover or counters[N_UNCOVERED] == 0):

@@ -28,6 +28,27 @@ def apply_word(table, states, word):
 
 
 @njit(cache=True)
+def image_sizes(table, word):
+    """|X . w_1..w_i| for i = 0..|w| (the collapse of X under a word)."""
+    n = table.shape[0]
+    current = np.arange(n, dtype=np.int64)
+    stamp = np.full(n, -1, dtype=np.int64)
+    sizes = np.empty(word.size + 1, dtype=np.int64)
+    sizes[0] = size = n
+    for i in range(word.size):
+        m = 0
+        for j in range(size):
+            y = np.int64(table[current[j], word[i]])
+            if stamp[y] != i:
+                stamp[y] = i
+                current[m] = y
+                m += 1
+        size = m
+        sizes[i + 1] = m
+    return sizes
+
+
+@njit(cache=True)
 def shortest_word_to_mask(table, source, mask):
     """Shortest word leading ``source`` into a state ``t != source`` with ``mask[t]``.
 

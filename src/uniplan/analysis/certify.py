@@ -80,6 +80,8 @@ class Certificate:
     synchronized_at : int or None
         First step at which all trajectories had merged (the prefix up to there is a
         synchronizing word), if that happened within the simulated steps.
+    merge_profile : dict
+        Step 2^j -> number of distinct current states of the |X| trajectories.
     """
 
     hit: np.ndarray = field(repr=False)
@@ -91,6 +93,7 @@ class Certificate:
     world: Any = field(repr=False)
     meta: dict = field(default_factory=dict)
     interrupted: bool = False
+    merge_profile: dict = field(default_factory=dict)  # step 2^j -> live classes
 
     @property
     def universal(self) -> bool:
@@ -161,6 +164,7 @@ class Certificate:
             "synchronized_at": self.synchronized_at,
             "classes_left": self.classes_left,
             "interrupted": self.interrupted,
+            "classes_at": {str(k): v for k, v in self.merge_profile.items()},
         }
         out.update(self._cover_json())
         out.update(self.meta)
@@ -230,7 +234,15 @@ def certify(
         world=world,
         meta={**plan_meta(plan), "world": str(getattr(world, "name", ""))},
         interrupted=interrupted,
+        merge_profile=_profile(state[7], n),
     )
+
+
+def _profile(profile: np.ndarray, n: int) -> dict[int, int]:
+    """Live classes (distinct current states of the |X| trajectories) at steps 2^j."""
+    out = {0: n}
+    out.update({1 << j: int(c) for j, c in enumerate(profile) if c >= 0})
+    return out
 
 
 def _simulate(table, mask, plan, length, state, track_cover, progress) -> bool:
@@ -288,4 +300,5 @@ def _initial_state(n: int, mask: np.ndarray, track_cover: bool) -> tuple:
         bits[starts, starts >> 6] = np.left_shift(np.uint64(1), (starts & 63).astype(np.uint64))
     owner = np.full((2, n), -1, dtype=np.int64)
     counters = np.array([n, int((~mask).sum()), n if n > 1 else 0, -1, 0], dtype=np.int64)
-    return (per_start, per_class, alive, nodes, bits, owner, counters)
+    profile = np.full(64, -1, dtype=np.int64)
+    return (per_start, per_class, alive, nodes, bits, owner, counters, profile)

@@ -48,6 +48,7 @@ __all__ = [
     "apply_word",
     "cerny_bound",
     "conformant_plan",
+    "image_sizes",
     "synchronizing_word",
     "verify_synchronizing",
 ]
@@ -86,6 +87,11 @@ def apply_word(world: Any, word: np.ndarray, states: np.ndarray | None = None) -
         states = np.arange(table.shape[0], dtype=np.int64)
     word = np.ascontiguousarray(word, dtype=np.uint8)
     return np.unique(_kernels.apply_word(table, np.asarray(states, dtype=np.int64), word))
+
+
+def image_sizes(world: Any, word: np.ndarray) -> np.ndarray:
+    """|X . w_1..w_i| for every prefix length i = 0..|w| (how fast X collapses)."""
+    return _kernels.image_sizes(table_of(world), np.ascontiguousarray(word, dtype=np.uint8))
 
 
 def verify_synchronizing(world: Any, word: np.ndarray) -> int | None:

@@ -105,6 +105,9 @@ def sync_command(
     goal: Annotated[
         str | None, typer.Option("--goal", help="Also build a conformant plan to x,y.")
     ] = None,
+    figure: Annotated[
+        Path | None, typer.Option("--figure", help="PNG: |X . w_1..w_i| against i.")
+    ] = None,
     as_json: JsonOption = False,
 ) -> None:
     """A synchronizing word w (|X . w| = 1), verified; with --goal, a conformant plan."""
@@ -120,6 +123,11 @@ def sync_command(
     if goal_mask is not None:
         plan = conformant_plan(w, goal_mask, result)
         out["conformant_plan"] = plan.to_json()
+    if figure is not None:
+        from uniplan.analysis.sync import image_sizes
+        from uniplan.figures.theory import plot_sync
+
+        out["figure"] = str(plot_sync([result], [image_sizes(w, result.word)], figure))
     if as_json:
         print_json(out)
         return
@@ -128,6 +136,8 @@ def sync_command(
     console.print(f"word: {out['word']}", soft_wrap=True)
     if plan is not None:
         console.print(plan.summary())
+    if figure is not None:
+        console.print(f"figure: {out['figure']}")
 
 
 @handle_errors

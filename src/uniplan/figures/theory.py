@@ -2,6 +2,7 @@
 
 * :func:`plot_learning`: best recorded plan length vs steps (Section 5), with the BFS
   optimum as a dashed line;
+* :func:`plot_sync`: |X . w_1..w_i| against i (how a synchronizing word collapses X);
 * :func:`plot_certificate`: hitting time of X_G from every start, drawn on the grid;
 * :func:`plot_digit_stats`: one source's word-frequency deviations, chi-square p-values
   and run lengths;
@@ -20,7 +21,13 @@ from typing import Any
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["compare_digit_stats", "plot_certificate", "plot_digit_stats", "plot_learning"]
+__all__ = [
+    "compare_digit_stats",
+    "plot_certificate",
+    "plot_digit_stats",
+    "plot_learning",
+    "plot_sync",
+]
 
 
 def _save(fig, out: str | Path) -> Path:
@@ -74,6 +81,22 @@ def plot_certificate(cert: Any, world: Any, out: str | Path) -> Path:
         fontsize=9,
     )
     ax.legend(loc="lower right")
+    return _save(fig, out)
+
+
+def plot_sync(results: Sequence[Any], sizes: Sequence[np.ndarray], out: str | Path) -> Path:
+    """|X . w_1..w_i| against i for synchronizing words (one curve per result)."""
+    fig, ax = plt.subplots(figsize=(6.4, 4.0))
+    for result, size in zip(results, sizes, strict=True):
+        ax.semilogy(
+            np.arange(size.size), size, label=f"{result.method.value} (|w| = {result.length})"
+        )
+    ax.set_xlabel("prefix length i")
+    ax.set_ylabel("|X . w_1..w_i|")
+    name = results[0].world_name if results else ""
+    n = results[0].n_states if results else 0
+    ax.set_title(f"Collapse of X under synchronizing words ({name}, |X| = {n})", fontsize=10)
+    ax.legend()
     return _save(fig, out)
 
 
