@@ -1,0 +1,181 @@
+"""`uniplan run` / `uniplan trials` on planar worlds (delegated to uniplan.cli._planar)."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+from typer.testing import CliRunner
+
+from uniplan.cli.main import app
+
+runner = CliRunner()
+WORLD = "discs:n=20:r=0.03..0.08:seed=1"
+
+
+def invoke_json(*args):
+    result = runner.invoke(app, [*args, "--json"])
+    lines = [line for line in result.stdout.splitlines() if line.strip()]
+    return result, json.loads(lines[-1]) if lines else None
+
+
+@pytest.mark.parametrize("plan", ["scale-free", "dynamic", "fixed", "rich"])
+def test_run_json(plan):
+    result, out = invoke_json(
+        "run",
+        "--world",
+        WORLD,
+        "--plan",
+        plan,
+        "--source",
+        "random",
+        "--seed",
+        "1",
+        "--offset",
+        "0",
+        "--max-steps",
+        "200000",
+    )
+    assert result.exit_code == 0, result.output
+    assert {"steps", "reached", "visited", "offset", "plan"} <= set(out)
+    assert out["plan"] == ("fixed" if plan == "rich" else plan)
+    assert out["reached"] is (out["steps"] is not None)
+    assert out["visited"] >= 1
+
+
+def test_run_matches_library():
+    from uniplan.digits import get_source
+    from uniplan.planar import PlanarProblem, ScaleFreePlan, load_planar_world, run_planar
+
+    _, out = invoke_json(
+        "run",
+        "--world",
+        WORLD,
+        "--plan",
+        "scale-free",
+        "--source",
+        "pi",
+        "--offset",
+        "1000",
+        "--start",
+        "0.1,0.9",
+        "--goal-radius",
+        "0.08",
+    )
+    problem = PlanarProblem(load_planar_world(WORLD), start=(0.1, 0.9), goal_radius=0.08)
+    lib = run_planar(problem, ScaleFreePlan(get_source("pi"), offset=1000))
+    assert out["steps"] == lib.steps and out["visited"] == lib.visited
+
+
+def test_trials_json_csv_figure(tmp_path):
+    csv, fig = tmp_path / "t.csv", tmp_path / "h.png"
+    result, out = invoke_json(
+        "trials",
+        "--world",
+        WORLD,
+        "--plan",
+        "dynamic",
+        "--source",
+        "pi",
+        "--n",
+        "5",
+        "--spacing",
+        "1000",
+        "--csv",
+        str(csv),
+        "--figure",
+        str(fig),
+    )
+    assert result.exit_code == 0, result.output
+    assert [t["offset"] for t in out["trials"]] == [0, 1000, 2000, 3000, 4000]
+    assert set(out["trials"][0]) == {"offset", "steps", "reached", "visited"}
+    assert out["summary"]["n"] == 5
+    assert csv.read_text().startswith("offset,steps,reached,visited")
+    assert fig.stat().st_size > 0
+
+
+def test_run_figure(tmp_path):
+    fig = tmp_path / "run.png"
+    result = runner.invoke(
+        app, ["run", "--world", WORLD, "--plan", "dynamic", "--figure", str(fig)]
+    )
+    assert result.exit_code == 0, result.output
+    assert fig.stat().st_size > 0
+
+
+def test_world_file(tmp_path):
+    path = tmp_path / "w.toml"
+    path.write_text(
+        "bounds = [0, 0, 1, 1]\nrects = [[0.45, 0.0, 0.55, 0.8]]\n"
+        "start = [0.2, 0.5]\ngoal = [0.8, 0.5]\ngoal_radius = 0.05\n"
+    )
+    result, out = invoke_json(
+        "run", "--world", str(path), "--plan", "scale-free", "--collision", "segment"
+    )
+    assert result.exit_code == 0, result.output
+    assert out["reached"] and out["collision"] == "segment"
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--start", "0.5,0.5", "--world", "discs:n=0"], None),
+        (["--start", "2,2"], "start"),
+        (["--w", "0"], "w"),
+        (["--w", "-1"], "w"),
+        (["--s0", "-0.5"], "s0"),
+        (["--goal-radius", "-1"], "goal_radius"),
+        (["--world", "discs:n=3:colour=red"], "colour"),
+    ],
+)
+def test_bad_input_one_line(args, message):
+    base = ["run", "--world", WORLD, "--plan", "scale-free", "--max-steps", "1000"]
+    result = runner.invoke(app, [*base, *args])
+    if message is None:
+        assert result.exit_code == 0, result.output
+        return
+    assert result.exit_code == 2
+    err = result.stderr.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("error:") and message in err[0]
+    assert "Traceback" not in result.output
+
+
+def test_malformed_file(tmp_path):
+    path = tmp_path / "w.json"
+    path.write_text('{"bounds": [0, 0, 1], "discs": []}')
+    result = runner.invoke(app, ["run", "--world", str(path), "--plan", "dynamic", "--json"])
+    assert result.exit_code == 2
+    assert "bounds" in json.loads(result.stdout.strip().splitlines()[-1])["error"]
+
+
+def test_unreachable_goal_warns(tmp_path):
+    path = tmp_path / "w.json"
+    path.write_text(
+        json.dumps(
+            {
+                "bounds": [0, 0, 1, 1],
+                "rects": [[0.4, 0, 0.6, 1]],
+                "start": [0.2, 0.5],
+                "goal": [0.8, 0.5],
+                "goal_radius": 0.05,
+            }
+        )
+    )
+    result = runner.invoke(
+        app,
+        [
+            "run",
+            "--world",
+            str(path),
+            "--plan",
+            "scale-free",
+            "--collision",
+            "segment",
+            "--max-steps",
+            "5000",
+            "--json",
+        ],
+    )
+    assert result.exit_code == 0
+    assert "unreachable" in result.stderr
+    assert json.loads(result.stdout.strip().splitlines()[-1])["reached"] is False
