@@ -41,9 +41,17 @@ t = time.perf_counter(); arb.pi(); print(time.perf_counter() - t)
 """
 
 _COLD = """
-import json, sys, time
-from uniplan.digits import get_source, progress
+import dataclasses, json, sys, time
+from flint import arb
+from uniplan.digits import constants, get_source, progress
 count, cache = int(sys.argv[1]), sys.argv[2]
+inner = {"pi": 0.0}
+def timed_pi():  # the same arb.pi() call, timed inside the cold run
+    t = time.perf_counter(); x = arb.pi(); inner["pi"] += time.perf_counter() - t
+    return x
+constants.CONSTANTS["pi"] = dataclasses.replace(
+    constants.CONSTANTS["pi"], fraction_bits=lambda n: constants._arb_fraction(timed_pi, 3, n)
+)
 phases = {}
 def listener(phase, message, seconds):
     if phase == "end":
@@ -51,7 +59,8 @@ def listener(phase, message, seconds):
 src = get_source("pi", cache_dir=cache)
 with progress.listen(listener):
     t = time.perf_counter(); d = src.digits(0, count, 4); cold = time.perf_counter() - t
-print(json.dumps({"cold": cold, "phases": phases, "head": "".join(map(str, d[:17]))}))
+head = "".join(map(str, d[:17]))
+print(json.dumps({"cold": cold, "inner_pi": inner["pi"], "phases": phases, "head": head}))
 """
 
 _WARM = """
@@ -112,7 +121,7 @@ def _radix_conversion(ndigits: int) -> dict:
 def _raw_and_cold(filled: int, bits: int, threads: int, repeat: int, cache: str) -> dict:
     """Alternate raw and cold runs (ABBA order, against drift); keep every time."""
     env = dict(os.environ, UNIPLAN_THREADS=str(threads))
-    raws, colds, phases = [], [], {}
+    raws, colds, inner, phases = [], [], [], {}
     for i in range(repeat):
         for step in ("raw", "cold") if i % 2 == 0 else ("cold", "raw"):
             if step == "raw":
@@ -123,6 +132,7 @@ def _raw_and_cold(filled: int, bits: int, threads: int, repeat: int, cache: str)
             cold = json.loads(_python(_COLD, filled, cache, env=env))
             assert cold["head"] == "30210033312222020", cold["head"]
             colds.append(cold["cold"])
+            inner.append(cold["inner_pi"])
             phases = cold["phases"]
     return {
         "raw_flint_s": min(raws),
@@ -131,6 +141,10 @@ def _raw_and_cold(filled: int, bits: int, threads: int, repeat: int, cache: str)
         "cold_all_s": colds,
         "cold_phases": phases,
         "cold_ratio": min(colds) / min(raws),
+        "inner_pi_all_s": inner,
+        # our whole cold path / the arb.pi() call inside it: the overhead, free of the
+        # run-to-run noise of a shared machine
+        "cold_overhead_ratio": min(c / i for c, i in zip(colds, inner, strict=True)),
     }
 
 
@@ -170,8 +184,10 @@ def report(r: dict) -> str:
             f"{', '.join(f'{t:.1f}' for t in r['raw_all_s'])})",
             f"  uniplan cold (empty cache)    {r['cold_s']:8.2f} s   (min of "
             f"{', '.join(f'{t:.1f}' for t in r['cold_all_s'])})",
-            f"  cold / raw                    {r['cold_ratio']:8.3f}     (goal <= 1.1)  "
-            f"last cold run: {phases}",
+            f"  cold / raw (separate runs)    {r['cold_ratio']:8.3f}     (goal <= 1.1)",
+            f"  cold / its own arb.pi() call  {r['cold_overhead_ratio']:8.3f}     "
+            f"(arb.pi() inside: {', '.join(f'{t:.1f}' for t in r['inner_pi_all_s'])} s; "
+            f"last cold run: {phases})",
             f"  warm read 10^6 at offset N    first {r['warm_first_s'] * 1e3:.2f} ms, "
             f"median {r['warm_median_s'] * 1e3:.3f} ms, min {r['warm_min_s'] * 1e3:.3f} ms"
             "  (goal <= 5 ms)",

@@ -107,6 +107,14 @@ class CacheFile:
     payload: np.ndarray  # read-only memmap of uint8
     digests: bytes
     verified: np.ndarray  # bool per block
+    offset: int = 0  # of the payload in the file
+    fd: int | None = None  # a descriptor of the same file, for verification reads
+
+    def __del__(self) -> None:
+        if self.fd is not None:
+            with contextlib.suppress(OSError):
+                os.close(self.fd)
+            self.fd = None
 
     @property
     def size(self) -> int:
@@ -146,7 +154,9 @@ class CacheFile:
             raise DamagedCacheFile(f"{path}: damaged or truncated (size or header checksum)")
         payload = np.memmap(f, dtype=np.uint8, mode="r", offset=offset, shape=(nbytes,))
         name = raw_name.rstrip(b"\0").decode("ascii", "replace")
-        return cls(path, name, kind, base, payload, table, np.zeros(n_blocks, dtype=bool))
+        verified = np.zeros(n_blocks, dtype=bool)
+        fd = os.dup(f.fileno()) if hasattr(os, "pread") else None
+        return cls(path, name, kind, base, payload, table, verified, offset, fd)
 
     def read(self, start: int, stop: int) -> np.ndarray:
         """Payload bytes [start, stop) as a read-only view, after checking their blocks."""
@@ -159,7 +169,12 @@ class CacheFile:
     def _verify(self, block: int) -> None:
         if self.verified[block]:
             return
-        chunk = self.payload[block * BLOCK_SIZE : (block + 1) * BLOCK_SIZE]
+        start = block * BLOCK_SIZE
+        length = min(BLOCK_SIZE, self.size - start)
+        if self.fd is not None:  # pread: far cheaper than first-touch faults of the map
+            chunk = os.pread(self.fd, length, self.offset + start)
+        else:
+            chunk = self.payload[start : start + length]
         if _sha(chunk) != self.digests[block * _DIGEST : (block + 1) * _DIGEST]:
             raise DamagedCacheFile(f"{self.path}: checksum mismatch in block {block}")
         self.verified[block] = True
