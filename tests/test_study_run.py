@@ -244,41 +244,47 @@ INTERRUPT = """\
 name = "interrupt-me"
 trials = 40
 spacing = 5_000
-max_steps = 3_000_000
+max_steps = 20_000_000
 batch = 40
-coalesce = true
 sources = ["pi"]
 
 [[worlds]]
-spec = "random:60x60:density=0.25:seed=3"
+spec = "maze:50x50:seed=1"
 """
 
 
-def test_ctrl_c_inside_a_batch_keeps_its_finished_trials(tmp_path):
-    """A real Ctrl-C (SIGALRM raising KeyboardInterrupt) lands inside the engine's batch."""
-    spec = parse_spec(INTERRUPT)
-    clean_db = tmp_path / "clean.sqlite"
-    run_study(spec, clean_db, progress=False)
-    with ResultStore(clean_db, spec) as store:
-        clean = store.table()
-
+def _interrupted_run(spec, db, delay):
     def interrupt(signum, frame):
         raise KeyboardInterrupt
 
     old = signal.signal(signal.SIGALRM, interrupt)
-    db = tmp_path / "cut.sqlite"
     try:
-        signal.setitimer(signal.ITIMER_REAL, 0.3)
-        first = run_study(spec, db, progress=False)
+        signal.setitimer(signal.ITIMER_REAL, delay)
+        return run_study(spec, db, progress=False)
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, old)
-    if first.outcome is RunOutcome.COMPLETE:
-        pytest.skip("the machine finished the batch before the interrupt")
+
+
+def test_ctrl_c_inside_a_batch_keeps_its_finished_trials(tmp_path):
+    """A real Ctrl-C (SIGALRM raising KeyboardInterrupt) lands inside the engine's batch;
+    the trials of that batch that had finished are stored, and resuming completes it."""
+    spec = parse_spec(INTERRUPT)
+    clean_db = tmp_path / "clean.sqlite"
+    run_study(spec, clean_db, progress=False)  # also warms the JIT and the digits
+    with ResultStore(clean_db, spec) as store:
+        clean = store.table()
+    for k, delay in enumerate((0.08, 0.12, 0.18, 0.25, 0.35, 0.5)):
+        db = tmp_path / f"cut{k}.sqlite"
+        first = _interrupted_run(spec, db, delay)
+        if first.outcome is RunOutcome.INTERRUPTED and 0 < first.n_done < 40:
+            break
+    else:
+        pytest.skip("no interrupt landed while only part of the batch had finished")
     with ResultStore(db, spec) as store:
         partial = store.table()
-    assert first.n_done == len(partial) < 40
-    assert all(row in clean for row in partial)  # finished trials kept, exactly
+    assert first.n_done == len(partial)
+    assert all(row in clean for row in partial)  # the finished trials, exactly
     resumed = run_study(spec, db, progress=False)
     assert resumed.n_new == 40 - len(partial)
     with ResultStore(db, spec) as store:
