@@ -8,7 +8,8 @@ cells), with the digits of pi in base 4, this prints steps/s of
 1. ``uniplan.engine.run`` (one walker) over the first trials' offsets;
 2. ``uniplan.engine.trials``: the 1000-trial study at offsets 100000(i-1), with 1 and
    with all threads, kernel time only (digits preloaded) and end to end, and with exact
-   coalescing (``coalesce=True``), where executed/trial steps is also printed;
+   coalescing (``coalesce='merge'`` on 1 and all threads, ``coalesce='sweep'``), where
+   the share of trial-steps actually executed is also printed; the same at spacing 1000;
 3. a plain C loop compiled on the spot with ``gcc -O3`` (if gcc is present) on the same
    table and digits: one walker, and eight interleaved walkers;
 4. a pure-Python loop; 5. MiniGrid ``env.step`` (if installed);
@@ -188,6 +189,22 @@ def jit_cache_times():
         return times
 
 
+def _coalesced_row(problem, source, n, spacing, mode, threads, reference, ref, repeat):
+    """Time a coalesced study, check it against ``reference``, print its row."""
+    from uniplan.engine import trials
+
+    secs, ts = _best(
+        lambda: trials(problem, source, n=n, spacing=spacing, coalesce=mode, threads=threads),
+        repeat,
+    )
+    for field in ("steps", "visited"):
+        assert np.array_equal(getattr(ts, field), getattr(reference, field)), mode
+    label = f"trials, coalesce={mode!r}, {threads or 'all'} thread(s), spacing {spacing}"
+    _row(label, reference.total_steps, secs, ref)
+    share = 100 * ts.executed_steps / reference.total_steps
+    print(f"    (executed {ts.executed_steps:,} of {reference.total_steps:,} steps: {share:.2f}%)")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--world", default="random:100x100:density=0.28:seed=226")
@@ -267,32 +284,14 @@ def main() -> None:
         _row(f"trials, {threads} thread(s), digits in memory", trial_steps, secs, ref)
     secs, _ = _best(lambda: trials(problem, pi, n=args.n, spacing=args.spacing), repeat)
     _row("trials, all threads, digits read from the pi cache", trial_steps, secs, ref)
-    secs, ts = _best(
-        lambda: trials(problem, mem, n=args.n, spacing=args.spacing, coalesce=True), repeat
-    )
-    assert np.array_equal(ts.steps, ref_study.steps) and np.array_equal(
-        ts.visited, ref_study.visited
-    ), "coalescing changed results"
-    _row("trials, coalesced (trial-steps per second)", trial_steps, secs, ref)
-    print(
-        f"  coalescing executed {ts.executed_steps:,} of {trial_steps:,} trial-steps "
-        f"({100 * ts.executed_steps / trial_steps:.1f}%)"
-    )
-
+    for mode, threads in (("merge", 1), ("merge", None), ("sweep", 1)):
+        _coalesced_row(problem, mem, args.n, args.spacing, mode, threads, ref_study, ref, repeat)
     dense = max(1, args.spacing // 100)
-    secs_i, plain = _best(lambda: trials(problem, mem, n=args.n, spacing=dense), repeat)
-    secs_c, merged = _best(
-        lambda: trials(problem, mem, n=args.n, spacing=dense, coalesce=True), repeat
-    )
-    assert np.array_equal(plain.steps, merged.steps), "coalescing changed results"
-    dense_steps = plain.total_steps
-    print(f"  dense offsets (spacing {dense}): {dense_steps:,} trial-steps")
-    _row(f"trials, spacing {dense}, independent, all threads", dense_steps, secs_i, ref)
-    _row(f"trials, spacing {dense}, coalesced", dense_steps, secs_c, ref)
-    print(
-        f"  coalescing executed {merged.executed_steps:,} of {dense_steps:,} trial-steps "
-        f"({100 * merged.executed_steps / dense_steps:.2f}%)"
-    )
+    secs, plain = _best(lambda: trials(problem, mem, n=args.n, spacing=dense), repeat)
+    print(f"  dense offsets (spacing {dense}): {plain.total_steps:,} trial-steps")
+    _row(f"trials, spacing {dense}, independent, all threads", plain.total_steps, secs, ref)
+    for mode in ("merge", "sweep"):
+        _coalesced_row(problem, mem, args.n, dense, mode, None, plain, ref, repeat)
 
     _row(
         "pure Python loop",

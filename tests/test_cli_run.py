@@ -83,7 +83,7 @@ def test_trials_json_shape_and_files(tmp_path):
 @pytest.mark.parametrize("mode", ["merge", "sweep"])
 def test_trials_coalesced_same_answer(mode):
     args = ["trials", "--world", WORLD, "--n", "20", "--spacing", "30"]
-    _, plain = _json(args)
+    _, plain = _json([*args, "--coalesce", "none"])
     _, merged = _json([*args, "--coalesce", mode, "--threads", "1"])
     assert plain["trials"] == merged["trials"]
     assert merged["coalesced"] == mode

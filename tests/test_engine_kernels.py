@@ -9,6 +9,7 @@ import pytest
 
 from naive_engine import ArraySource, naive_run, naive_trials
 from uniplan.engine import Outcome, _coalesced, _independent, _merging, run, trials
+from uniplan.errors import InputError
 from uniplan.plans import ActionMap, RichPlan
 from uniplan.problem import Problem
 from uniplan.worlds import Automaton, GridWorld
@@ -183,7 +184,7 @@ def test_coalescing_executes_fewer_steps_on_overlapping_offsets(coalesce, monkey
     problem = _grid()
     digits = _digits(4, 4, 200_000)
     src = ArraySource(digits, 4)
-    plain = trials(problem, src, n=200, spacing=50, max_steps=20_000)
+    plain = trials(problem, src, n=200, spacing=50, max_steps=20_000, coalesce=False)
     merged = trials(problem, src, n=200, spacing=50, max_steps=20_000, coalesce=coalesce)
     for field in ("offsets", "steps", "reached", "visited"):
         assert np.array_equal(getattr(plain, field), getattr(merged, field))
@@ -202,6 +203,15 @@ def test_results_do_not_depend_on_thread_count(coalesce, monkeypatch):
     ]
     for field in ("steps", "reached", "visited"):
         assert np.array_equal(getattr(runs[0], field), getattr(runs[1], field))
+
+
+def test_auto_mode_picks_merging_only_when_trials_can_share_digits():
+    problem = _grid()
+    src = ArraySource(_digits(4, 4, 200_000), 4)
+    assert trials(problem, src, n=20, spacing=50, max_steps=5000).coalesced == "merge"
+    assert trials(problem, src, n=20, spacing=5000, max_steps=5000).coalesced is False
+    with pytest.raises(InputError, match="coalesce"):
+        trials(problem, src, n=2, max_steps=10, coalesce="both")
 
 
 def test_run_accepts_any_plan_with_actions():

@@ -33,6 +33,7 @@ class PlanKind(enum.StrEnum):
 
 
 class Coalesce(enum.StrEnum):
+    auto = "auto"
     none = "none"
     merge = "merge"
     sweep = "sweep"
@@ -256,9 +257,10 @@ def trials_command(
         Coalesce,
         typer.Option(
             "--coalesce",
-            help="Merge trials that share digits (exact): merge (multi-threaded) or sweep.",
+            help="Merge trials that share digits (exact results either way): auto, none, "
+            "merge (multi-threaded) or sweep (one thread).",
         ),
-    ] = Coalesce.none,
+    ] = Coalesce.auto,
     csv: Annotated[Path | None, typer.Option("--csv", help="Write per-trial CSV.")] = None,
     out_json: Annotated[Path | None, typer.Option("--out-json", help="Write JSON.")] = None,
     parquet: Annotated[Path | None, typer.Option("--parquet", help="Write Parquet.")] = None,
@@ -320,8 +322,8 @@ def trials_command(
         raise typer.Exit(code=130)
 
 
-def _coalesce_arg(coalesce: Coalesce) -> bool | str:
-    return False if coalesce is Coalesce.none else coalesce.value
+def _coalesce_arg(coalesce: Coalesce) -> bool | str | None:
+    return {Coalesce.auto: None, Coalesce.none: False}.get(coalesce, coalesce.value)
 
 
 def _report_trials(problem, result, world, csv, out_json, parquet, figure, as_json) -> None:

@@ -170,7 +170,7 @@ def resolve_merges(order, status, into, mpos, pos, rec_first, K, max_steps, offs
 
     A merged trial t (status 3) whose target reached X_G at position P within t's budget
     becomes reached at P; its composite row ``comp[t]`` (absolute last-visit interval,
-    -1 never) is the target's for intervals after the merge position ``mpos[t]`` and its
+    -1 never; int32) is the target's for intervals after the merge position ``mpos[t]`` and its
     own before. Otherwise t goes back to running (status 0) to be continued without
     merging. ``comp`` rows of ended trials come from their own ``last`` maps. Returns
     visited counts (0 for the trials sent back).

@@ -29,6 +29,15 @@ RECORD_SPAN = 1 << 20
 """Each trial records its first RECORD_SPAN / K checkpoints (merges later are missed)."""
 
 
+BYTES_PER_CELL = 6
+"""Memory per (trial, state): a uint16 last-visit map and an int32 composite row."""
+
+
+def fits_memory(n_trials: int, n_states: int, budget: int = 512 * 2**20) -> bool:
+    """Whether a merging study of this size stays within ``budget`` bytes."""
+    return n_trials * (n_states + 1) * BYTES_PER_CELL <= budget
+
+
 class MergingStudy:
     """State of a merging study; same members as ``IndependentStudy``."""
 
@@ -112,7 +121,8 @@ class MergingStudy:
         if self.cp.start_in_goal:
             return
         self._pass(CHECK_EVERY, on_window)
-        comp = np.full((self.n, self.cp.stride), -1, dtype=np.int64)
+        # every row read by resolve_merges is written first: no fill needed
+        comp = np.empty((self.n, self.cp.stride), dtype=np.int32)
         self._visited = _merge_kernels.resolve_merges(
             self.order, self.status, self.into, self.mpos, self.final_pos, self.rec_first,
             CHECK_EVERY, self.max_steps, self.off, self.last, self.cp.stride, comp,

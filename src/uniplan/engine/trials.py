@@ -12,7 +12,7 @@ from uniplan.engine._coalesced import Sweep
 from uniplan.engine._common import DEFAULT_MAX_STEPS, check_max_steps, check_problem, world_name
 from uniplan.engine._compile import compile_problem
 from uniplan.engine._independent import EXHAUSTED, REACHED, RUNNING, IndependentStudy
-from uniplan.engine._merging import MergingStudy
+from uniplan.engine._merging import MergingStudy, fits_memory
 from uniplan.engine.results import TrialSet
 from uniplan.errors import InputError
 from uniplan.plans.action_map import ActionMap
@@ -45,12 +45,14 @@ def _check_offsets(offsets: Any, n: Any, spacing: Any) -> tuple[np.ndarray, int 
     return np.arange(int(n), dtype=np.int64) * int(spacing), int(spacing)
 
 
-def _coalesce_mode(coalesce: bool | str) -> str | None:
+def _coalesce_mode(coalesce: bool | str | None, n: int, n_states: int, overlap: bool):
+    if coalesce is None:  # auto: merge when trials can share digits and memory allows
+        return "merge" if overlap and fits_memory(n, n_states) else None
     if coalesce is True or coalesce == "merge":
         return "merge"
     if coalesce == "sweep":
         return "sweep"
-    if coalesce is False or coalesce is None:
+    if coalesce is False:
         return None
     raise InputError(f"coalesce: expected True, False, 'merge' or 'sweep', got {coalesce!r}")
 
@@ -83,7 +85,7 @@ def trials(
     offsets: Sequence[int] | np.ndarray | None = None,
     threads: int | None = None,
     progress: Progress | None = None,
-    coalesce: bool | str = False,
+    coalesce: bool | str | None = None,
 ) -> TrialSet:
     """Run a study: trial i applies the rich plan read from digit ``offsets[i]``.
 
@@ -104,12 +106,14 @@ def trials(
         Numba threads (default: all). Results are identical for any thread count.
     progress : callable(finished, n), optional
         Called as trials finish.
-    coalesce : bool or {"merge", "sweep"}
+    coalesce : None, bool or {"merge", "sweep"}
         Merge trials that stand on the same state at the same digit position (exact:
         identical results, fewer executed steps). ``True``/``"merge"``: in the
         multi-threaded lockstep kernel, each trial merging into a later one;
         ``"sweep"``: one thread sweeping the digit positions (merges every pair, best
-        when trials share most digits). See docs/engine.md.
+        when trials share most digits); ``False``: every trial on its own. ``None``
+        (default): ``"merge"`` when the trials' digit ranges can overlap and its maps
+        fit in 512 MiB, else ``False``. See docs/engine.md.
 
     Returns
     -------
@@ -117,9 +121,11 @@ def trials(
         On Ctrl-C, :class:`TrialsInterrupted` is raised carrying the finished trials.
     """
     max_steps = check_max_steps(max_steps)
-    mode = _coalesce_mode(coalesce)
     offs, spacing_used = _check_offsets(offsets, n, spacing)
     check_problem(problem)
+    span = int(offs.max() - offs.min())
+    overlap = offs.size > 1 and span < (offs.size - 1) * max_steps
+    mode = _coalesce_mode(coalesce, offs.size, problem.world.n_states, overlap)
     src = resolve_source(source)
     if action_map is None:
         amap = ActionMap.identity(problem.world.n_actions)
