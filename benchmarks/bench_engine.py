@@ -230,7 +230,7 @@ def main() -> None:
         f"goal {problem.goal_cells}; numba {numba.__version__}, "
         f"{numba.config.NUMBA_NUM_THREADS} threads, layer {numba.config.THREADING_LAYER}"
     )
-    ref_study = trials(problem, pi, n=args.n, spacing=args.spacing)
+    ref_study = trials(problem, pi, n=args.n, spacing=args.spacing, coalesce=False)
     span = int(ref_study.offsets.max() + ref_study.steps.max() + 1)
     digits = np.ascontiguousarray(pi.digits(0, span, 4))
     mem = PreloadedSource(digits, "pi")
@@ -277,17 +277,22 @@ def main() -> None:
 
     for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
         secs, ts = _best(
-            lambda t=threads: trials(problem, mem, n=args.n, spacing=args.spacing, threads=t),
+            lambda t=threads: trials(
+                problem, mem, n=args.n, spacing=args.spacing, threads=t, coalesce=False
+            ),
             repeat,
         )
         assert np.array_equal(ts.steps, ref_study.steps), "thread count changed results"
-        _row(f"trials, {threads} thread(s), digits in memory", trial_steps, secs, ref)
-    secs, _ = _best(lambda: trials(problem, pi, n=args.n, spacing=args.spacing), repeat)
-    _row("trials, all threads, digits read from the pi cache", trial_steps, secs, ref)
+        _row(f"trials, independent, {threads} thread(s), digits in memory", trial_steps, secs, ref)
+    secs, auto = _best(lambda: trials(problem, pi, n=args.n, spacing=args.spacing), repeat)
+    _row(f"trials default (coalesce={auto.coalesced!r}), pi cache, end to end", trial_steps, secs,
+         ref)  # fmt: skip
     for mode, threads in (("merge", 1), ("merge", None), ("sweep", 1)):
         _coalesced_row(problem, mem, args.n, args.spacing, mode, threads, ref_study, ref, repeat)
     dense = max(1, args.spacing // 100)
-    secs, plain = _best(lambda: trials(problem, mem, n=args.n, spacing=dense), repeat)
+    secs, plain = _best(
+        lambda: trials(problem, mem, n=args.n, spacing=dense, coalesce=False), repeat
+    )
     print(f"  dense offsets (spacing {dense}): {plain.total_steps:,} trial-steps")
     _row(f"trials, spacing {dense}, independent, all threads", plain.total_steps, secs, ref)
     for mode in ("merge", "sweep"):
