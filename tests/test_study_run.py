@@ -289,3 +289,15 @@ def test_ctrl_c_inside_a_batch_keeps_its_finished_trials(tmp_path):
     assert resumed.n_new == 40 - len(partial)
     with ResultStore(db, spec) as store:
         assert store.table() == clean
+
+
+def test_process_pool_equals_in_process(tmp_path):
+    spec = parse_spec(TINY)
+    a = run_study(spec, tmp_path / "a.sqlite", progress=False)
+    b = run_study(spec, tmp_path / "b.sqlite", progress=False, workers=2)
+    assert b.executor == "processes" and a.n_done == b.n_done == 32
+    with (
+        ResultStore(tmp_path / "a.sqlite", spec) as x,
+        ResultStore(tmp_path / "b.sqlite", spec) as y,
+    ):
+        assert x.table() == y.table()
