@@ -160,3 +160,22 @@ def test_merge_profile_counts_distinct_states():
             expected[t] = len(set(states))
     assert cert.merge_profile == expected
     assert cert.to_json()["classes_at"]["1"] == expected[1]
+
+
+@pytest.mark.parametrize("length", [150, 1500, 1600, 5300, 6000])
+def test_cover_after_synchronization_matches_brute_force(length):
+    """Covers the deferred cover times (root-only marking once all trajectories merged)."""
+    world = random_grid(12, 10, 0.2, 8)
+    actions = np.random.default_rng(8).integers(0, 4, length).astype(np.uint8)
+    goal = _goal(world.n_states, world.n_states - 1)
+    cert = certify(world, goal, ArrayPlan(actions), length)
+    hit, cover = hit_and_cover(world.table, goal, actions)
+    assert cert.hit.tolist() == hit.tolist() and cert.cover.tolist() == cover.tolist()
+
+
+def test_synchronization_happens_in_the_deferred_cover_test():
+    world = random_grid(12, 10, 0.2, 8)
+    actions = np.random.default_rng(8).integers(0, 4, 6000).astype(np.uint8)
+    cert = certify(world, _goal(world.n_states, world.n_states - 1), ArrayPlan(actions), 6000)
+    assert cert.synchronized_at is not None and cert.synchronized_at < 1500
+    assert (cert.cover > cert.synchronized_at).any()

@@ -16,8 +16,16 @@ are the states 0..n-1, and a *class* is named after the start it began with):
 ``bits[v, :]``
     bit set of the states visited by *every* start below node ``v``.
 ``owner[CLASS|STAMP, x]`` which class stands on x at step STAMP.
-``counters[N_NODES|N_PENDING|N_UNCOVERED|SYNC_AT|STEP]`` (STEP: last step simulated).
+``counters[N_NODES|N_PENDING|N_UNCOVERED|SYNC_AT|STEP|ROOT_MISSING]`` (STEP: last
+step simulated; ROOT_MISSING: states the single class still lacks after synchronizing).
 ``profile[j]`` number of live classes after step 2^j (-1 until reached).
+``first[z]`` first visit of z after all trajectories merged, if the root lacked z then.
+
+Once all trajectories have merged (one class), descending the merge tree at every new
+state would cost |X| per state for the whole cover phase. Instead the root alone records
+``first[z]``, and :func:`resolve_cover` gives each start still uncovered its cover time
+max{first[z] : z not visited by that start before the merge}, scanning states by
+decreasing ``first`` (the first state it lacks ends the scan, usually at once).
 """
 
 from __future__ import annotations
@@ -29,7 +37,7 @@ HIT, COVER, MISSING, NEXT = 0, 1, 2, 3
 STATE, ROOT, HEAD, TAIL = 0, 1, 2, 3
 LEFT, RIGHT, STACK = 0, 1, 2
 CLASS, STAMP = 0, 1
-N_NODES, N_PENDING, N_UNCOVERED, SYNC_AT, STEP = 0, 1, 2, 3, 4
+N_NODES, N_PENDING, N_UNCOVERED, SYNC_AT, STEP, ROOT_MISSING = 0, 1, 2, 3, 4, 5
 
 
 @njit(cache=True)
@@ -99,14 +107,73 @@ def _hit(per_start, per_class, counters, c, t):
 
 
 @njit(cache=True)
+def _popcount(bits, v):
+    total = 0
+    for w in range(bits.shape[1]):
+        x = bits[v, w]
+        while x:
+            x &= x - np.uint64(1)
+            total += 1
+    return total
+
+
+@njit(cache=True)
+def _visit_root(bits, first, counters, root, z, t):
+    """After synchronization: the single class marks z at its root only."""
+    if _has(bits, root, z):
+        return
+    bits[root, z >> 6] |= np.uint64(1) << np.uint64(z & 63)
+    first[z] = t
+    counters[ROOT_MISSING] -= 1
+
+
+@njit(cache=True)
+def _cover_decided(counters, track_cover):
+    if not track_cover or counters[N_UNCOVERED] == 0:
+        return True
+    return counters[SYNC_AT] >= 0 and counters[ROOT_MISSING] == 0
+
+
+@njit(cache=True)
+def resolve_cover(per_start, bits, first, root):
+    """Cover times of the starts still uncovered when the trajectories merged."""
+    n = per_start.shape[1]
+    order = np.argsort(-first, kind="mergesort")
+    unknown = np.flatnonzero((first < 0) & ~_row_bits(bits, root, n))
+    for s in range(n):
+        if per_start[COVER, s] >= 0:
+            continue
+        lacks_unknown = False
+        for z in unknown:
+            if not _has(bits, s, z):
+                lacks_unknown = True
+                break
+        if lacks_unknown:
+            continue
+        for z in order:
+            if first[z] >= 0 and not _has(bits, s, z):
+                per_start[COVER, s] = first[z]
+                break
+
+
+@njit(cache=True)
+def _row_bits(bits, v, n):
+    out = np.zeros(n, dtype=np.bool_)
+    for z in range(n):
+        out[z] = _has(bits, v, z) != 0
+    return out
+
+
+@njit(cache=True)
 def certify_chunk(table, goal_mask, actions, t0, state, track_cover):
     """Apply ``actions`` (steps t0+1, t0+2, ...) to every start at once.
 
-    ``state = (per_start, per_class, alive, nodes, bits, owner, counters, profile)`` is
-    updated in place. Returns the number of actions consumed (fewer than ``actions.size`` when
-    every start has hit the goal and, if tracked, covered X).
+    ``state = (per_start, per_class, alive, nodes, bits, owner, counters, profile,
+    first)`` is updated in place. Returns the number of actions consumed (fewer than
+    ``actions.size`` when every start has hit the goal and, if tracked, covered X).
     """
-    per_start, per_class, alive, nodes, bits, owner, counters, profile = state
+    per_start, per_class, alive, nodes, bits, owner, counters, profile, first = state
+    n = per_start.shape[1]
     for i in range(actions.size):
         t = t0 + i + 1
         a = actions[i]
@@ -128,13 +195,17 @@ def certify_chunk(table, goal_mask, actions, t0, state, track_cover):
             y = per_class[STATE, c]
             if goal_mask[y] and per_class[HEAD, c] >= 0:
                 _hit(per_start, per_class, counters, c, t)
-            if track_cover:
+            if track_cover and counters[SYNC_AT] >= 0:
+                _visit_root(bits, first, counters, per_class[ROOT, c], y, t)
+            elif track_cover:
                 _visit(per_start, nodes, bits, counters, per_class[ROOT, c], y, t)
         counters[STEP] = t
         if t & (t - 1) == 0:
             profile[np.int64(np.log2(t) + 0.5)] = m
         if m == 1 and counters[SYNC_AT] < 0:
             counters[SYNC_AT] = t
-        if counters[N_PENDING] == 0 and (not track_cover or counters[N_UNCOVERED] == 0):
+            if track_cover:
+                counters[ROOT_MISSING] = n - _popcount(bits, per_class[ROOT, alive[1]])
+        if counters[N_PENDING] == 0 and _cover_decided(counters, track_cover):
             return i + 1
     return actions.size

@@ -222,7 +222,9 @@ def certify(
     track_cover = (n <= MAX_COVER_STATES) if cover is None else bool(cover)
     state = _initial_state(n, mask, track_cover)
     interrupted = _simulate(table, mask, plan, length, state, track_cover, progress)
-    per_start, alive, counters = state[0], state[2], state[6]
+    per_start, per_class, alive, counters = state[0], state[1], state[2], state[6]
+    if track_cover and counters[ck.SYNC_AT] >= 0:
+        ck.resolve_cover(per_start, state[4], state[8], per_class[ck.ROOT, alive[1]])
     sync_at = 0 if n == 1 else int(counters[ck.SYNC_AT])
     return Certificate(
         hit=per_start[ck.HIT].copy(),
@@ -299,6 +301,7 @@ def _initial_state(n: int, mask: np.ndarray, track_cover: bool) -> tuple:
     if track_cover:
         bits[starts, starts >> 6] = np.left_shift(np.uint64(1), (starts & 63).astype(np.uint64))
     owner = np.full((2, n), -1, dtype=np.int64)
-    counters = np.array([n, int((~mask).sum()), n if n > 1 else 0, -1, 0], dtype=np.int64)
+    counters = np.array([n, int((~mask).sum()), n if n > 1 else 0, -1, 0, 0], dtype=np.int64)
     profile = np.full(64, -1, dtype=np.int64)
-    return (per_start, per_class, alive, nodes, bits, owner, counters, profile)
+    first = np.full(n, -1, dtype=np.int64)
+    return (per_start, per_class, alive, nodes, bits, owner, counters, profile, first)
