@@ -15,7 +15,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-from matplotlib.patches import Circle, Polygon, Rectangle
 
 __all__ = ["grid_run_png", "planar_run_png", "png_bytes", "steps_ecdf_png"]
 
@@ -39,28 +38,12 @@ def grid_run_png(problem, result, title: str, path_limit: int = 20_000) -> bytes
     return png_bytes(fig)
 
 
-def planar_run_png(problem, positions: np.ndarray, title: str) -> bytes:
-    """A planar run as in Figure 5e-f: obstacles, the goal ball, the path of the robot."""
-    world = problem.world
-    xmin, ymin, xmax, ymax = world.bounds
-    fig, ax = plt.subplots(figsize=(5.0, 5.0 * (ymax - ymin) / (xmax - xmin)))
-    ax.add_patch(Rectangle((xmin, ymin), xmax - xmin, ymax - ymin, fill=False, lw=1.0))
-    for cx, cy, r in world.discs:
-        ax.add_patch(Circle((cx, cy), r, color="0.35"))
-    for x0, y0, x1, y1 in world.rects:
-        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, color="0.35"))
-    for poly in world.polygons:
-        ax.add_patch(Polygon(poly, closed=True, color="0.35"))
-    ax.add_patch(Circle(problem.goal, problem.goal_radius, color="#1a9e3a", alpha=0.6))
-    ax.plot(positions[:, 0], positions[:, 1], color="#1f4e9c", lw=0.6, alpha=0.8)
-    ax.plot(*problem.start, "o", color="red", ms=5)
-    ax.set_xlim(xmin, xmax)
-    ax.set_ylim(ymin, ymax)
-    ax.set_aspect("equal")
-    ax.set_xticks([])
-    ax.set_yticks([])
-    ax.set_title(title, fontsize=8)
-    return png_bytes(fig)
+def planar_run_png(problem, result, title: str) -> bytes:
+    """A planar run as in Figure 5e-f, drawn by
+    :func:`uniplan.figures.planar.plot_planar_run` (moves coloured by step size)."""
+    from uniplan.figures.planar import plot_planar_run
+
+    return png_bytes(plot_planar_run(problem, result, title=title))
 
 
 def steps_ecdf_png(

@@ -173,7 +173,7 @@ def typical_run_figure(store: ResultStore) -> Figure | None:
         from uniplan.figures.study import planar_run_png
 
         caption = f"{head}: reached the goal ball in {row.steps:,} steps{shown}."
-        png = planar_run_png(problem, result.positions, f"{cond.source}, {row.steps:,} steps")
+        png = planar_run_png(problem, result, cond.source)
     else:
         from uniplan.figures.study import grid_run_png
 

@@ -11,7 +11,7 @@ with a budget of ``max_steps`` steps. Example::
     spacing = 100_000
     max_steps = 10_000_000
     batch = 50                       # trials per task; does not change results
-    coalesce = false                 # engine's exact coalescing; does not change results
+    coalesce = "auto"                # engine's exact coalescing; does not change results
     sources = ["pi", "random:seed=7"]
 
     [[worlds]]
@@ -57,6 +57,7 @@ __all__ = [
 ]
 
 PLAN_KINDS = ("rich", "scale-free", "dynamic", "fixed")
+COALESCE_MODES = ("auto", "merge", "sweep", "off")
 CORNERS = ("top-left", "top-right", "bottom-left", "bottom-right")
 _NAME_RE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
 
@@ -128,7 +129,7 @@ class StudySpec:
     first_offset: int = 0
     max_steps: int = 10_000_000
     batch: int = 50
-    coalesce: bool = False
+    coalesce: str = "auto"
     title: str = ""
     description: str = ""
     paper: str = ""
@@ -236,7 +237,7 @@ def spec_from_json(data: dict[str, Any]) -> StudySpec:
         first_offset=data["first_offset"],
         max_steps=data["max_steps"],
         batch=data.get("batch", 50),
-        coalesce=data.get("coalesce", False),
+        coalesce=data.get("coalesce", "auto"),
         title=data.get("title", ""),
         paper=data.get("paper", ""),
     )
@@ -355,7 +356,7 @@ class _Validator:
             first_offset=self.positive_int(data, "first_offset", top("first_offset"), 0, 0),
             max_steps=self.positive_int(data, "max_steps", top("max_steps"), 10_000_000),
             batch=self.positive_int(data, "batch", top("batch"), 50),
-            coalesce=self.get(data, "coalesce", (bool,), top("coalesce"), False),
+            coalesce=self.coalesce(data),
             title=self.get(data, "title", (str,), top("title"), ""),
             description=self.get(data, "description", (str,), top("description"), ""),
             paper=self.get(data, "paper", (str,), top("paper"), ""),
@@ -371,6 +372,17 @@ class _Validator:
             else None,
             path=self.origin if self.base_dir is not None else None,
         )
+
+    def coalesce(self, data: dict) -> str:
+        """The engine's exact coalescing: auto (default), merge, sweep or off."""
+        value = self.get(data, "coalesce", (bool, str), (None, None, "coalesce"), "auto")
+        if isinstance(value, bool):
+            return "merge" if value else "off"
+        if value not in COALESCE_MODES:
+            raise self.error(
+                (None, None, "coalesce"), f"expected one of {COALESCE_MODES}, got {value!r}"
+            )
+        return value
 
     def sources(self, data: dict) -> tuple[str, ...]:
         where = (None, None, "sources")

@@ -43,7 +43,7 @@ class Task:
     trials: tuple[int, ...]
     offsets: tuple[int, ...]
     max_steps: int
-    coalesce: bool = False
+    coalesce: str = "auto"
 
     @property
     def key(self) -> str:
@@ -221,7 +221,7 @@ def _discrete_trials(task: Task):
         n=len(task.offsets),
         max_steps=task.max_steps,
         offsets=np.asarray(task.offsets, dtype=np.int64),
-        coalesce=task.coalesce,
+        coalesce={"auto": None, "off": False}.get(task.coalesce, task.coalesce),
         **kwargs,
     )
 
