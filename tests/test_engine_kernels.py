@@ -208,8 +208,10 @@ def test_results_do_not_depend_on_thread_count(coalesce, monkeypatch):
 def test_auto_mode_picks_merging_only_when_trials_can_share_digits():
     problem = _grid()
     src = ArraySource(_digits(4, 4, 200_000), 4)
-    assert trials(problem, src, n=20, spacing=50, max_steps=5000).coalesced == "merge"
-    assert trials(problem, src, n=20, spacing=5000, max_steps=5000).coalesced is False
+    auto = {"max_steps": 5000, "coalesce": None}
+    assert trials(problem, src, n=20, spacing=50, **auto).coalesced == "merge"
+    assert trials(problem, src, n=20, spacing=5000, **auto).coalesced is False
+    assert trials(problem, src, n=20, spacing=50, max_steps=5000).coalesced is False
     with pytest.raises(InputError, match="coalesce"):
         trials(problem, src, n=2, max_steps=10, coalesce="both")
 

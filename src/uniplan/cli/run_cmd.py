@@ -260,7 +260,7 @@ def trials_command(
             help="Merge trials that share digits (exact results either way): auto, none, "
             "merge (multi-threaded) or sweep (one thread).",
         ),
-    ] = Coalesce.auto,
+    ] = Coalesce.none,
     csv: Annotated[Path | None, typer.Option("--csv", help="Write per-trial CSV.")] = None,
     out_json: Annotated[Path | None, typer.Option("--out-json", help="Write JSON.")] = None,
     parquet: Annotated[Path | None, typer.Option("--parquet", help="Write Parquet.")] = None,

@@ -85,7 +85,7 @@ def trials(
     offsets: Sequence[int] | np.ndarray | None = None,
     threads: int | None = None,
     progress: Progress | None = None,
-    coalesce: bool | str | None = None,
+    coalesce: bool | str | None = False,
 ) -> TrialSet:
     """Run a study: trial i applies the rich plan read from digit ``offsets[i]``.
 
@@ -111,9 +111,9 @@ def trials(
         identical results, fewer executed steps). ``True``/``"merge"``: in the
         multi-threaded lockstep kernel, each trial merging into a later one;
         ``"sweep"``: one thread sweeping the digit positions (merges every pair, best
-        when trials share most digits); ``False``: every trial on its own. ``None``
-        (default): ``"merge"`` when the trials' digit ranges can overlap and its maps
-        fit in 512 MiB, else ``False``. See docs/engine.md.
+        when trials share most digits); ``False`` (default): every trial on its own.
+        ``None``: ``"merge"`` when the trials' digit ranges can overlap and its maps fit
+        in 512 MiB, else ``False``. See docs/engine.md.
 
     Returns
     -------
