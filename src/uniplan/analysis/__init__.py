@@ -14,16 +14,15 @@ See ``docs/theory.md`` for the algorithms and measured results.
 """
 
 from uniplan.analysis.certify import Certificate, CertificateOutcome, certify
+from uniplan.analysis.conformant import ConformantPlan, conformant_plan
 from uniplan.analysis.digitstats import DigitStats, KWordStats, RunStats, digit_stats, source_stats
 from uniplan.analysis.learn import LearnOutcome, LearnResult, learn_optimal_plan
 from uniplan.analysis.sync import (
-    ConformantPlan,
     NotSynchronizingError,
     SyncMethod,
     SyncResult,
     apply_word,
     cerny_bound,
-    conformant_plan,
     image_sizes,
     synchronizing_word,
     verify_synchronizing,

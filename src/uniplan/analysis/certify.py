@@ -29,6 +29,7 @@ most once, so cover times cost O(|X|^2) bit operations overall (the tree has at 
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -191,7 +192,7 @@ def certify(
     length: int,
     *,
     cover: bool | None = None,
-    progress=None,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Certificate:
     """Hitting and cover times of the prefix u_1..u_N of ``plan`` from every start.
 

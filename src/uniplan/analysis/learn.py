@@ -12,6 +12,7 @@ which the robot first held an optimal plan; the robot itself can never know it.
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -103,7 +104,9 @@ class LearnResult:
         }
 
 
-def learn_optimal_plan(problem: Any, plan: Any, max_steps: int, *, progress=None) -> LearnResult:
+def learn_optimal_plan(
+    problem: Any, plan: Any, max_steps: int, *, progress: Callable[[int, int], None] | None = None
+) -> LearnResult:
     """Execute ``plan`` for ``max_steps`` steps as the Section 5 robot and report.
 
     Parameters

@@ -24,30 +24,30 @@ Three methods build w:
     (at most ``MAX_EXACT_STATES`` states).
 
 Every word is verified by applying it to all of X. The Cerny bound (n-1)^2 is the
-conjectured maximum length of a shortest synchronizing word for n states.
+conjectured maximum length of a shortest synchronizing word for n states. Conformant
+plans built from these words are in :mod:`uniplan.analysis.conformant`.
 """
 
 from __future__ import annotations
 
 import enum
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
 from uniplan.analysis import _kernels
-from uniplan.analysis._inputs import cell_of, goal_mask_of, table_of, word_text
-from uniplan.errors import InputError, UnreachableGoalError
+from uniplan.analysis._inputs import cell_of, table_of, word_text
+from uniplan.errors import InputError
 
 __all__ = [
     "MAX_EXACT_STATES",
-    "ConformantPlan",
     "NotSynchronizingError",
     "SyncMethod",
     "SyncResult",
     "apply_word",
     "cerny_bound",
-    "conformant_plan",
     "image_sizes",
     "synchronizing_word",
     "verify_synchronizing",
@@ -159,7 +159,10 @@ class SyncResult:
 
 
 def synchronizing_word(
-    world: Any, method: SyncMethod | str = SyncMethod.GREEDY, *, progress=None
+    world: Any,
+    method: SyncMethod | str = SyncMethod.GREEDY,
+    *,
+    progress: Callable[[int, int], None] | None = None,
 ) -> SyncResult:
     """A synchronizing word for ``world`` built by ``method`` and verified.
 
@@ -343,73 +346,4 @@ def _pair_word(table: np.ndarray, ps: np.ndarray, qs: np.ndarray) -> np.ndarray:
     raise NotSynchronizingError(
         f"no merging word for states {int(ps[0])} and {int(qs[0])} within {MAX_PAIRS} "
         "pairs; the world may not be synchronizing"
-    )
-
-
-@dataclass(frozen=True)
-class ConformantPlan:
-    """A finite plan solving the instance from every start with no sensing.
-
-    ``word`` = the synchronizing word w followed by a shortest path from the
-    synchronized state to X_G; ``verified`` when every start ends in X_G.
-    """
-
-    word: np.ndarray = field(repr=False)
-    sync_length: int
-    path_length: int
-    verified: bool
-    final_cell: Any = None
-
-    @property
-    def length(self) -> int:
-        """Total number of actions."""
-        return int(self.word.size)
-
-    def summary(self) -> str:
-        """One human line."""
-        return (
-            f"conformant plan of {self.length} actions ({self.sync_length} to synchronize, "
-            f"{self.path_length} to the goal); verified from every start: {self.verified}"
-        )
-
-    def to_json(self) -> dict[str, Any]:
-        """JSON of the plan."""
-        return {
-            "word": word_text(self.word),
-            "length": self.length,
-            "sync_length": self.sync_length,
-            "path_length": self.path_length,
-            "final_state": self.final_cell,
-            "verified": self.verified,
-        }
-
-
-def conformant_plan(world: Any, goal: Any, sync: SyncResult | None = None) -> ConformantPlan:
-    """w followed by a shortest path from x . w to X_G, verified from every start.
-
-    Raises
-    ------
-    UnreachableGoalError
-        When X_G cannot be reached from the synchronized state.
-    """
-    table = table_of(world)
-    mask = goal_mask_of(world, goal)
-    sync = sync if sync is not None else synchronizing_word(world)
-    if mask[sync.state]:
-        path = np.empty(0, dtype=np.uint8)
-    else:
-        target, path = _kernels.shortest_word_to_mask(table, sync.state, mask)
-        if target < 0:
-            raise UnreachableGoalError(
-                f"goal is unreachable from the synchronized state {sync.cell}"
-            )
-    word = np.concatenate([sync.word, path]).astype(np.uint8)
-    finals = _kernels.apply_word(table, np.arange(table.shape[0], dtype=np.int64), word)
-    final = int(finals[0])
-    return ConformantPlan(
-        word=word,
-        sync_length=sync.length,
-        path_length=int(path.size),
-        verified=bool(mask[finals].all()),
-        final_cell=cell_of(world, final),
     )

@@ -112,7 +112,8 @@ def sync_command(
 ) -> None:
     """A synchronizing word w (|X . w| = 1), verified; with --goal, a conformant plan."""
     from uniplan.analysis._inputs import goal_mask_of
-    from uniplan.analysis.sync import conformant_plan, synchronizing_word
+    from uniplan.analysis.conformant import conformant_plan
+    from uniplan.analysis.sync import synchronizing_word
 
     w = _discrete_world(world)
     goal_mask = None if goal is None else goal_mask_of(w, parse_cell(goal, "--goal"))
