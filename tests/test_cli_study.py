@@ -51,6 +51,9 @@ def test_run_report_export(tmp_path, spec_file):
     assert result.exit_code == 0, result.output
     payload = json.loads(result.stdout)
     assert payload["outcome"] == "complete" and payload["n_done"] == 4
+    status = runner.invoke(app, ["study", "status", str(db), "--json"])
+    assert status.exit_code == 0 and json.loads(status.stdout)["n_done"] == 4
+    assert "4 of 4" in runner.invoke(app, ["study", "status", str(db)]).stdout
     out = tmp_path / "rep"
     result = runner.invoke(app, ["study", "report", str(db), "--out", str(out), "--json"])
     assert result.exit_code == 0, result.output

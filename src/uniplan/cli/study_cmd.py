@@ -86,6 +86,34 @@ def validate_cmd(spec_path: SpecArg, as_json: JsonOption = False) -> None:
         print(f"  {key}")
 
 
+@study_app.command("status")
+@handle_errors
+def status_cmd(db: DbArg, as_json: JsonOption = False) -> None:
+    """How many trials of each condition are stored, and the compute time so far."""
+    from uniplan.study.store import ResultStore
+
+    with ResultStore.open_existing(db) as store:
+        spec = store.spec
+        done = {c.key: len(store.done_trials(c.index)) for c in spec.conditions}
+        timing = store.timing()
+    total = spec.trials * len(done)
+    payload = {
+        "name": spec.name,
+        "spec_hash": spec.spec_hash,
+        "n_done": sum(done.values()),
+        "n_total": total,
+        "conditions": done,
+        **timing,
+    }
+    if as_json:
+        print_json(payload)
+        return
+    print(f"study {spec.name} (spec hash {spec.spec_hash}): {payload['n_done']} of {total} "
+          f"trials stored, {timing['seconds']:.1f} s of compute")  # fmt: skip
+    for key, n in done.items():
+        print(f"  {key}: {n} of {spec.trials}")
+
+
 @study_app.command("report")
 @handle_errors
 def report_cmd(

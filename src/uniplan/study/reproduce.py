@@ -124,7 +124,7 @@ def study_result(store: ResultStore, figures: bool = True) -> StudyResult:
     stats = condition_stats(store)
     result = StudyResult(spec, stats, store.timing(), str(store.path))
     if figures and stats:
-        fig = typical_run_figure(store)
+        fig = typical_run_figure(store) if spec.figure else None
         if fig is not None:
             result.figures.append(fig)
         result.figures.append(_ecdf_figure(store))

@@ -186,6 +186,8 @@ class StudySpec:
         return {
             "name": self.name,
             "title": self.title,
+            "description": self.description,
+            "figure": self.figure,
             "spec_hash": self.spec_hash,
             "batch": self.batch,
             "coalesce": self.coalesce,
@@ -239,6 +241,8 @@ def spec_from_json(data: dict[str, Any]) -> StudySpec:
         batch=data.get("batch", 50),
         coalesce=data.get("coalesce", "auto"),
         title=data.get("title", ""),
+        description=data.get("description", ""),
+        figure=data.get("figure", True),
         paper=data.get("paper", ""),
     )
 
