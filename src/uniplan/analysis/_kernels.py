@@ -163,6 +163,13 @@ def pair_merge_word(table, ps, qs, max_pairs):
         head += 1
     if found < 0:
         return -1, np.empty(0, dtype=np.uint8), 1
+    source, word = _trace_pairs(qparent, qvia, found, last_a)
+    return source, word, 0
+
+
+@njit(cache=True)
+def _trace_pairs(qparent, qvia, found, last_a):
+    """The word from a source pair to queue entry ``found``, then ``last_a``."""
     length = 1
     i = found
     while qparent[i] >= 0:
@@ -176,7 +183,7 @@ def pair_merge_word(table, ps, qs, max_pairs):
         word[pos] = qvia[i]
         pos -= 1
         i = qparent[i]
-    return -1 - qparent[i], word, 0
+    return -1 - qparent[i], word
 
 
 # --------------------------------------------------------------------------------------
