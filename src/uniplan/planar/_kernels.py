@@ -15,8 +15,9 @@ from numba import njit
 _EMPTY = np.iinfo(np.int64).min
 
 
-# Geometry arrays (unpacked once from ``geo`` at every kernel entry; passing the tuple
-# into hot helpers costs a reference-count update per array and call):
+# Geometry arrays (unpacked once from ``geo`` at every kernel entry). Hot loops run in
+# functions compiled with ``_nrt=False`` (no reference counting: they allocate nothing);
+# with reference counting the atomic updates of the seven arrays made a step 4x slower.
 # gp float64[8] = xmin, ymin, xmax, ymax, grid x0, grid y0, 1/cell width, 1/cell height
 # dims int64[2] = gx, gy; cs/ci/cf = cell_start, cell_items, cell_full (CSR broadphase);
 # sh float64[n, 5] = kind (0 disc, 1 rect, 2 polygon), then cx, cy, r, 0 | x0, y0, x1, y1
@@ -215,17 +216,33 @@ def _visit(keys, count, i, j):
     return keys, count
 
 
+@njit(cache=True, nogil=True, inline="always")
+def _insert(keys, count, i, j):
+    """Insert (i, j) without growing (the caller keeps the load below 1/2); new count."""
+    s = _slot(keys, i, j)
+    if keys[s, 0] == _EMPTY:
+        keys[s, 0] = i
+        keys[s, 1] = j
+        count += 1
+    return count
+
+
 @njit(cache=True, nogil=True)
 def visit(keys, count, i, j):
     """Insert (i, j); return (keys, count), keys possibly regrown (load kept <= 1/2)."""
     return _visit(keys, count, i, j)
 
 
+@njit(cache=True, nogil=True, _nrt=False)
+def _free_points_into(geo, xs, ys, out):
+    gp, dims, cs, ci, cf, sh, pv = geo
+    for t in range(xs.shape[0]):
+        out[t] = _point_free(gp, dims, cs, ci, cf, sh, pv, xs[t], ys[t])
+
+
 @njit(cache=True, nogil=True)
 def free_points(geo, xs, ys):
     """Vectorised point_free over arrays of points (uint8 mask)."""
-    gp, dims, cs, ci, cf, sh, pv = geo
     out = np.zeros(xs.shape[0], dtype=np.uint8)
-    for t in range(xs.shape[0]):
-        out[t] = _point_free(gp, dims, cs, ci, cf, sh, pv, xs[t], ys[t])
+    _free_points_into(geo, xs, ys, out)
     return out

@@ -27,7 +27,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from uniplan.planar._kernels import _point_free, _segment_free, _visit
+from uniplan.planar._kernels import _grow, _insert, _point_free, _segment_free, _visit
 
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
 _DX = np.array([-1, 1, 0, 0], dtype=np.int64)
@@ -69,17 +69,13 @@ def _table_extent(geo, fp, i, j, step):
     return a_lo, a_hi, b_lo, b_hi
 
 
-@njit(cache=True, nogil=True)
-def _build_table(geo, fp, mode, i, j, step, a_lo, a_hi, b_lo, b_hi):
+@njit(cache=True, nogil=True, _nrt=False)
+def _fill_table(geo, fp, mode, i, j, step, a_lo, b_lo, nx, ny, tab):
     gp, dims, cs, ci, cf, sh, pv = geo
-    nx, ny = a_hi - a_lo + 1, b_hi - b_lo + 1
-    tab = np.zeros(nx * ny, dtype=np.uint8)
     for b in range(ny):
         for a in range(nx):
-            pi = i + (a + a_lo) * step
-            pj = j + (b + b_lo) * step
-            x = fp[0] + pi * fp[2]
-            y = fp[1] + pj * fp[2]
+            x = fp[0] + (i + (a + a_lo) * step) * fp[2]
+            y = fp[1] + (j + (b + b_lo) * step) * fp[2]
             if _point_free(gp, dims, cs, ci, cf, sh, pv, x, y):
                 tab[b * nx + a] = _FREE | (_GOAL if _in_goal(fp, x, y) else 0)
     if mode == 1:
@@ -95,6 +91,13 @@ def _build_table(geo, fp, mode, i, j, step, a_lo, a_hi, b_lo, b_hi):
                         tab[c] |= _RIGHT
                     if _segment_free(gp, dims, cs, ci, cf, sh, pv, x0, y0, x0, y1):
                         tab[c] |= _UP
+
+
+@njit(cache=True, nogil=True)
+def _build_table(geo, fp, mode, i, j, step, a_lo, a_hi, b_lo, b_hi):
+    nx, ny = a_hi - a_lo + 1, b_hi - b_lo + 1
+    tab = np.zeros(nx * ny, dtype=np.uint8)
+    _fill_table(geo, fp, mode, i, j, step, a_lo, b_lo, nx, ny, tab)
     return tab, nx
 
 
@@ -144,14 +147,15 @@ def _table_span(geo, fp, ip, digits, t0, t1, i, j, step, e, keys, count, traj):
     return t, ni, nj, reached, keys, count
 
 
-@njit(cache=True, nogil=True)
-def _direct_span(geo, fp, ip, digits, t0, t1, i, j, step, e, keys, count, traj):
-    """Walk stages t0..t1-1 of one segment with direct collision tests."""
+@njit(cache=True, nogil=True, _nrt=False)
+def _direct_steps(geo, fp, ip, digits, t0, t1, i, j, step, e, keys, count, traj):
+    """Stages t0..t1-1 with direct collision tests; stops early when ``keys`` must grow."""
     gp, dims, cs, ci, cf, sh, pv = geo
     mode, record, count_visited = ip[2], ip[3], ip[4]
+    limit = keys.shape[0] // 2 - 1
     reached = False
     t = t0
-    while t < t1:
+    while t < t1 and count < limit:
         a = digits[t]
         ni = i + _DX[a] * step
         nj = j + _DY[a] * step
@@ -159,14 +163,27 @@ def _direct_span(geo, fp, ip, digits, t0, t1, i, j, step, e, keys, count, traj):
         if ok:
             i, j = ni, nj
             if count_visited:
-                keys, count = _visit(keys, count, i, j)
+                count = _insert(keys, count, i, j)
             reached = _in_goal(fp, x, y)
         if record:
             traj[t, 0], traj[t, 1], traj[t, 2] = i, j, e
         t += 1
         if reached:
             break
-    return t, i, j, reached, keys, count
+    return t, i, j, reached, count
+
+
+@njit(cache=True, nogil=True)
+def _direct_span(geo, fp, ip, digits, t0, t1, i, j, step, e, keys, count, traj):
+    """Walk stages t0..t1-1 of one segment with direct collision tests."""
+    t, reached = t0, False
+    while True:
+        t, i, j, reached, count = _direct_steps(
+            geo, fp, ip, digits, t, t1, i, j, step, e, keys, count, traj
+        )
+        if reached or t >= t1:
+            return t, i, j, reached, keys, count
+        keys = _grow(keys)
 
 
 @njit(cache=True, nogil=True)
@@ -219,20 +236,13 @@ def walk_schedule(geo, fp, ip, digits, seg_first, seg_exp, state, keys, traj):
     return keys
 
 
-@njit(cache=True, nogil=True)
-def walk_dynamic(geo, fp, ip, digits, state, keys, traj):
-    """Advance the dynamic step plan (DESIGN conv. 7) over a chunk of digit pairs.
-
-    Iteration k reads two digits: the first picks the direction and the robot moves by
-    2^(M - d) lattice units; the second updates the depth d: 0, 1, 2 decrement it
-    (double the step, never above s0: d stays >= 0), 3 increments it (halves the step).
-    """
+@njit(cache=True, nogil=True, _nrt=False)
+def _dynamic_steps(geo, fp, ip, digits, t, i, j, n, d, keys, count, traj):
     gp, dims, cs, ci, cf, sh, pv = geo
-    i, j, n, d, count = state[0], state[1], state[2], state[3], state[6]
     depth_max, max_steps, mode, record, count_visited = ip[0], ip[1], ip[2], ip[3], ip[4]
+    limit = keys.shape[0] // 2 - 1
     outcome = RUNNING
-    t = 0
-    while t + 1 < digits.shape[0] and outcome == RUNNING:
+    while t + 1 < digits.shape[0] and outcome == RUNNING and count < limit:
         if d > depth_max:
             outcome = DEPTH
             break
@@ -245,7 +255,7 @@ def walk_dynamic(geo, fp, ip, digits, state, keys, traj):
         if ok:
             i, j = ni, nj
             if count_visited:
-                keys, count = _visit(keys, count, i, j)
+                count = _insert(keys, count, i, j)
             if _in_goal(fp, x, y):
                 outcome = REACHED
         if record:
@@ -255,6 +265,26 @@ def walk_dynamic(geo, fp, ip, digits, state, keys, traj):
         t += 2
         if outcome == RUNNING and n >= max_steps:
             outcome = BUDGET
+    return t, i, j, n, d, count, outcome
+
+
+@njit(cache=True, nogil=True)
+def walk_dynamic(geo, fp, ip, digits, state, keys, traj):
+    """Advance the dynamic step plan (DESIGN conv. 7) over a chunk of digit pairs.
+
+    Iteration k reads two digits: the first picks the direction and the robot moves by
+    2^(M - d) lattice units; the second updates the depth d: 0, 1, 2 decrement it
+    (double the step, never above s0: d stays >= 0), 3 increments it (halves the step).
+    """
+    i, j, n, d, count = state[0], state[1], state[2], state[3], state[6]
+    t = 0
+    while True:
+        t, i, j, n, d, count, outcome = _dynamic_steps(
+            geo, fp, ip, digits, t, i, j, n, d, keys, count, traj
+        )
+        if outcome != RUNNING or t + 1 >= digits.shape[0]:
+            break
+        keys = _grow(keys)
     state[0], state[1], state[2], state[3], state[6] = i, j, n, d, count
     state[5] = outcome
     state[7] += t
