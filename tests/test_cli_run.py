@@ -129,3 +129,15 @@ def test_unreachable_goal_exit_2(tmp_path):
     path.write_text("S.#.\n..#G\n")
     result = runner.invoke(app, ["trials", "--world", str(path), "--n", "2"])
     assert result.exit_code == 2 and "reach" in result.output
+
+
+def test_planar_worlds_are_delegated_with_scale_free_default():
+    result, data = _json(["run", "--world", "discs:n=5:seed=1", "--max-steps", "100000"])
+    assert result.exit_code == 0, result.output
+    assert data["plan"] == "scale-free" and isinstance(data["reached"], bool)
+    result, data = _json(
+        ["trials", "--world", "discs:n=5:seed=1", "--n", "2", "--spacing", "100", "--max-steps",
+         "100000"]
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert [t["offset"] for t in data["trials"]] == [0, 100]

@@ -53,7 +53,10 @@ SourceOpt = Annotated[str, typer.Option("--source", help="Digit source: pi, e, c
 MaxStepsOpt = Annotated[
     int | None, typer.Option("--max-steps", help=f"Budget per run (default {DEFAULT_MAX_STEPS:,}).")
 ]
-PlanOpt = Annotated[PlanKind, typer.Option("--plan", help="rich (grids); others: planar worlds.")]
+PlanOpt = Annotated[
+    PlanKind | None,
+    typer.Option("--plan", help="Grids: rich (default). Planar: scale-free (default) or others."),
+]
 WOpt = Annotated[float, typer.Option("--w", help="Scale-free weight w (planar).")]
 S0Opt = Annotated[float | None, typer.Option("--s0", help="Unit step s0 (planar).")]
 CollisionOpt = Annotated[Collision, typer.Option("--collision", help="Planar collision test.")]
@@ -114,10 +117,10 @@ def _goal_disc(world, centre, radius: float):
     return [tuple(int(v) for v in c) for c in cells[near]]
 
 
-def _require_rich(plan: PlanKind) -> None:
+def _require_rich(plan: PlanKind | None) -> None:
     from uniplan.errors import InputError
 
-    if plan is not PlanKind.rich:
+    if plan not in (None, PlanKind.rich):
         raise InputError(f"--plan {plan.value}: discrete worlds take --plan rich only")
 
 
@@ -138,7 +141,7 @@ def run_command(
     start: StartOpt = None,
     goal: GoalOpt = None,
     max_steps: MaxStepsOpt = None,
-    plan: PlanOpt = PlanKind.rich,
+    plan: PlanOpt = None,
     w: WOpt = 1.0,
     s0: S0Opt = None,
     collision: CollisionOpt = Collision.endpoint,
@@ -162,7 +165,7 @@ def run_command(
                 seed=seed,
                 offset=offset,
                 max_steps=max_steps,
-                plan=plan.value,
+                plan=(plan or PlanKind.scale_free).value,
                 w=w,
                 s0=s0,
                 collision=collision.value,
@@ -246,7 +249,7 @@ def trials_command(
     start: StartOpt = None,
     goal: GoalOpt = None,
     max_steps: MaxStepsOpt = None,
-    plan: PlanOpt = PlanKind.rich,
+    plan: PlanOpt = None,
     w: WOpt = 1.0,
     s0: S0Opt = None,
     collision: CollisionOpt = Collision.endpoint,
@@ -283,7 +286,7 @@ def trials_command(
                 n=n,
                 spacing=spacing,
                 max_steps=max_steps,
-                plan=plan.value,
+                plan=(plan or PlanKind.scale_free).value,
                 w=w,
                 s0=s0,
                 collision=collision.value,
