@@ -93,32 +93,21 @@ def run_study(
     progress : show a rich progress bar on stderr.
     on_task : called after each task's rows are committed (tests use it).
     """
+    executor = "dask" if (scheduler or client) else ("processes" if workers > 1 else "local")
+    t0 = time.perf_counter()
     with ResultStore(db, spec) as store:
         done = {c.index: store.done_trials(c.index) for c in spec.conditions}
         tasks = make_tasks(spec, done)
         n_total = spec.trials * len(spec.conditions)
-        already = n_total - sum(len(t.trials) for t in tasks)
-        executor = "dask" if (scheduler or client) else ("processes" if workers > 1 else "local")
-        bar = _Progress(spec, n_total, already, enabled=progress)
-        stats = {"new": 0, "steps": 0}
-        t0 = time.perf_counter()
-
-        def finished(result: TaskResult) -> None:
-            store.add_batch(result.rows, result.seconds, executor)
-            steps = sum(r.steps if r.reached else spec.max_steps for r in result.rows)
-            stats["new"] += len(result.rows)
-            stats["steps"] += steps
-            bar.advance(len(result.rows), steps)
-            if on_task is not None:
-                on_task(result)
-
+        bar = _Progress(spec, n_total, n_total - sum(len(t.trials) for t in tasks), progress)
+        sink = _Sink(store, spec.max_steps, executor, bar, on_task)
         outcome = RunOutcome.COMPLETE
         try:
             with bar, _sigterm_as_interrupt():
                 for result in _execute(tasks, scheduler, client, workers):
-                    finished(result)
+                    sink(result)
         except TaskInterrupted as exc:  # keep the trials of the batch that had finished
-            finished(exc.result)
+            sink(exc.result)
             outcome = RunOutcome.INTERRUPTED
         except KeyboardInterrupt:
             outcome = RunOutcome.INTERRUPTED
@@ -129,11 +118,30 @@ def run_study(
         outcome=outcome,
         n_total=n_total,
         n_done=n_done,
-        n_new=stats["new"],
+        n_new=sink.new,
         seconds=time.perf_counter() - t0,
-        steps_executed=stats["steps"],
+        steps_executed=sink.steps,
         executor=executor,
     )
+
+
+class _Sink:
+    """Commits each finished task's rows and keeps the counts of this run."""
+
+    def __init__(self, store: ResultStore, max_steps: int, executor: str, bar, on_task) -> None:
+        self.store, self.max_steps, self.executor = store, max_steps, executor
+        self.bar, self.on_task = bar, on_task
+        self.new = 0
+        self.steps = 0
+
+    def __call__(self, result: TaskResult) -> None:
+        self.store.add_batch(result.rows, result.seconds, self.executor)
+        steps = sum(r.steps if r.reached else self.max_steps for r in result.rows)
+        self.new += len(result.rows)
+        self.steps += steps
+        self.bar.advance(len(result.rows), steps)
+        if self.on_task is not None:
+            self.on_task(result)
 
 
 def _execute(tasks: list[Task], scheduler, client, workers: int) -> Iterator[TaskResult]:

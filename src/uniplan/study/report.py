@@ -192,14 +192,8 @@ def _timing_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
     return rows
 
 
-def _sections(
-    studies: list[StudyResult], quick: bool, wall_seconds: float | None, title: str | None
-):
-    """The report as a list of (kind, payload) blocks shared by Markdown and HTML.
-
-    ``title=None`` is the reproduction of Section 6 (paper comparison, claims); a title
-    gives a plain study report (the paper's numbers only for studies that name them).
-    """
+def _intro(studies: list[StudyResult], quick: bool, wall_seconds: float | None) -> str:
+    """Version, date, mode, compute and wall time, machine; INCOMPLETE if trials lack."""
     mode = "quick (reduced trials and budgets)" if quick else "full (the paper's protocol)"
     total = sum(st.timing["seconds"] for st in studies)
     when = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
@@ -220,6 +214,18 @@ def _sections(
     if missing:
         intro += " INCOMPLETE: this report shows the trials stored so far for "
         intro += ", ".join(missing) + "; run the same command again to resume."
+    return intro
+
+
+def _sections(
+    studies: list[StudyResult], quick: bool, wall_seconds: float | None, title: str | None
+):
+    """The report as a list of (kind, payload) blocks shared by Markdown and HTML.
+
+    ``title=None`` is the reproduction of Section 6 (paper comparison, claims); a title
+    gives a plain study report (the paper's numbers only for studies that name them).
+    """
+    intro = _intro(studies, quick, wall_seconds)
     if title is not None:
         blocks: list[tuple[str, object]] = [
             ("h1", title), ("p", intro), ("h2", "Steps to the goal"),

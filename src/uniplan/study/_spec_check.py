@@ -1,0 +1,291 @@
+"""Validation of study specs: every key and type checked, errors naming key and line.
+
+``tomllib`` reports no positions for a valid document, so the line of a key is found
+by scanning the text for ``key =`` inside its ``[table]`` or n-th ``[[table]]``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import re
+from pathlib import Path
+from typing import Any
+
+from uniplan.errors import SpecError
+from uniplan.study.spec import (
+    _NAME_RE,
+    COALESCE_MODES,
+    CORNERS,
+    PLAN_KINDS,
+    PlanSpec,
+    StudySpec,
+    WorldSpec,
+)
+
+__all__ = ["SpecChecker"]
+
+_TOP_KEYS = {
+    "name", "title", "description", "paper", "figure", "trials", "spacing",
+    "first_offset", "max_steps", "batch", "coalesce", "sources", "worlds", "plans", "quick",
+}  # fmt: skip
+_WORLD_KEYS = {"name", "spec", "start", "goal", "goal_radius"}
+_PLAN_KEYS = {"kind", "name", "action_map", "w", "s0", "s", "collision"}
+_QUICK_KEYS = {"trials", "max_steps", "spacing"}
+
+
+class SpecChecker:
+    """Checks keys and types; finds the line of a key by scanning the TOML text."""
+
+    def __init__(self, text: str, origin: str, base_dir: Path | None) -> None:
+        self.lines = text.splitlines()
+        self.origin = origin
+        self.base_dir = base_dir
+
+    # -- locating keys (tomllib reports no positions for valid documents)
+    def line_of(self, table: str | None, index: int | None, key: str | None) -> int | None:
+        """1-based line of ``key`` in ``[table]`` / the index-th ``[[table]]``."""
+        start, end = 0, len(self.lines)
+        if table is not None:
+            header = re.compile(rf"^\s*\[\[?\s*{re.escape(table)}\s*\]\]?\s*(#.*)?$")
+            hits = [i for i, line in enumerate(self.lines) if header.match(line)]
+            if index is not None and index < len(hits):
+                start = hits[index]
+            elif hits and index is None:
+                start = hits[0]
+            else:
+                return self._top_key_line(table)
+            if key is None:
+                return start + 1
+            start += 1
+        for i in range(start, end):
+            line = self.lines[i]
+            if re.match(r"^\s*\[", line):
+                break
+            if key is not None and re.match(rf"^\s*[\"']?{re.escape(key)}[\"']?\s*=", line):
+                return i + 1
+        return self._top_key_line(table) if table is not None else None
+
+    def _top_key_line(self, key: str) -> int | None:
+        for i, line in enumerate(self.lines):
+            if re.match(r"^\s*\[", line):
+                return None
+            if re.match(rf"^\s*{re.escape(key)}\s*=", line):
+                return i + 1
+        return None
+
+    def error(self, where: tuple, message: str) -> SpecError:
+        table, index, key = where
+        line = self.line_of(table, index, key)
+        dotted = ".".join(
+            p for p in (table, None if index is None else f"[{index}]", key) if p is not None
+        ).replace(".[", "[")
+        place = f"{self.origin}, line {line}" if line else self.origin
+        if not dotted:
+            return SpecError(f"{place}: {message}")
+        return SpecError(f"{place}: key '{dotted}': {message}")
+
+    # -- typed getters
+    def check_keys(self, data: dict, allowed: set[str], table: str | None, index=None) -> None:
+        for key in data:
+            if key not in allowed:
+                hint = ", ".join(sorted(allowed))
+                raise self.error((table, index, key), f"unknown key (expected one of: {hint})")
+
+    def get(self, data, key, kinds, where, default=None, required=False):
+        if key not in data:
+            if required:
+                table, index, _ = where
+                raise self.error((table, index, None), f"missing required key '{key}'")
+            return default
+        value = data[key]
+        if isinstance(value, bool) and bool not in kinds:
+            ok = False
+        else:
+            ok = isinstance(value, kinds)
+        if not ok:
+            names = " or ".join(_type_name(k) for k in kinds)
+            raise self.error(where, f"expected {names}, got {_type_name(type(value))} {value!r}")
+        return value
+
+    def positive_int(self, data, key, where, default, minimum=1):
+        value = self.get(data, key, (int,), where, default)
+        if value < minimum:
+            raise self.error(where, f"expected an integer >= {minimum}, got {value}")
+        return value
+
+    # -- sections
+    def study(self, data: dict) -> StudySpec:
+        self.check_keys(data, _TOP_KEYS, None)
+        top = lambda k: (None, None, k)  # noqa: E731
+        name = self.get(data, "name", (str,), top("name"), required=True)
+        if not _NAME_RE.match(name):
+            raise self.error(top("name"), f"expected letters, digits, '_.+-', got {name!r}")
+        sources = self.sources(data)
+        worlds = self.worlds(data)
+        plans = self.plans(data)
+        quick = self.get(data, "quick", (dict,), top("quick"), {})
+        self.check_keys(quick, _QUICK_KEYS, "quick")
+        return StudySpec(
+            name=name,
+            worlds=worlds,
+            sources=sources,
+            plans=plans,
+            trials=self.positive_int(data, "trials", top("trials"), 1000),
+            spacing=self.positive_int(data, "spacing", top("spacing"), 100_000),
+            first_offset=self.positive_int(data, "first_offset", top("first_offset"), 0, 0),
+            max_steps=self.positive_int(data, "max_steps", top("max_steps"), 10_000_000),
+            batch=self.positive_int(data, "batch", top("batch"), 50),
+            coalesce=self.coalesce(data),
+            title=self.get(data, "title", (str,), top("title"), ""),
+            description=self.get(data, "description", (str,), top("description"), ""),
+            paper=self.get(data, "paper", (str,), top("paper"), ""),
+            figure=self.get(data, "figure", (bool,), top("figure"), True),
+            quick_trials=self.positive_int(quick, "trials", ("quick", None, "trials"), None)
+            if "trials" in quick
+            else None,
+            quick_max_steps=self.positive_int(quick, "max_steps", ("quick", None, "max_steps"), 1)
+            if "max_steps" in quick
+            else None,
+            quick_spacing=self.positive_int(quick, "spacing", ("quick", None, "spacing"), 1)
+            if "spacing" in quick
+            else None,
+            path=self.origin if self.base_dir is not None else None,
+        )
+
+    def coalesce(self, data: dict) -> str:
+        """The engine's exact coalescing: auto (default), merge, sweep or off."""
+        value = self.get(data, "coalesce", (bool, str), (None, None, "coalesce"), "auto")
+        if isinstance(value, bool):
+            return "merge" if value else "off"
+        if value not in COALESCE_MODES:
+            raise self.error(
+                (None, None, "coalesce"), f"expected one of {COALESCE_MODES}, got {value!r}"
+            )
+        return value
+
+    def sources(self, data: dict) -> tuple[str, ...]:
+        where = (None, None, "sources")
+        sources = self.get(data, "sources", (list,), where, required=True)
+        if not sources:
+            raise self.error(where, "expected at least one digit source, got []")
+        for s in sources:
+            if not isinstance(s, str) or not s:
+                raise self.error(where, f"expected source names (strings), got {s!r}")
+        if len(set(sources)) != len(sources):
+            raise self.error(where, f"duplicate source in {sources!r}")
+        return tuple(sources)
+
+    def worlds(self, data: dict) -> tuple[WorldSpec, ...]:
+        where = (None, None, "worlds")
+        items = self.get(data, "worlds", (list,), where, required=True)
+        if not items:
+            raise self.error(where, "expected at least one [[worlds]] table")
+        out = [self.world(item, i) for i, item in enumerate(items)]
+        names = [w.name for w in out]
+        for i, n in enumerate(names):
+            if names.index(n) != i:
+                raise self.error(("worlds", i, "name"), f"duplicate world name {n!r}")
+        return tuple(out)
+
+    def world(self, item: Any, i: int) -> WorldSpec:
+        if not isinstance(item, dict):
+            raise self.error((None, None, "worlds"), "expected [[worlds]] tables")
+        self.check_keys(item, _WORLD_KEYS, "worlds", i)
+        at = lambda k: ("worlds", i, k)  # noqa: E731
+        spec = self.get(item, "spec", (str,), at("spec"), required=True)
+        name = self.get(item, "name", (str,), at("name"), f"world{i + 1}")
+        if not _NAME_RE.match(name):
+            raise self.error(at("name"), f"expected letters, digits, '_.+-', got {name!r}")
+        radius = self.get(item, "goal_radius", (int, float), at("goal_radius"))
+        if radius is not None and not radius > 0:
+            raise self.error(at("goal_radius"), f"expected a radius > 0, got {radius}")
+        spec, digest = self.resolve_world_file(spec, at("spec"))
+        return WorldSpec(
+            name=name,
+            spec=spec,
+            start=self.place(item, "start", at("start")),
+            goal=self.place(item, "goal", at("goal")),
+            goal_radius=None if radius is None else float(radius),
+            file_sha256=digest,
+        )
+
+    def resolve_world_file(self, spec: str, where) -> tuple[str, str | None]:
+        """A spec naming an existing file becomes an absolute path plus a content hash."""
+        if ":" in spec.split("/")[0] and not Path(spec).exists():
+            return spec, None  # generator spec such as random:100x100:...
+        path = Path(spec)
+        if not path.is_absolute() and self.base_dir is not None:
+            path = self.base_dir / path
+        if not path.is_file():
+            raise self.error(where, f"world file not found: {spec!r}")
+        return str(path.resolve()), hashlib.sha256(path.read_bytes()).hexdigest()
+
+    def place(self, item: dict, key: str, where) -> tuple[float, ...] | str | None:
+        value = self.get(item, key, (list, str), where)
+        if value is None:
+            return None
+        if isinstance(value, str):
+            if value not in CORNERS:
+                raise self.error(where, f"expected [x, y] or one of {CORNERS}, got {value!r}")
+            return value
+        if len(value) < 2 or not all(
+            isinstance(v, int | float) and not isinstance(v, bool) for v in value
+        ):
+            raise self.error(where, f"expected [x, y] with numbers, got {value!r}")
+        return tuple(value)
+
+    def plans(self, data: dict) -> tuple[PlanSpec, ...]:
+        items = self.get(data, "plans", (list,), (None, None, "plans"), [{"kind": "rich"}])
+        out = []
+        for i, item in enumerate(items):
+            if not isinstance(item, dict):
+                raise self.error((None, None, "plans"), "expected [[plans]] tables")
+            out.append(self.plan(item, i))
+        labels = [p.label for p in out]
+        for i, label in enumerate(labels):
+            if labels.index(label) != i:
+                raise self.error(("plans", i, "name"), f"duplicate plan {label!r}: name it")
+        return tuple(out)
+
+    def plan(self, item: dict, i: int) -> PlanSpec:
+        self.check_keys(item, _PLAN_KEYS, "plans", i)
+        at = lambda k: ("plans", i, k)  # noqa: E731
+        kind = self.get(item, "kind", (str,), at("kind"), "rich")
+        if kind not in PLAN_KINDS:
+            raise self.error(at("kind"), f"expected one of {PLAN_KINDS}, got {kind!r}")
+        amap = self.get(item, "action_map", (list,), at("action_map"))
+        if amap is not None and not all(isinstance(a, int) and a >= 0 for a in amap):
+            raise self.error(at("action_map"), f"expected non-negative integers, got {amap!r}")
+        w = float(self.get(item, "w", (int, float), at("w"), 1.0))
+        if not w > 0:
+            raise self.error(at("w"), f"expected w > 0, got {w}")
+        s0 = self.get(item, "s0", (int, float), at("s0"))
+        s = self.get(item, "s", (int, float), at("s"))
+        for key, v in (("s0", s0), ("s", s)):
+            if v is not None and not v > 0:
+                raise self.error(at(key), f"expected a step > 0, got {v}")
+        if kind == "fixed" and s is None:
+            raise self.error(at("kind"), "a fixed plan needs a step size 's'")
+        collision = self.get(item, "collision", (str,), at("collision"), "endpoint")
+        if collision not in ("endpoint", "segment"):
+            raise self.error(at("collision"), f"expected endpoint or segment, got {collision!r}")
+        return PlanSpec(
+            kind=kind,
+            name=self.get(item, "name", (str,), at("name"), ""),
+            action_map=None if amap is None else tuple(amap),
+            w=w,
+            s0=None if s0 is None else float(s0),
+            s=None if s is None else float(s),
+            collision=collision,
+        )
+
+
+def _type_name(kind: type) -> str:
+    return {
+        int: "an integer",
+        float: "a number",
+        str: "a string",
+        bool: "a boolean",
+        list: "an array",
+        dict: "a table",
+    }.get(kind, kind.__name__)
