@@ -141,3 +141,28 @@ def test_planar_worlds_are_delegated_with_scale_free_default():
     )  # fmt: skip
     assert result.exit_code == 0, result.output
     assert [t["offset"] for t in data["trials"]] == [0, 100]
+
+
+def test_trials_interrupted_writes_what_finished(tmp_path, monkeypatch):
+    import uniplan.engine as engine
+
+    real = engine.trials
+
+    def interrupted(*args, **kwargs):
+        done = real(*args, **{**kwargs, "n": 2})
+        partial = engine.TrialSet(
+            offsets=done.offsets, steps=done.steps, reached=done.reached,
+            visited=done.visited, complete=False,
+        )  # fmt: skip
+        raise engine.TrialsInterrupted(partial)
+
+    monkeypatch.setattr(engine, "trials", interrupted)
+    csv_path = tmp_path / "part.csv"
+    result = runner.invoke(
+        app, ["trials", "--world", WORLD, "--n", "50", "--csv", str(csv_path), "--json"]
+    )
+    assert result.exit_code == 130
+    data = json.loads(result.stdout)
+    assert data["complete"] is False and len(data["trials"]) == 2
+    assert len(csv_path.read_text().splitlines()) == 3
+    assert "interrupted: 2 of 50 trials" in result.output
