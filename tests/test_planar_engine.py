@@ -201,3 +201,30 @@ def test_budget_error():
     world = PlanarWorld((0, 0, 1, 1))
     with pytest.raises(InputError, match="max_steps"):
         run_planar(PlanarProblem(world), FixedStepPlan(ArraySource([])), 0)
+
+
+def test_trials_interrupted_keeps_finished_prefix():
+    from uniplan.engine import TrialsInterrupted
+
+    world = random_discs(20, (0.03, 0.08), seed=1)
+    source = random_source(200_000, 3)
+    calls = []
+
+    def progress(done, total):
+        calls.append(done)
+        if done == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(TrialsInterrupted) as info:
+        planar_trials(
+            PlanarProblem(world),
+            DynamicStepPlan(source),
+            n=10,
+            spacing=1000,
+            max_steps=5000,
+            threads=1,
+            progress=progress,
+        )
+    partial = info.value.partial
+    assert not partial.complete and len(partial) == 3
+    np.testing.assert_array_equal(partial.offsets, [0, 1000, 2000])

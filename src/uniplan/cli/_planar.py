@@ -138,16 +138,22 @@ def trials_planar_cli(
     problem = _problem(world, start, goal, goal_radius, collision)
     the_plan = _plan(plan, _source(source, seed), 0, w, s0)
     _warn_if_unreachable(problem)
+    from uniplan.engine import TrialsInterrupted
+
+    interrupted = False
     with _Bar(n) as bar:
-        result = planar_trials(
-            problem,
-            the_plan,
-            n=n,
-            spacing=spacing,
-            max_steps=_budget(max_steps),
-            threads=threads,
-            progress=bar,
-        )
+        try:
+            result = planar_trials(
+                problem,
+                the_plan,
+                n=n,
+                spacing=spacing,
+                max_steps=_budget(max_steps),
+                threads=threads,
+                progress=bar,
+            )
+        except TrialsInterrupted as exc:
+            result, interrupted = exc.partial, True
     if csv is not None:
         result.to_csv(csv)
     out = result.to_json()
@@ -158,7 +164,16 @@ def trials_planar_cli(
         out["figure"] = str(figure)
     if as_json:
         print_json(out)
-        return
+    else:
+        _print_summary(world, the_plan, result)
+    if interrupted:
+        sys.stderr.write(f"interrupted: {len(result)} of {n} trials had finished\n")
+        import typer
+
+        raise typer.Exit(code=130)
+
+
+def _print_summary(world, the_plan, result) -> None:
     s = result.summary().to_json()
     console = stdout_console()
     console.print(

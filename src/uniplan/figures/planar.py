@@ -76,7 +76,8 @@ def plot_trial_histogram(trial_sets: dict, out=None, bins: int = 40):
     """Histograms (log-spaced bins) of the steps of reached trials, one per plan."""
     fig, ax = plt.subplots(figsize=(6, 4))
     hits = {name: ts.steps[ts.reached] for name, ts in trial_sets.items()}
-    every = np.concatenate([h for h in hits.values() if h.size]) if hits else np.array([1])
+    nonempty = [h for h in hits.values() if h.size]
+    every = np.concatenate(nonempty) if nonempty else np.array([1])
     lo, hi = max(1, int(every.min())) if every.size else 1, max(2, int(every.max()))
     edges = np.geomspace(lo, hi + 1, bins + 1)
     for name, h in hits.items():

@@ -216,7 +216,9 @@ def planar_trials(
     Returns a :class:`uniplan.engine.TrialSet` (steps -1 where not reached) whose
     ``extra`` holds the plan parameters and the problem. ``offsets`` overrides the
     offsets; ``threads`` defaults to the number of CPUs; ``progress(done, total)`` is
-    called from the calling thread as trials finish (in order).
+    called from the calling thread as trials finish (in order). On Ctrl-C the running
+    trials finish and :class:`uniplan.engine.TrialsInterrupted` carries the finished
+    prefix (``complete=False``).
     """
     if not isinstance(plan, PlanarPlan):
         raise InputError(f"plan: expected a planar plan, got {type(plan).__name__}")
@@ -244,10 +246,53 @@ def planar_trials(
         return k
 
     workers = threads or _cpu_count()
-    with ThreadPoolExecutor(max_workers=max(1, workers)) as pool:
+    done = 0
+    pool = ThreadPoolExecutor(max_workers=max(1, workers))
+    try:
         for done, _ in enumerate(pool.map(one, range(offsets.size)), start=1):
             if progress is not None:
                 progress(done, offsets.size)
+    except KeyboardInterrupt:
+        pool.shutdown(wait=True, cancel_futures=True)
+        from uniplan.engine import TrialsInterrupted
+
+        keep = slice(0, done)  # pool.map yields in order: trials [0, done) are finished
+        parts = (offsets[keep], steps[keep], reached[keep], visited[keep])
+        raise TrialsInterrupted(
+            _trial_set(
+                problem, plan, source, *parts, explicit, spacing, max_steps, workers, complete=False
+            )
+        ) from None
+    pool.shutdown(wait=True)
+    return _trial_set(
+        problem,
+        plan,
+        source,
+        offsets,
+        steps,
+        reached,
+        visited,
+        explicit,
+        spacing,
+        max_steps,
+        workers,
+    )
+
+
+def _trial_set(
+    problem,
+    plan,
+    source,
+    offsets,
+    steps,
+    reached,
+    visited,
+    explicit,
+    spacing,
+    max_steps,
+    workers,
+    complete=True,
+) -> TrialSet:
     from uniplan.engine.results import TrialSet
 
     return TrialSet(
@@ -259,6 +304,7 @@ def planar_trials(
         source=source.name,
         spacing=None if explicit else int(spacing),
         max_steps=max_steps,
+        complete=complete,
         executed_steps=int(np.where(reached, steps, max_steps).sum()),
         extra={**plan.params(), **problem.to_json(), "threads": workers},
     )
