@@ -52,7 +52,7 @@ PAPER: dict[str, PaperResult] = {
         ),
         PaperResult(
             "grid-a-constants", "-", "world (a), e, ln 2, sqrt 2, golden ratio",
-            None, None, None, "no numbers: 'generally comparable to using pi digits'",
+            None, None, None, "none (\"comparable to pi\")",
             "Other everyday irrationals: performance generally comparable to pi.",
         ),
         PaperResult(

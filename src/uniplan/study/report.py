@@ -24,6 +24,11 @@ from uniplan.study.stats import ConditionStats, compare
 
 __all__ = ["ReportPaths", "StudyResult", "claim_rows", "write_report"]
 
+CENSORED_NOTE = (
+    "“≥” marks conditions where some trials hit the budget: those trials count at the "
+    "budget, so the mean and median are lower bounds and the true maximum is above it."
+)
+
 CLUSTER_NOTE = (
     "“hit positions” counts the distinct digit positions (offset + steps) at which the "
     "trials reached the goal. Trials from nearby offsets often funnel into the same walk "
@@ -239,9 +244,8 @@ def _sections(
         ("p", DISCLAIMER),
         ("h2", "Steps to the goal: the paper and us"),
         ("table", _summary_rows(studies)),
-        ("p", "“≥” marks conditions where some trials hit the budget: those trials count "
-              "at the budget, so the mean and median are lower bounds and the true maximum "
-              "is above the budget."),
+        ("p", CENSORED_NOTE if any(s.censored for st in studies for s in st.stats)
+              else "No trial reached its budget: every number is exact."),
         ("p", CLUSTER_NOTE),
         ("h2", "Our means against the paper's"),
         ("table", _paper_rows(studies)),
