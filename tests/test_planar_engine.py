@@ -228,3 +228,9 @@ def test_trials_interrupted_keeps_finished_prefix():
     partial = info.value.partial
     assert not partial.complete and len(partial) == 3
     np.testing.assert_array_equal(partial.offsets, [0, 1000, 2000])
+
+
+def test_s0_too_small_for_lattice():
+    world = PlanarWorld((0, 0, 1, 1))
+    with pytest.raises(InputError, match="s0"):
+        run_planar(PlanarProblem(world), ScaleFreePlan(ArraySource([0] * 10), s0=1e-17), 5)
