@@ -244,3 +244,19 @@ def test_n_dimensional_grid_reads_base_six():
     ref = naive_run(world.table, problem.start_state, problem.goal_states, digits, 0, 50_000)
     assert (res.steps, res.visited) == ref[:2]
     ActionMap.identity(6).check_world(world.n_actions)
+
+
+@pytest.mark.parametrize("coalesce", [False, True, "sweep"], ids=["independent", "merge", "sweep"])
+def test_large_studies_run_in_batches(coalesce, monkeypatch):
+    trials_mod = importlib.import_module("uniplan.engine.trials")  # shadowed by trials()
+    monkeypatch.setattr(trials_mod, "MEMORY_BUDGET", 7 * 40)  # a few trials per batch
+    monkeypatch.setattr(_merging, "CHECK_EVERY", 16)
+    problem = _grid()
+    digits = _digits(12, 4, 100_000)
+    offsets = [int(o) for o in (np.arange(45) * 113)[::-1]] + [7, 7]  # unsorted, repeated
+    calls = []
+    out = _check_trials(problem, digits, 4, offsets, 3000, coalesce=coalesce)
+    trials(problem, ArraySource(digits, 4), offsets=offsets, max_steps=3000,
+           coalesce=coalesce, progress=lambda done, n: calls.append((done, n)))  # fmt: skip
+    assert out.complete and calls[-1] == (len(offsets), len(offsets))
+    assert [c[0] for c in calls] == sorted(c[0] for c in calls)

@@ -12,7 +12,7 @@ from uniplan.engine._coalesced import Sweep
 from uniplan.engine._common import DEFAULT_MAX_STEPS, check_max_steps, check_problem, world_name
 from uniplan.engine._compile import compile_problem
 from uniplan.engine._independent import EXHAUSTED, REACHED, RUNNING, IndependentStudy
-from uniplan.engine._merging import MergingStudy, fits_memory
+from uniplan.engine._merging import BYTES_PER_CELL, MergingStudy, fits_memory
 from uniplan.engine.results import TrialSet
 from uniplan.errors import InputError
 from uniplan.plans.action_map import ActionMap
@@ -136,10 +136,6 @@ def trials(
     def read(position: int, count: int) -> np.ndarray:
         return np.asarray(src.digits(position, count, base=cp.base), dtype=np.uint8)
 
-    def tick(status: np.ndarray) -> None:
-        if progress is not None:
-            progress(int((status != RUNNING).sum()), int(status.size))
-
     meta = {
         "world": world_name(problem),
         "source": source_name(src),
@@ -147,32 +143,73 @@ def trials(
         "max_steps": max_steps,
         "coalesced": mode or False,
     }
+    per_trial = cp.stride * (BYTES_PER_CELL if mode == "merge" else 1)
+    batch = max(1, MEMORY_BUDGET // per_trial)
+    order = np.argsort(offs, kind="stable")
+    out = _Collected(offs.size)
     with _numba_threads(threads) as n_threads:
-        if mode == "sweep":
-            study = Sweep(cp, read, offs, max_steps)
-        elif mode == "merge":
-            study = MergingStudy(cp, read, offs, max_steps, n_threads)
-        else:
-            study = IndependentStudy(cp, read, offs, max_steps, n_threads)
-        try:
-            study.run(tick)
-        except KeyboardInterrupt:
-            done = (study.status == REACHED) | (study.status == EXHAUSTED)
-            partial = _trial_set(offs, study, meta, complete=False, keep=done)
-            raise TrialsInterrupted(partial) from None
-    return _trial_set(offs, study, meta, complete=True)
+        for lo in range(0, offs.size, batch):
+            idx = order[lo : lo + batch]
+            study = _make_study(mode, cp, read, offs[idx], max_steps, n_threads)
+            try:
+                study.run(out.ticker(progress))
+            except KeyboardInterrupt:
+                out.add(idx, study)
+                raise TrialsInterrupted(out.trial_set(offs, meta, complete=False)) from None
+            out.add(idx, study)
+    return out.trial_set(offs, meta, complete=True)
 
 
-def _trial_set(offs, study, meta, complete: bool, keep=None) -> TrialSet:
-    keep = np.ones(offs.size, dtype=bool) if keep is None else keep
-    reached = study.status[keep] == REACHED
-    steps = np.where(reached, study.final_pos[keep] - offs[keep], -1).astype(np.int64)
-    return TrialSet(
-        offsets=offs[keep].copy(),
-        steps=steps,
-        reached=reached,
-        visited=study.visited()[keep],
-        complete=complete,
-        executed_steps=int(study.executed),
-        **meta,
-    )
+MEMORY_BUDGET = 512 * 2**20
+"""Bytes of per-trial maps held at once; larger studies run in batches of offsets."""
+
+
+def _make_study(mode, cp, read, offs, max_steps, n_threads):
+    if mode == "sweep":
+        return Sweep(cp, read, offs, max_steps)
+    if mode == "merge":
+        return MergingStudy(cp, read, offs, max_steps, n_threads)
+    return IndependentStudy(cp, read, offs, max_steps, n_threads)
+
+
+class _Collected:
+    """Per-trial results gathered batch by batch (in the caller's trial order)."""
+
+    def __init__(self, n: int):
+        self.n = n
+        self.done = np.zeros(n, dtype=bool)
+        self.reached = np.zeros(n, dtype=bool)
+        self.final_pos = np.zeros(n, dtype=np.int64)
+        self.visited = np.zeros(n, dtype=np.int64)
+        self.executed = 0
+
+    def ticker(self, progress: Progress | None):
+        before = int(self.done.sum())
+
+        def tick(status: np.ndarray) -> None:
+            if progress is not None:
+                progress(before + int((status != RUNNING).sum()), self.n)
+
+        return tick
+
+    def add(self, idx: np.ndarray, study) -> None:
+        ended = (study.status == REACHED) | (study.status == EXHAUSTED)
+        self.done[idx] = ended
+        self.reached[idx] = study.status == REACHED
+        self.final_pos[idx] = study.final_pos
+        self.visited[idx] = study.visited()
+        self.executed += int(study.executed)
+
+    def trial_set(self, offs: np.ndarray, meta: dict, complete: bool) -> TrialSet:
+        keep = self.done if not complete else np.ones(self.n, dtype=bool)
+        reached = self.reached[keep]
+        steps = np.where(reached, self.final_pos[keep] - offs[keep], -1).astype(np.int64)
+        return TrialSet(
+            offsets=offs[keep].copy(),
+            steps=steps,
+            reached=reached,
+            visited=self.visited[keep],
+            complete=complete,
+            executed_steps=self.executed,
+            **meta,
+        )
