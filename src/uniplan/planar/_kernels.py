@@ -22,7 +22,7 @@ _EMPTY = np.iinfo(np.int64).min
 # dims int64[2] = gx, gy; cs/ci/cf = cell_start, cell_items, cell_full (CSR broadphase);
 # sh float64[n, 5] = kind (0 disc, 1 rect, 2 polygon), then cx, cy, r, 0 | x0, y0, x1, y1
 # | first vertex, end vertex, 0, 0; ps/pv = polygon vertex ranges and vertices.
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def _in_polygon(pv, a, b, x, y):
     """Closed even-odd point-in-polygon test of the polygon pv[a:b]."""
     # One return at the end: numba inlines early returns from loops badly (10x slower).
@@ -42,7 +42,7 @@ def _in_polygon(pv, a, b, x, y):
     return inside or on_edge
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _contains(sh, pv, k, x, y):
     kind = sh[k, 0]
     if kind == 0.0:
@@ -56,7 +56,7 @@ def _contains(sh, pv, k, x, y):
     return hit
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _cell(gp, dims, x, y):
     col = np.int64(np.floor((x - gp[4]) * gp[6]))
     row = np.int64(np.floor((y - gp[5]) * gp[7]))
@@ -65,7 +65,7 @@ def _cell(gp, dims, x, y):
     return col, row
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _point_free(gp, dims, cs, ci, cf, sh, pv, x, y):
     free = (gp[0] < x) & (x < gp[2]) & (gp[1] < y) & (y < gp[3])
     if free:
@@ -88,18 +88,18 @@ def point_free(geo, x, y):
     return _point_free(gp, dims, cs, ci, cf, sh, pv, x, y)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def _orient(ax, ay, bx, by, cx, cy):
     v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
     return (v > 0.0) - (v < 0.0)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def _on_segment(ax, ay, bx, by, px, py):
     return (min(ax, bx) <= px) & (px <= max(ax, bx)) & (min(ay, by) <= py) & (py <= max(ay, by))
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def _segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
     """True if the closed segments ab and cd share a point."""
     o1 = _orient(ax, ay, bx, by, cx, cy)
@@ -113,7 +113,7 @@ def _segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
     return meets or (o4 == 0 and _on_segment(cx, cy, dx, dy, bx, by))
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def _polygon_meets_segment(pv, a, b, x0, y0, x1, y1):
     meets = _in_polygon(pv, a, b, x0, y0) or _in_polygon(pv, a, b, x1, y1)
     if not meets:
@@ -125,7 +125,7 @@ def _polygon_meets_segment(pv, a, b, x0, y0, x1, y1):
     return meets
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def _meets_segment(sh, pv, k, x0, y0, x1, y1):
     """True if obstacle k meets the closed axis-aligned segment (x0, y0)-(x1, y1)."""
     lo_x, hi_x = min(x0, x1), max(x0, x1)
@@ -144,7 +144,7 @@ def _meets_segment(sh, pv, k, x0, y0, x1, y1):
     return hit
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False)
 def _segment_free(gp, dims, cs, ci, cf, sh, pv, x0, y0, x1, y1):
     free = _point_free(gp, dims, cs, ci, cf, sh, pv, x1, y1)
     if free:
@@ -181,7 +181,7 @@ def new_visit_set(capacity):
     return np.full((capacity, 2), _EMPTY, dtype=np.int64)
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _slot(keys, i, j):
     mask = keys.shape[0] - 1
     h = (np.uint64(i) * np.uint64(0x9E3779B97F4A7C15)) ^ (
@@ -193,7 +193,7 @@ def _slot(keys, i, j):
     return s
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True)
 def _grow(keys):
     bigger = new_visit_set(2 * keys.shape[0])
     for t in range(keys.shape[0]):
@@ -204,7 +204,7 @@ def _grow(keys):
     return bigger
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True)
 def _visit(keys, count, i, j):
     s = _slot(keys, i, j)
     if keys[s, 0] == _EMPTY:
@@ -216,7 +216,7 @@ def _visit(keys, count, i, j):
     return keys, count
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _insert(keys, count, i, j):
     """Insert (i, j) without growing (the caller keeps the load below 1/2); new count."""
     s = _slot(keys, i, j)

@@ -36,14 +36,14 @@ TABLE_MAX_POINTS = 1 << 22
 _FREE, _GOAL, _RIGHT, _UP = 1, 2, 4, 8
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _in_goal(fp, x, y):
     dx = x - fp[3]
     dy = y - fp[4]
     return dx * dx + dy * dy < fp[5]
 
 
-@njit(cache=True, nogil=True, inline="always")
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _try_move(gp, dims, cs, ci, cf, sh, pv, fp, mode, i, j, ni, nj):
     x = fp[0] + ni * fp[2]
     y = fp[1] + nj * fp[2]
