@@ -179,3 +179,11 @@ def test_unreachable_goal_warns(tmp_path):
     assert result.exit_code == 0
     assert "unreachable" in result.stderr
     assert json.loads(result.stdout.strip().splitlines()[-1])["reached"] is False
+
+
+def test_fixed_step_lattice_missing_goal_warns():
+    result = runner.invoke(
+        app, ["run", "--world", WORLD, "--plan", "fixed", "--s0", "0.3", "--max-steps", "500"]
+    )
+    assert result.exit_code == 0
+    assert "fixed step" in result.stderr

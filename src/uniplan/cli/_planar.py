@@ -61,6 +61,26 @@ def _warn_if_unreachable(problem) -> dict:
     return report
 
 
+def _warn_if_fixed_lattice_misses(problem, plan) -> None:
+    """A fixed step s only explores X_grid(x_I) at spacing s: check that one too."""
+    from uniplan.errors import InputError
+    from uniplan.planar import FixedStepPlan, x_grid
+
+    if not isinstance(plan, FixedStepPlan):
+        return
+    s = plan.unit_step(problem.world)
+    try:
+        grid = x_grid(problem.world, problem.start, 0, s0=s)
+    except InputError:  # finer than 2^24 grid points: too fine to check cheaply
+        return
+    if not grid.start_reaches_goal(problem.goal, problem.goal_radius):
+        sys.stderr.write(
+            f"warning: with the fixed step {s:.3g} the lattice through the start never "
+            "meets the goal ball; the run cannot succeed\n"
+        )
+        sys.stderr.flush()
+
+
 def _budget(max_steps: int | None) -> int:
     from uniplan.planar import DEFAULT_MAX_STEPS
 
@@ -90,6 +110,7 @@ def run_planar_cli(
     problem = _problem(world, start, goal, goal_radius, collision)
     the_plan = _plan(plan, _source(source, seed), offset, w, s0)
     check = _warn_if_unreachable(problem)
+    _warn_if_fixed_lattice_misses(problem, the_plan)
     result = run_planar(problem, the_plan, _budget(max_steps), record_trajectory=figure is not None)
     out: dict[str, Any] = {**result.to_json(), **the_plan.params(), **problem.to_json()}
     out["s0"] = result.unit
@@ -138,6 +159,7 @@ def trials_planar_cli(
     problem = _problem(world, start, goal, goal_radius, collision)
     the_plan = _plan(plan, _source(source, seed), 0, w, s0)
     _warn_if_unreachable(problem)
+    _warn_if_fixed_lattice_misses(problem, the_plan)
     from uniplan.engine import TrialsInterrupted
 
     interrupted = False
