@@ -159,3 +159,61 @@ def test_sync_figure(tmp_path):
     fig = tmp_path / "sync.png"
     data = _json(["sync", "--world", WORLD, "--method", "chase", "--figure", str(fig)])
     assert data["figure"] == str(fig) and fig.stat().st_size > 1000
+
+
+def test_compare_json_one_entry_per_source(tmp_path):
+    fig = tmp_path / "compare.png"
+    data = _json(
+        ["compare", "--sources", "pi,champernowne,random", "--count", "30000", "--max-k", "3"]
+        + ["--figure", str(fig)]
+    )
+    assert (data["base"], data["count"], data["max_k"], data["offset"]) == (4, 30000, 3, 0)
+    names = [entry["source"] for entry in data["sources"]]
+    assert names == ["pi", "champernowne", "random:seed=0"]
+    for entry in data["sources"]:
+        assert len(entry["p_values"]) == 3 and len(entry["richness_profile"]) == 3
+        assert {"mean", "longest", "histogram"} <= set(entry["runs"])
+        assert entry["drift"]["window"] == 1000 and entry["drift"]["n_windows"] == 30
+    pi, champ = data["sources"][0], data["sources"][1]
+    assert champ["p_values"][0] < 1e-10 < pi["p_values"][0]  # Champernowne fails at k=1
+    assert champ["drift"]["rms_ratio"] > 2 * pi["drift"]["rms_ratio"]
+    assert fig.stat().st_size > 1000 and data["figure"] == str(fig)
+
+
+def test_compare_table_and_offset():
+    result = runner.invoke(
+        app, ["compare", "--sources", "e, sqrt2", "-n", "5000", "--offset", "7", "--max-k", "2"]
+    )
+    assert result.exit_code == 0, result.output
+    assert "sqrt2" in result.stdout and "p k=2" in result.stdout
+    assert "position 7" in " ".join(result.stdout.split())
+    assert "warning" not in result.stderr
+
+
+def test_compare_errors():
+    _error(["compare", "--sources", "pi,tau"], "unknown digit source 'tau'")
+    _error(["compare", "--sources", " , "], "--sources")
+    _error(["compare", "--max-k", "9"], "max k")
+    _error(["compare", "--sources", "pi", "--count", "2", "--max-k", "3"], "count")
+    result = runner.invoke(app, ["compare", "--sources", "pi,tau", "--json"])
+    assert result.exit_code == 2 and "tau" in json.loads(result.stdout)["error"]
+
+
+def test_digit_stats_warns_when_the_count_is_too_small():
+    result = runner.invoke(app, ["digits", "pi", "--stats", "--json"])  # default 100 digits
+    assert result.exit_code == 0, result.output
+    assert json.loads(result.stdout)["count"] == 100  # stdout stays one JSON object
+    warning = result.stderr.strip()
+    assert warning.startswith("warning: 100 digits") and "k = 2..6" in warning
+    assert "--count 122880" in warning and "--max-k 1" in warning
+    enough = runner.invoke(app, ["digits", "pi", "--stats", "-n", "2000", "--max-k", "2"])
+    assert enough.exit_code == 0 and "warning" not in enough.stderr
+
+
+def test_too_few_message_thresholds():
+    from uniplan.cli._digit_stats import needed_count, too_few_message
+
+    assert needed_count(4, 6) == 5 * 6 * 4**6
+    assert too_few_message(needed_count(4, 6), 4, 6) is None
+    assert "k = 6" in too_few_message(needed_count(4, 6) - 6, 4, 6)
+    assert "k = 1..2" in too_few_message(9, 2, 2) and "--max-k 0" not in too_few_message(9, 2, 2)

@@ -23,6 +23,7 @@ in one direction for long stretches (Champernowne: ~7.7 at W = 1000 in base 4).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -224,14 +225,25 @@ def source_stats(
 
 
 def compare_sources(
-    sources: tuple[str, ...] = ("pi", "e", "sqrt2", "ln2", "golden", "champernowne", "random"),
+    sources: Sequence[str] = ("pi", "e", "sqrt2", "ln2", "golden", "champernowne", "random"),
     base: int = 4,
     offset: int = 0,
     count: int = 1_000_000,
     max_k: int = 6,
+    progress: Callable[[int, int, str], None] | None = None,
 ) -> list[DigitStats]:
-    """:func:`source_stats` of the same prefix of several sources (for side by side)."""
-    return [source_stats(name, base, offset, count, max_k) for name in sources]
+    """:func:`source_stats` of the same prefix of several sources (for side by side).
+
+    ``progress(done, total, name)`` is called before each source and once at the end.
+    """
+    out = []
+    for i, name in enumerate(sources):
+        if progress is not None:
+            progress(i, len(sources), name)
+        out.append(source_stats(name, base, offset, count, max_k))
+    if progress is not None:
+        progress(len(sources), len(sources), "")
+    return out
 
 
 def _kword_stats(digits: np.ndarray, base: int, k: int) -> KWordStats:

@@ -8,7 +8,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from uniplan.cli._common import print_json, stdout_console
+from uniplan.cli._common import print_json, stderr_console, stdout_console
+
+#: The chi-square law is a fair approximation once each word is expected >= 5 times.
+MIN_EXPECTED = 5
 
 
 def stats_command(
@@ -29,6 +32,7 @@ def stats_command(
     from uniplan.analysis.digitstats import source_stats
 
     stats = source_stats(source, base, offset, count, max_k, seed)
+    warn_if_too_few(count, base, max_k)
     out = stats.to_json()
     if figure is not None:
         from uniplan.figures.theory import plot_digit_stats
@@ -40,6 +44,32 @@ def stats_command(
     _print_table(stats)
     if figure is not None:
         stdout_console().print(f"figure: {out['figure']}")
+
+
+def needed_count(base: int, k: int) -> int:
+    """Digits giving MIN_EXPECTED disjoint k-blocks per word: 5 * k * b^k."""
+    return MIN_EXPECTED * k * base**k
+
+
+def too_few_message(count: int, base: int, max_k: int) -> str | None:
+    """A one-line warning when ``count`` digits expect < 5 blocks per k-word for some k."""
+    low = [k for k in range(1, max_k + 1) if (count // k) / base**k < MIN_EXPECTED]
+    if not low:
+        return None
+    ks = f"k = {low[0]}" if low[0] == max_k else f"k = {low[0]}..{max_k}"
+    return (
+        f"warning: {count:,} digits expect fewer than {MIN_EXPECTED} disjoint blocks per "
+        f"word for {ks} in base {base}, so those p-values and frequencies say little; "
+        f"use --count {needed_count(base, max_k)} or more for --max-k {max_k}"
+        + (f" (or --max-k {low[0] - 1})" if low[0] > 1 else "")
+    )
+
+
+def warn_if_too_few(count: int, base: int, max_k: int) -> None:
+    """Print :func:`too_few_message` on stderr (never on stdout, which may be JSON)."""
+    message = too_few_message(count, base, max_k)
+    if message is not None:
+        stderr_console().print(message, highlight=False, markup=False, soft_wrap=True)
 
 
 def _print_table(stats) -> None:

@@ -1,4 +1,4 @@
-"""``uniplan sync``, ``uniplan certify``, ``uniplan learn``: the paper's theory as tools.
+"""``uniplan sync``, ``certify``, ``learn``, ``compare``: the paper's theory as tools.
 
 Imports only typer/rich/stdlib at import time (the library is imported inside the
 command bodies, so ``uniplan --help`` stays instant).
@@ -275,8 +275,124 @@ def learn_command(
     _exit_if_interrupted(result.interrupted)
 
 
+DEFAULT_SOURCES = "pi,e,sqrt2,ln2,golden,champernowne,random"
+
+
+def _source_names(text: str) -> list[str]:
+    """Comma-separated source names, each checked (an unknown one is a one-line error)."""
+    from uniplan.digits import get_source
+    from uniplan.errors import InputError
+
+    names = [name.strip() for name in text.split(",") if name.strip()]
+    if not names:
+        raise InputError(f"--sources: expected names separated by commas, got {text!r}")
+    for name in names:
+        get_source(name)  # raises DigitSourceError naming the source
+    return names
+
+
+def _comparison_entry(stats) -> dict[str, Any]:
+    """One source of ``uniplan compare --json``."""
+    return {
+        "source": stats.source,
+        "p_values": [w.p_value for w in stats.words],
+        "max_rel_dev": [w.max_rel_dev for w in stats.words],
+        "low_expected": [w.n_blocks / w.counts.size < 5 for w in stats.words],
+        "richness_profile": stats.richness_profile,
+        "runs": stats.runs.to_json(),
+        "drift": None if stats.drift is None else stats.drift.to_json(),
+    }
+
+
+@handle_errors
+def compare_command(
+    sources: Annotated[
+        str, typer.Option("--sources", help="Comma-separated digit sources.")
+    ] = DEFAULT_SOURCES,
+    count: Annotated[int, typer.Option("--count", "-n", help="Digits per source.")] = 1_000_000,
+    offset: Annotated[int, typer.Option("--offset", help="Position of the first digit.")] = 0,
+    base: Annotated[int, typer.Option("--base", "-b", help="Base b of the digits.")] = 4,
+    max_k: Annotated[int, typer.Option("--max-k", help="Longest k-word length (<= 8).")] = 6,
+    figure: Annotated[
+        Path | None, typer.Option("--figure", help="PNG: the sources side by side.")
+    ] = None,
+    as_json: JsonOption = False,
+) -> None:
+    """Digit statistics of several sources side by side (Section 6: why not Champernowne)."""
+    from uniplan.analysis.digitstats import check_max_k, compare_sources
+    from uniplan.analysis._inputs import check_count
+    from uniplan.cli._digit_stats import warn_if_too_few
+
+    names = _source_names(sources)
+    check_max_k(max_k, check_count(base, "base", 2, 36))
+    with _Progress("digit statistics", not as_json) as progress:
+        all_stats = compare_sources(
+            names, base, offset, count, max_k, progress=lambda d, t, _n: progress(d, t)
+        )
+    warn_if_too_few(count, base, max_k)
+    out = {
+        "base": base,
+        "offset": offset,
+        "count": count,
+        "max_k": max_k,
+        "sources": [_comparison_entry(stats) for stats in all_stats],
+    }
+    if figure is not None:
+        from uniplan.figures.theory import compare_digit_stats
+
+        out["figure"] = str(compare_digit_stats(all_stats, figure))
+    if as_json:
+        print_json(out)
+        return
+    _print_comparison(all_stats)
+    if figure is not None:
+        stdout_console().print(f"figure: {out['figure']}")
+
+
+def _print_comparison(all_stats) -> None:
+    """Rows: sources; columns: p-value per k, deviations, richness, runs, drift."""
+    from rich import box
+    from rich.table import Table
+
+    first = all_stats[0]
+    max_k = len(first.words)
+    table = Table(
+        title=f"base {first.base}, {first.count:,} digits per source from position "
+        f"{first.offset}; chi-square p-values on disjoint k-blocks",
+        box=box.SIMPLE_HEAD,
+        padding=0,  # the box draws one space between columns: fits 80 characters for k <= 6
+        show_edge=False,
+    )
+    width = max(len(s.source) for s in all_stats)
+    table.add_column("source", no_wrap=True, min_width=width)
+    for k in range(1, max_k + 1):
+        table.add_column(f"p k={k}", justify="right", no_wrap=True)
+    for column in ("dev k=1", f"{first.base}^{max_k} by", "run", "drift"):
+        table.add_column(column, justify="right", no_wrap=True)
+    for stats in all_stats:
+        words, drift = stats.words, stats.drift
+        last = words[-1].complete_at
+        table.add_row(
+            stats.source,
+            *(f"{w.p_value:.2g}" + ("*" if w.n_blocks < 5 * w.counts.size else "") for w in words),
+            f"{words[0].max_rel_dev:.3f}",
+            "-" if last is None else f"{last:,}",
+            str(stats.runs.longest),
+            "-" if drift is None else f"{drift.rms_ratio:.2f}",
+        )
+    console = stdout_console()
+    console.print(table)
+    console.print(
+        "dev: largest |count/expected - 1| of the digits; run: longest run of equal "
+        "digits; drift: RMS displacement of the digit-driven walk over 1000-step windows "
+        "/ its i.i.d. value (1 = diffusive); *: fewer than 5 expected blocks per word "
+        "(--json has every k)"
+    )
+
+
 def register(app: typer.Typer) -> None:
-    """Add ``sync``, ``certify`` and ``learn`` to the ``uniplan`` app."""
+    """Add ``sync``, ``certify``, ``learn`` and ``compare`` to the ``uniplan`` app."""
     app.command("sync")(sync_command)
     app.command("certify")(certify_command)
     app.command("learn")(learn_command)
+    app.command("compare")(compare_command)
