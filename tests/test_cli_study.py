@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import csv
 import json
+from pathlib import Path
 
 import pytest
 from typer.testing import CliRunner
 
+from uniplan.bridges.ompl import ompl_available
 from uniplan.cli.main import app
 from uniplan.study.paper import CLAIMS, PAPER
 from uniplan.study.reproduce import BUILTIN_ORDER, builtin_specs
@@ -101,6 +103,12 @@ def test_reproduce_only_one_quick_study(tmp_path):
     assert payload["complete"] and payload["quick"]
     page = (out / "report.html").read_text()
     assert "741.7" in page and "not published" in page
+    assert "Blind plans vs OMPL (RRT, RRTConnect)" in page  # the section, or its note
+    if ompl_available():
+        assert json.loads(Path(payload["ompl_json"]).read_text())["n"] == 20
+        assert "RRTConnect</td>" in page
+    else:
+        assert payload["ompl_json"] is None and "OMPL is not installed" in page
     rows = list(csv.DictReader((out / "summary.csv").open()))
     assert rows[0]["study"] == "discs-dynamic" and rows[0]["paper_mean"] == "741.7"
     result = runner.invoke(app, ["reproduce", "--only", "nope", "--out", str(out)])

@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["grid_run_png", "planar_run_png", "png_bytes", "steps_ecdf_png"]
+__all__ = ["grid_run_png", "ompl_png", "planar_run_png", "png_bytes", "steps_ecdf_png"]
 
 
 def png_bytes(fig, dpi: int = 110) -> bytes:
@@ -51,24 +51,29 @@ def steps_ecdf_png(
     paper_mean: float | None = None,
     title: str = "",
 ) -> bytes:
-    """Empirical CDF of steps to the goal per condition (log x).
+    """Empirical CDF of steps to the goal per condition (log x), beside the paper's mean.
 
-    ``groups``: (label, steps of reached trials, number of trials) per condition; the share of
-    trials that reached the goal is where each curve ends.
+    ``groups``: (label, steps of reached trials, number of trials) per condition; each
+    curve ends at the share of trials that reached the goal. The curves are drawn by
+    :func:`uniplan.figures.grid.compare_sources` (legend: mean of the reached trials and
+    how many missed).
     """
+    from uniplan.figures.grid import compare_sources
+
     fig, ax = plt.subplots(figsize=(6.0, 3.4))
-    for label, steps, n_total in groups:
-        steps = np.sort(np.asarray(steps, dtype=np.float64))
-        if steps.size:
-            frac = np.arange(1, steps.size + 1) / float(n_total)
-            ax.step(steps, frac, where="post", label=f"{label} ({steps.size}/{n_total})")
     if paper_mean:
         ax.axvline(paper_mean, color="k", ls="--", lw=0.8, label="paper's mean")
-    ax.set_xscale("log")
-    ax.set_ylim(0, 1.02)
-    ax.set_xlabel("steps to the goal")
-    ax.set_ylabel("fraction of trials")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, loc="lower right")
-    ax.set_title(title, fontsize=9)
+    studies = {}
+    for label, steps, n_total in groups:
+        steps = np.asarray(steps, dtype=np.int64)
+        missed = np.full(n_total - steps.size, -1, dtype=np.int64)  # -1: not reached
+        studies[label] = np.concatenate([steps, missed])
+    compare_sources(studies, ax=ax, title=title)
     return png_bytes(fig)
+
+
+def ompl_png(table: dict) -> bytes:
+    """:func:`uniplan.figures.bridges.ompl_figure` (OMPL vs blind plans) as PNG bytes."""
+    from uniplan.figures.bridges import ompl_figure
+
+    return png_bytes(ompl_figure(table))

@@ -223,20 +223,27 @@ def _intro(studies: list[StudyResult], quick: bool, wall_seconds: float | None) 
 
 
 def _sections(
-    studies: list[StudyResult], quick: bool, wall_seconds: float | None, title: str | None
+    studies: list[StudyResult],
+    quick: bool,
+    wall_seconds: float | None,
+    title: str | None,
+    extra: list[tuple[str, object]] = (),
 ):
     """The report as a list of (kind, payload) blocks shared by Markdown and HTML.
 
     ``title=None`` is the reproduction of Section 6 (paper comparison, claims); a title
     gives a plain study report (the paper's numbers only for studies that name them).
+    ``extra`` blocks go after the studies, before the compute time.
     """
+    tail = [*_study_blocks(studies), *extra, ("h2", "Compute time"),
+            ("table", _timing_rows(studies))]  # fmt: skip
     intro = _intro(studies, quick, wall_seconds)
     if title is not None:
         blocks: list[tuple[str, object]] = [
             ("h1", title), ("p", intro), ("h2", "Steps to the goal"),
             ("table", _summary_rows(studies)), ("p", CLUSTER_NOTE),
         ]  # fmt: skip
-        return blocks + _study_blocks(studies)
+        return blocks + tail
     blocks = [
         ("h1", "Reproduction of Section 6 of “Universal Plans: One Action Sequence to Solve "
                "Them All!”"),
@@ -257,7 +264,7 @@ def _sections(
         ("h2", "The Champernowne mean"),
         ("p", CHAMPERNOWNE_NOTE),
     ]  # fmt: skip
-    return blocks + _study_blocks(studies)
+    return blocks + tail
 
 
 def _study_blocks(studies: list[StudyResult]) -> list[tuple[str, object]]:
@@ -276,7 +283,6 @@ def _study_blocks(studies: list[StudyResult]) -> list[tuple[str, object]]:
             blocks.append(("p", f"Paper (Figure {paper.figure}): {paper.caption}"))
         for fig in st.figures:
             blocks.append(("figure", fig))
-    blocks += [("h2", "Compute time"), ("table", _timing_rows(studies))]
     return blocks
 
 
@@ -287,14 +293,17 @@ def write_report(
     wall_seconds: float | None = None,
     trial_tables: list[list[dict]] | None = None,
     title: str | None = None,
+    extra_blocks: list[tuple[str, object]] = (),
 ) -> ReportPaths:
     """Write report.html, report.md, summary.csv (and trials.csv) into ``folder``.
 
     ``title=None`` writes the reproduction report of Section 6; otherwise a study report.
+    ``extra_blocks``: further ``(kind, payload)`` blocks (kinds ``h2``, ``p``, ``table``:
+    a list of row dicts, ``figure``: a :class:`Figure`) placed after the studies.
     """
     folder = Path(folder)
     (folder / "figures").mkdir(parents=True, exist_ok=True)
-    blocks = _sections(studies, quick, wall_seconds, title)
+    blocks = _sections(studies, quick, wall_seconds, title, list(extra_blocks))
     for kind, payload in blocks:
         if kind == "figure":
             (folder / "figures" / f"{payload.stem}.png").write_bytes(payload.png)

@@ -9,6 +9,7 @@ budgets): a few minutes on a 2-core machine.
 
 from __future__ import annotations
 
+import json
 import time
 from dataclasses import dataclass
 from importlib import resources
@@ -42,6 +43,7 @@ class Reproduction:
     report: ReportPaths | None
     seconds: float
     quick: bool
+    ompl_json: Path | None = None
 
     @property
     def complete(self) -> bool:
@@ -66,6 +68,7 @@ class Reproduction:
             "seconds": self.seconds,
             "runs": [r.to_json() for r in self.runs],
             "report": None if self.report is None else self.report.to_json(),
+            "ompl_json": None if self.ompl_json is None else str(self.ompl_json),
         }
 
 
@@ -92,11 +95,34 @@ def reproduce(
     client: Any = None,
     progress: bool = True,
 ) -> Reproduction:
-    """Run the built-in studies (resuming stored results) and write the report to ``out``."""
+    """Run the built-in studies (resuming stored results) and write the report to ``out``.
+
+    The report ends with OMPL's RRT and RRTConnect beside the blind plans on the planar
+    world(s) when ``ompl`` imports (:mod:`uniplan.study.ompl_section`, also written to
+    ``out/ompl.json``), or a one-line note when it does not.
+    """
+    from uniplan.study.ompl_section import ompl_section
+
     out = Path(out)
     t0 = time.perf_counter()
     specs = [s.quick() if quick else s for s in builtin_specs(only)]
     dbs = {s.name: out / "results" / f"{s.name}{'-quick' if quick else ''}.sqlite" for s in specs}
+    runs = _run_studies(specs, dbs, scheduler, client, progress)
+    results, tables = _stored_results(specs, dbs)
+    ompl = ompl_section([r.spec for r in results], quick, progress)
+    ompl_json = None
+    if ompl.ran:
+        out.mkdir(parents=True, exist_ok=True)
+        ompl_json = out / "ompl.json"
+        ompl_json.write_text(json.dumps(ompl.table, indent=1) + "\n", encoding="utf-8")
+    wall = time.perf_counter() - t0
+    paths = write_report(out, results, quick=quick, wall_seconds=wall, trial_tables=tables,
+                         extra_blocks=ompl.blocks)  # fmt: skip
+    return Reproduction(tuple(runs), paths, time.perf_counter() - t0, quick, ompl_json)
+
+
+def _run_studies(specs, dbs, scheduler, client, progress: bool) -> list[StudyRun]:
+    """Run (or resume) each study; stop at the first interrupted one."""
     runs = []
     # the heavy-tailed studies (budget >= 10^8 steps per trial) run last
     for spec in sorted(specs, key=lambda s: s.max_steps >= 10**8):
@@ -105,6 +131,11 @@ def reproduce(
         runs.append(run)
         if run.outcome is not RunOutcome.COMPLETE:
             break  # report what is stored; the next call resumes
+    return runs
+
+
+def _stored_results(specs, dbs) -> tuple[list[StudyResult], list[list[dict]]]:
+    """Statistics, figures and trial tables of every study with stored trials."""
     results, tables = [], []
     for spec in specs:
         if not dbs[spec.name].exists():
@@ -113,9 +144,7 @@ def reproduce(
             if store.count():
                 results.append(study_result(store))
                 tables.append(store.table())
-    wall = time.perf_counter() - t0
-    paths = write_report(out, results, quick=quick, wall_seconds=wall, trial_tables=tables)
-    return Reproduction(tuple(runs), paths, time.perf_counter() - t0, quick)
+    return results, tables
 
 
 def study_result(store: ResultStore, figures: bool = True) -> StudyResult:
@@ -146,7 +175,8 @@ def _ecdf_figure(store: ResultStore) -> Figure:
     png = steps_ecdf_png(groups, paper.mean if paper else None, spec.title or spec.name)
     caption = (
         f"{spec.title or spec.name}: empirical distribution of steps to the goal over the "
-        "trials (log scale); in parentheses the trials that reached the goal within budget."
+        "trials (log scale); each curve ends at the share of trials that reached the goal "
+        "within budget, and the legend gives their mean and how many missed it."
     )
     return Figure(f"{spec.name}-ecdf", png, caption)
 
