@@ -164,8 +164,10 @@ def test_sync_figure(tmp_path):
 def test_compare_json_one_entry_per_source(tmp_path):
     fig = tmp_path / "compare.png"
     data = _json(
-        ["compare", "--sources", "pi,champernowne,random", "--count", "30000", "--max-k", "3"]
-        + ["--figure", str(fig)]
+        [
+            *("compare", "--sources", "pi,champernowne,random"),
+            *("--count", "30000", "--max-k", "3", "--figure", str(fig)),
+        ]
     )
     assert (data["base"], data["count"], data["max_k"], data["offset"]) == (4, 30000, 3, 0)
     names = [entry["source"] for entry in data["sources"]]

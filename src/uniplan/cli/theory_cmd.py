@@ -319,8 +319,8 @@ def compare_command(
     as_json: JsonOption = False,
 ) -> None:
     """Digit statistics of several sources side by side (Section 6: why not Champernowne)."""
-    from uniplan.analysis.digitstats import check_max_k, compare_sources
     from uniplan.analysis._inputs import check_count
+    from uniplan.analysis.digitstats import check_max_k, compare_sources
     from uniplan.cli._digit_stats import warn_if_too_few
 
     names = _source_names(sources)
