@@ -99,3 +99,12 @@ def test_world_files_resolve_relative_to_spec(tmp_path):
     spec_file.write_text(GOOD.replace('"random:12x10:density=0.2:seed=3"', '"nothere.map"'))
     with pytest.raises(SpecError, match=r"line 10.*not found"):
         load_spec(spec_file)
+
+
+def test_duplicate_world_and_plan_names_are_refused():
+    world = GOOD[GOOD.index("[[worlds]]") : GOOD.index("[[plans]]")]
+    with pytest.raises(SpecError, match=r"'worlds\[1\]\.name'.*duplicate world name 'box'"):
+        parse_spec(GOOD.replace(world, world + world))
+    plan = '[[plans]]\nkind = "rich"\n'
+    with pytest.raises(SpecError, match=r"'plans\[1\]\.name'.*duplicate plan 'rich'"):
+        parse_spec(GOOD.replace(plan, plan + plan))

@@ -181,10 +181,9 @@ class SpecChecker:
         if not items:
             raise self.error(where, "expected at least one [[worlds]] table")
         out = [self.world(item, i) for i, item in enumerate(items)]
-        names = [w.name for w in out]
-        for i, n in enumerate(names):
-            if names.index(n) != i:
-                raise self.error(("worlds", i, "name"), f"duplicate world name {n!r}")
+        i = _first_repeat([w.name for w in out])
+        if i is not None:
+            raise self.error(("worlds", i, "name"), f"duplicate world name {out[i].name!r}")
         return tuple(out)
 
     def world(self, item: Any, i: int) -> WorldSpec:
@@ -241,10 +240,9 @@ class SpecChecker:
             if not isinstance(item, dict):
                 raise self.error((None, None, "plans"), "expected [[plans]] tables")
             out.append(self.plan(item, i))
-        labels = [p.label for p in out]
-        for i, label in enumerate(labels):
-            if labels.index(label) != i:
-                raise self.error(("plans", i, "name"), f"duplicate plan {label!r}: name it")
+        i = _first_repeat([p.label for p in out])
+        if i is not None:
+            raise self.error(("plans", i, "name"), f"duplicate plan {out[i].label!r}: name it")
         return tuple(out)
 
     def plan(self, item: dict, i: int) -> PlanSpec:
@@ -278,6 +276,16 @@ class SpecChecker:
             s=None if s is None else float(s),
             collision=collision,
         )
+
+
+def _first_repeat(values: list) -> int | None:
+    """Index of the first value equal to an earlier one, None if all are distinct."""
+    seen = set()
+    for i, value in enumerate(values):
+        if value in seen:
+            return i
+        seen.add(value)
+    return None
 
 
 def _type_name(kind: type) -> str:

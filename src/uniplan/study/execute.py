@@ -13,6 +13,7 @@ offset alone.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import enum
 import signal
 import threading
@@ -58,17 +59,7 @@ class StudyRun:
         )
 
     def to_json(self) -> dict[str, Any]:
-        return {
-            "name": self.name,
-            "db": self.db,
-            "outcome": self.outcome.value,
-            "n_total": self.n_total,
-            "n_done": self.n_done,
-            "n_new": self.n_new,
-            "seconds": self.seconds,
-            "steps_executed": self.steps_executed,
-            "executor": self.executor,
-        }
+        return {**dataclasses.asdict(self), "outcome": self.outcome.value}
 
 
 def run_study(
