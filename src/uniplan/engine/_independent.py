@@ -15,9 +15,8 @@ from collections.abc import Callable
 import numpy as np
 
 from uniplan.engine import _kernels
-from uniplan.engine._common import CHUNK
+from uniplan.engine._common import CHUNK, DigitWindow, deal_tasks
 from uniplan.engine._compile import CompiledProblem
-from uniplan.errors import DigitSourceError
 
 RUNNING, REACHED, EXHAUSTED = 0, 1, 2
 
@@ -30,15 +29,11 @@ def _window_length(w0: int, pos: np.ndarray, running: np.ndarray) -> int:
     return int(min(MAX_WINDOW, max(CHUNK, furthest - w0 + CHUNK)))
 
 
-def _tasks(active: np.ndarray, n_threads: int) -> np.ndarray:
-    """Deal the active trials round-robin into tasks (rows padded with -1)."""
-    n_tasks = max(1, min(4 * n_threads, active.size // (2 * _kernels.SLOTS)))
-    width = -(-active.size // n_tasks)
-    tasks = np.full((n_tasks, width), -1, dtype=np.int64)
-    for i in range(n_tasks):
-        part = active[i::n_tasks]
-        tasks[i, : part.size] = part
-    return tasks
+TASKS_PER_THREAD = 1
+"""One task per thread: each task's eight slots then draw from ~n / threads trials, and
+the tail (slots idle while the task's last long trials finish) wastes ~2% of the lockstep
+iterations on the paper's study, against ~12% with four tasks per thread (numba's
+``prange`` splits tasks statically, so more tasks do not balance the threads either)."""
 
 
 class IndependentStudy:
@@ -67,7 +62,8 @@ class IndependentStudy:
         if cp.start_in_goal:
             self.status[:] = REACHED
         self.executed = 0
-        self._buffer: np.ndarray | None = None
+        self.window = DigitWindow(read)
+        self._table = _kernels.absorbing_table(cp.table, cp.goal_row, cp.sh)
 
     def run(self, on_window: Callable[[np.ndarray], None] | None = None) -> None:
         """Advance window by window until every trial has ended."""
@@ -77,32 +73,17 @@ class IndependentStudy:
             if not running.any():
                 return
             w0 = int(pos[running].min())
-            digits = self._window(w0, _window_length(w0, pos, running))
+            digits = self.window(w0, _window_length(w0, pos, running))
             active = np.flatnonzero(running & (pos < w0 + digits.size))
             before = int(pos[active].sum())
+            tasks = deal_tasks(active, TASKS_PER_THREAD * self.n_threads)
             _kernels.advance_trials(
-                cp.table, cp.sh, cp.goal_row, digits, w0, self.rows, pos, self.end, status,
-                self.seen, cp.stride, _tasks(active, self.n_threads),
+                self._table, cp.sh, cp.goal_row, digits, w0, self.rows, pos, self.end, status,
+                self.seen, cp.stride, tasks,
             )  # fmt: skip
             self.executed += int(pos[active].sum()) - before
             if on_window is not None:
                 on_window(status)
-
-    def _window(self, w0: int, length: int) -> np.ndarray:
-        """Digits [w0, w0 + length), read CHUNK at a time into one reused buffer (reading
-        a long stream in chunks is faster than one huge read, and memory is not doubled)."""
-        if self._buffer is None or self._buffer.size < length:
-            self._buffer = np.empty(length, dtype=np.uint8)
-        filled = 0
-        while filled < length:
-            piece = self.read(w0 + filled, min(CHUNK, length - filled))
-            self._buffer[filled : filled + piece.size] = piece
-            filled += piece.size
-            if piece.size == 0:
-                break
-        if filled == 0:
-            raise DigitSourceError(f"digit source: no digits at position {w0}")
-        return self._buffer[:filled]
 
     def visited(self) -> np.ndarray:
         """Distinct states per trial (column 0 of each map is scratch)."""

@@ -125,13 +125,76 @@ def _lockstep(table, s, g, digits, seen, r, q, b, v, n):
     return j
 
 
+BLOCK = 4
+"""Steps between goal tests in :func:`_lockstep_marks` (goals absorb, see there)."""
+
+
+@njit(cache=True)
+def _lockstep_marks(table, s, g, digits, seen, r, q, b, n, rb):
+    """Eight walkers on an *absorbing* table (a goal row leads to itself), marking 1.
+
+    Walker k reads ``digits[q[k]:]`` and writes ``seen[b[k] + state] = 1``. The goal is
+    tested once per BLOCK steps: a walker that entered X_G stays on its goal state, so
+    the block is replayed afterwards (:func:`_goal_entry`) from the rows saved in ``rb``
+    at its start. Returns ``(j, jb)``: steps taken (at most n) and the start of the last
+    block; rows are written back to ``r``.
+    """
+    r0, r1, r2, r3, r4, r5, r6, r7 = r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]
+    q0, q1, q2, q3, q4, q5, q6, q7 = q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]
+    b0, b1, b2, b3, b4, b5, b6, b7 = b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]
+    one = np.uint8(1)
+    j = U0
+    jb = U0
+    blk = np.uint64(BLOCK)
+    while j < n:
+        rb[0], rb[1], rb[2], rb[3], rb[4], rb[5], rb[6], rb[7] = r0, r1, r2, r3, r4, r5, r6, r7
+        jb = j
+        m = blk if j + blk <= n else U1
+        for _ in range(m):
+            r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
+            r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
+            r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
+            r3 = np.uint64(table[r3 + np.uint64(digits[q3 + j])])
+            r4 = np.uint64(table[r4 + np.uint64(digits[q4 + j])])
+            r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
+            r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
+            r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
+            seen[b0 + (r0 >> s)] = one
+            seen[b1 + (r1 >> s)] = one
+            seen[b2 + (r2 >> s)] = one
+            seen[b3 + (r3 >> s)] = one
+            seen[b4 + (r4 >> s)] = one
+            seen[b5 + (r5 >> s)] = one
+            seen[b6 + (r6 >> s)] = one
+            seen[b7 + (r7 >> s)] = one
+            j += U1
+        if (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (r4 >= g or r5 >= g or r6 >= g or r7 >= g):
+            break
+    r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7] = r0, r1, r2, r3, r4, r5, r6, r7
+    return j, jb
+
+
+@njit(cache=True)
+def _goal_entry(table, g, digits, row, q, jb, j):
+    """Steps until the walker on ``row`` at digit index ``q + jb`` enters X_G (<= j)."""
+    r = np.uint64(row)
+    i = jb
+    while i < j:
+        r = np.uint64(table[r + np.uint64(digits[q + i])])
+        i += U1
+        if r >= g:
+            break
+    return i
+
+
 @njit(cache=True)
 def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, stride, queue):
     """Run the trials of ``queue`` through the digit window, SLOTS walkers in lockstep.
 
-    The walkers are independent trials (each reads its own digit position); a slot whose
-    trial finishes or leaves the window is refilled from the queue at once. A parked slot
-    walks the parking state (row 0) and marks column 0 of the first trial's map.
+    ``table`` must be absorbing (:func:`absorbing_table`). The walkers are independent
+    trials (each reads its own digit position); a slot whose trial finishes or leaves
+    the window is refilled from the queue at once. A parked slot walks the parking state
+    (row 0) and marks column 0 of the first trial's map.
     """
     if queue.size == 0:
         return
@@ -143,7 +206,7 @@ def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, s
     s_q = np.zeros(SLOTS, np.uint64)
     s_lim = np.zeros(SLOTS, np.uint64)
     s_b = np.zeros(SLOTS, np.uint64)
-    ones = np.ones(SLOTS, seen.dtype)
+    s_rb = np.zeros(SLOTS, np.uint64)
     park = np.uint64(queue[0]) * np.uint64(stride)
     nxt = 0
     for k in range(SLOTS):
@@ -152,20 +215,22 @@ def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, s
         n = (s_lim - s_q).min()
         for k in range(SLOTS):
             s_b[k] = np.uint64(s_t[k]) * np.uint64(stride) if s_t[k] >= 0 else park
-        j = _lockstep(table, s, g, digits, seen, s_r, s_q, s_b, ones, n)
+        j, jb = _lockstep_marks(table, s, g, digits, seen, s_r, s_q, s_b, n, s_rb)
         for k in range(SLOTS):
             t = s_t[k]
             if t < 0:
                 continue
-            s_q[k] += j
             done = False
             if s_r[k] >= g:
+                s_q[k] += _goal_entry(table, g, digits, s_rb[k], s_q[k], jb, j)
                 status[t] = 1
                 done = True
-            elif s_q[k] == s_lim[k]:
-                done = True
-                if w0 + np.int64(s_q[k]) == end[t]:
-                    status[t] = 2
+            else:
+                s_q[k] += j
+                if s_q[k] == s_lim[k]:
+                    done = True
+                    if w0 + np.int64(s_q[k]) == end[t]:
+                        status[t] = 2
             if done:
                 rows[t] = s_r[k]
                 pos[t] = w0 + np.int64(s_q[k])
@@ -174,10 +239,23 @@ def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, s
                 )
 
 
-@njit(parallel=True, cache=True)
+def absorbing_table(table: np.ndarray, goal_row: int, sh: int) -> np.ndarray:
+    """The compiled table with every goal row leading to itself (for :func:`advance_trials`).
+
+    A trial stops at its first goal entry, so what the table does after it never shows in
+    a result; it lets the study kernel test the goal once per block instead of per step.
+    """
+    out = table.copy()
+    rows = np.arange(goal_row, table.size, dtype=np.int64)
+    out[goal_row:] = (rows >> sh) << sh
+    return out
+
+
+@njit(parallel=True, cache=True, nogil=True)
 def advance_trials(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, stride, tasks):
     """Advance independent trials through the digit window ``[w0, w0 + digits.size)``.
 
+    ``table`` is the :func:`absorbing_table` of the compiled table.
     Trial t is at absolute digit position ``pos[t]`` on row ``rows[t]`` and may read up to
     position ``end[t]`` (its budget). ``status``: 0 running, 1 reached, 2 budget spent.
     ``tasks`` lists trial indices per parallel task (rows of -1 padding ignored); the

@@ -17,10 +17,9 @@ from collections.abc import Callable
 import numpy as np
 
 from uniplan.engine import _merge_kernels
-from uniplan.engine._common import CHUNK
+from uniplan.engine._common import CHUNK, DigitWindow, deal_tasks
 from uniplan.engine._compile import CompiledProblem
 from uniplan.engine._independent import MAX_WINDOW, REACHED, RUNNING
-from uniplan.errors import DigitSourceError
 
 CHECK_EVERY = 8192
 """K: trials record and compare their state at absolute positions that are multiples of K."""
@@ -69,7 +68,7 @@ class MergingStudy:
         self.mpos = np.full(n, np.iinfo(np.int64).max, dtype=np.int64)
         self.executed = 0
         self._visited = np.zeros(n, dtype=np.int64)
-        self._buffer = np.zeros(0, dtype=np.uint8)
+        self.window = DigitWindow(read)
         if cp.start_in_goal:
             self.status[:] = REACHED
             self._visited[:] = 1
@@ -81,20 +80,6 @@ class MergingStudy:
             if self.target[t] < 0 and self.off[t] == self.off[u]:
                 self.target[t] = self.target[u]
 
-    def _window(self, w0: int, length: int) -> np.ndarray:
-        if self._buffer.size < length:
-            self._buffer = np.empty(length, dtype=np.uint8)
-        filled = 0
-        while filled < length:
-            piece = self.read(w0 + filled, min(CHUNK, length - filled))
-            self._buffer[filled : filled + piece.size] = piece
-            filled += piece.size
-            if piece.size == 0:
-                break
-        if filled == 0:
-            raise DigitSourceError(f"digit source: no digits at position {w0}")
-        return self._buffer[:filled]
-
     def _pass(self, K: int, on_window) -> None:
         cp, pos, status = self.cp, self.final_pos, self.status
         st = (status, pos, self.end, self.rows)
@@ -105,13 +90,13 @@ class MergingStudy:
                 return
             w0 = int(pos[running].min())
             furthest = int(pos[running].max())
-            digits = self._window(w0, min(MAX_WINDOW, max(CHUNK, furthest - w0 + CHUNK)))
+            digits = self.window(w0, min(MAX_WINDOW, max(CHUNK, furthest - w0 + CHUNK)))
             active = np.flatnonzero(running & (pos < w0 + digits.size))
             active = active[np.argsort(-self.off[active], kind="stable")]  # latest first
             before = int(pos[active].sum())
             _merge_kernels.advance_merging(
                 cp.table, cp.sh, cp.goal_row, digits, w0, st, self.last, cp.stride,
-                _tasks(active, self.n_threads), K, mg,
+                deal_tasks(active, _tasks_for(active.size, self.n_threads)), K, mg,
             )  # fmt: skip
             self.executed += int(pos[active].sum()) - before
             if on_window is not None:
@@ -144,12 +129,6 @@ class MergingStudy:
         return out
 
 
-def _tasks(active: np.ndarray, n_threads: int) -> np.ndarray:
-    """Deal the active trials round-robin into tasks (rows padded with -1)."""
-    n_tasks = max(1, min(4 * n_threads, active.size // (2 * _merge_kernels.SLOTS)))
-    width = -(-active.size // n_tasks)
-    tasks = np.full((n_tasks, width), -1, dtype=np.int64)
-    for i in range(n_tasks):
-        part = active[i::n_tasks]
-        tasks[i, : part.size] = part
-    return tasks
+def _tasks_for(n_active: int, n_threads: int) -> int:
+    """Four tasks per thread, each with at least two trials per slot."""
+    return max(1, min(4 * n_threads, n_active // (2 * _merge_kernels.SLOTS)))
