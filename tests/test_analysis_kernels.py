@@ -16,6 +16,7 @@ from naive_theory import (
     word_counts,
 )
 from uniplan.analysis import _kernels
+from uniplan.worlds._kernels import bfs_backward, bfs_target
 
 
 def random_automaton(n: int, k: int, seed: int) -> np.ndarray:
@@ -38,7 +39,7 @@ def test_shortest_word_to_mask_is_a_shortest_path(seed):
         src = int(rng.integers(world.n_states))
         mask = rng.random(world.n_states) < 0.1
         mask[src] = False
-        target, word = _kernels.shortest_word_to_mask(world.table, src, mask)
+        target, word = bfs_target(world.table, src, mask)
         expected = bfs_distance(world.table, src, mask)
         if expected is None:
             assert target == -1
@@ -106,7 +107,7 @@ def test_can_reach_matches_naive(seed):
     table = random_automaton(12, 2, seed)
     goal = np.zeros(12, dtype=bool)
     goal[seed] = True
-    got = _kernels.can_reach(table, goal)
+    got = bfs_backward(table, np.flatnonzero(goal)) >= 0
     assert got.tolist() == [bfs_distance(table, s, goal) is not None for s in range(12)]
 
 

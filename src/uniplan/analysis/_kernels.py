@@ -2,7 +2,9 @@
 
 Every kernel has a slow, obviously correct reference in ``tests/naive_theory.py`` and a
 test comparing the two. The transition table is ``table[x, u] = f(x, u)`` (any unsigned
-integer dtype); states are ``int64`` inside the kernels.
+integer dtype); states are ``int64`` inside the kernels. Plain graph search (shortest
+words, backward reachability) is not repeated here: the theory tools use the kernels of
+:mod:`uniplan.worlds._kernels` (``bfs_target``, ``bfs_backward``).
 """
 
 from __future__ import annotations
@@ -46,50 +48,6 @@ def image_sizes(table, word):
         size = m
         sizes[i + 1] = m
     return sizes
-
-
-@njit(cache=True)
-def shortest_word_to_mask(table, source, mask):
-    """Shortest word leading ``source`` into a state ``t != source`` with ``mask[t]``.
-
-    Returns ``(target, word)``; ``target = -1`` (and an empty word) when no such state
-    is reachable. Breadth-first search in the graph of ``f``.
-    """
-    n, k = table.shape
-    parent = np.full(n, -1, dtype=np.int64)
-    via = np.zeros(n, dtype=np.uint8)
-    queue = np.empty(n, dtype=np.int64)
-    parent[source] = source
-    queue[0] = source
-    head, tail = 0, 1
-    target = -1
-    while head < tail and target < 0:
-        x = queue[head]
-        head += 1
-        for a in range(k):
-            y = np.int64(table[x, a])
-            if parent[y] >= 0:
-                continue
-            parent[y] = x
-            via[y] = a
-            if mask[y]:
-                target = y
-                break
-            queue[tail] = y
-            tail += 1
-    if target < 0:
-        return -1, np.empty(0, dtype=np.uint8)
-    length = 0
-    y = target
-    while y != source:
-        length += 1
-        y = parent[y]
-    word = np.empty(length, dtype=np.uint8)
-    y = target
-    for i in range(length - 1, -1, -1):
-        word[i] = via[y]
-        y = parent[y]
-    return target, word
 
 
 # --------------------------------------------------------------------------------------
@@ -308,48 +266,3 @@ def word_counts(digits, base, k):
                 complete_at = i + 1
         counts[code] += 1
     return counts, complete_at
-
-
-# --------------------------------------------------------------------------------------
-# Reachability (which states can reach the goal set at all)
-# --------------------------------------------------------------------------------------
-
-
-@njit(cache=True)
-def can_reach(table, goal_mask):
-    """Mask of the states from which some word leads into the goal set.
-
-    Breadth-first search backwards from the goal over the reversed graph of ``f``
-    (stored as compressed rows built here).
-    """
-    n, k = table.shape
-    indeg = np.zeros(n + 1, dtype=np.int64)
-    for x in range(n):
-        for a in range(k):
-            indeg[np.int64(table[x, a]) + 1] += 1
-    start = np.cumsum(indeg)
-    fill = start[:-1].copy()
-    preds = np.empty(n * k, dtype=np.int64)
-    for x in range(n):
-        for a in range(k):
-            y = np.int64(table[x, a])
-            preds[fill[y]] = x
-            fill[y] += 1
-    seen = goal_mask.copy()
-    queue = np.empty(n, dtype=np.int64)
-    tail = 0
-    for x in range(n):
-        if seen[x]:
-            queue[tail] = x
-            tail += 1
-    head = 0
-    while head < tail:
-        y = queue[head]
-        head += 1
-        for j in range(start[y], start[y + 1]):
-            x = preds[j]
-            if not seen[x]:
-                seen[x] = True
-                queue[tail] = x
-                tail += 1
-    return seen

@@ -37,7 +37,6 @@ from typing import Any
 import numpy as np
 
 from uniplan.analysis import _certify_kernels as ck
-from uniplan.analysis import _kernels
 from uniplan.analysis._inputs import (
     action_chunks,
     cell_of,
@@ -47,6 +46,7 @@ from uniplan.analysis._inputs import (
     table_of,
 )
 from uniplan.errors import UnreachableGoalError
+from uniplan.worlds._kernels import bfs_backward
 
 __all__ = ["MAX_COVER_STATES", "MAX_LENGTH", "Certificate", "CertificateOutcome", "certify"]
 
@@ -271,7 +271,7 @@ def _simulate(table, mask, plan, length, state, track_cover, progress) -> bool:
 
 
 def _require_reachable(world: Any, table: np.ndarray, mask: np.ndarray) -> None:
-    ok = _kernels.can_reach(table, mask)
+    ok = bfs_backward(table, np.flatnonzero(mask)) >= 0
     if not ok.all():
         bad = np.flatnonzero(~ok)
         raise UnreachableGoalError(

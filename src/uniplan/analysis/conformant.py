@@ -16,6 +16,7 @@ from uniplan.analysis import _kernels
 from uniplan.analysis._inputs import cell_of, goal_mask_of, table_of, word_text
 from uniplan.analysis.sync import SyncResult, synchronizing_word
 from uniplan.errors import UnreachableGoalError
+from uniplan.worlds._kernels import bfs_target
 
 __all__ = ["ConformantPlan", "conformant_plan"]
 
@@ -72,7 +73,7 @@ def conformant_plan(world: Any, goal: Any, sync: SyncResult | None = None) -> Co
     if mask[sync.state]:
         path = np.empty(0, dtype=np.uint8)
     else:
-        target, path = _kernels.shortest_word_to_mask(table, sync.state, mask)
+        target, path = bfs_target(table, sync.state, mask)
         if target < 0:
             raise UnreachableGoalError(
                 f"goal is unreachable from the synchronized state {sync.cell}"

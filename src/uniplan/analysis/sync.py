@@ -40,6 +40,7 @@ import numpy as np
 from uniplan.analysis import _kernels
 from uniplan.analysis._inputs import cell_of, table_of, word_text
 from uniplan.errors import InputError
+from uniplan.worlds._kernels import bfs_target
 
 __all__ = [
     "MAX_EXACT_STATES",
@@ -257,7 +258,7 @@ def _chase_round(table: np.ndarray, current: np.ndarray) -> np.ndarray:
 
 def _first_pair(table: np.ndarray, current: np.ndarray) -> tuple[int, int] | None:
     x = int(current[0])
-    target, _ = _kernels.shortest_word_to_mask(table, x, _member_mask(table.shape[0], current))
+    target, _ = bfs_target(table, x, _member_mask(table.shape[0], current))
     return None if target < 0 else (x, int(target))
 
 
@@ -279,7 +280,7 @@ def chase(table: np.ndarray, x: int, x2: int) -> np.ndarray:
         seen.add((a, b))
         onehot = np.zeros(n, dtype=bool)
         onehot[b] = True
-        target, path = _kernels.shortest_word_to_mask(table, a, onehot)
+        target, path = bfs_target(table, a, onehot)
         if target < 0:
             return _pair_word(table, np.array([x]), np.array([x2]))
         pieces.append(path)

@@ -84,21 +84,34 @@ def bfs_path(table, start, goal_mask):
     telling whether a goal was found. Among shortest words, the one found first by
     trying actions in increasing order at each BFS expansion is returned.
     """
+    if goal_mask[start]:
+        return np.zeros(0, np.uint8), True
+    target, word = bfs_target(table, start, goal_mask)
+    return word, target >= 0
+
+
+@njit(cache=True)
+def bfs_target(table, start, goal_mask):
+    """Nearest state ``t != start`` with ``goal_mask[t]``, and a shortest word to it.
+
+    Returns ``(t, word)``, or ``(-1, empty word)`` when no such state is reachable.
+    ``goal_mask[start]`` is ignored (the theory tools use this to find the nearest
+    *other* member of a set). Ties are broken as in :func:`bfs_path`.
+    """
     n, k = table.shape
     parent = np.full(n, -1, np.int64)
     via = np.zeros(n, np.uint8)
     queue = np.empty(n, np.int64)
-    if goal_mask[start]:
-        return np.zeros(0, np.uint8), True
+    start = np.int64(start)
     parent[start] = start
     queue[0] = start
     head, tail = 0, 1
-    found = -1
+    found = np.int64(-1)
     while head < tail and found < 0:
         x = queue[head]
         head += 1
         for a in range(k):
-            y = table[x, a]
+            y = np.int64(table[x, a])
             if parent[y] < 0:
                 parent[y] = x
                 via[y] = a
@@ -108,7 +121,7 @@ def bfs_path(table, start, goal_mask):
                 queue[tail] = y
                 tail += 1
     if found < 0:
-        return np.zeros(0, np.uint8), False
+        return found, np.zeros(0, np.uint8)
     length = 0
     y = found
     while y != start:
@@ -119,7 +132,7 @@ def bfs_path(table, start, goal_mask):
     for i in range(length - 1, -1, -1):
         word[i] = via[y]
         y = parent[y]
-    return word, True
+    return found, word
 
 
 @njit(cache=True)
