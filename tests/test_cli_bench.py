@@ -107,3 +107,18 @@ def test_bench_ompl_bad_world():
     pytest.importorskip("ompl")
     result = runner.invoke(app, ["bench", "ompl", "--world", "discs:n=x", "--json"])
     assert result.exit_code == 2 and "error" in json.loads(result.stdout)
+
+
+def test_bench_minigrid_figure(tmp_path):
+    pytest.importorskip("minigrid")
+    figure = tmp_path / "minigrid.png"
+    result = runner.invoke(
+        app,
+        [
+            *("bench", "minigrid", "--env", "MiniGrid-Empty-5x5-v0", "--offsets", "2"),
+            *("--max-steps", "20000", "--figure", str(figure), "--json"),
+        ],
+    )
+    data = _json(result)
+    assert data["figure"] == str(figure) and figure.stat().st_size > 1000
+    assert data["envs"][0]["status"] == "ok"

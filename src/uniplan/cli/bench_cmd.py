@@ -171,6 +171,9 @@ def minigrid(
     gym_max_steps: Annotated[
         int, typer.Option("--gym-max-steps", min=0, help="Replay trials up to this long in gym.")
     ] = 50_000,
+    figure: Annotated[
+        Path | None, typer.Option("--figure", help="Write a figure of steps per env.")
+    ] = None,
     as_json: JsonOption = False,
 ) -> None:
     """Universal plan on MiniGrid: native actions vs random policy vs absolute moves."""
@@ -192,15 +195,18 @@ def minigrid(
     for r in reports:
         if r.status != "ok":
             err.print(f"[yellow]skipped[/yellow] {escape(r.reason)}", highlight=False)
+    if figure is not None:
+        from uniplan.figures.bridges import minigrid_figure
+
+        minigrid_figure(reports, figure)
     if as_json:
-        print_json(
-            {
-                "source": source,
-                "seed": seed,
-                "max_steps": max_steps,
-                "envs": [r.to_json() for r in reports],
-            }
-        )
+        out = {
+            "source": source,
+            "seed": seed,
+            "max_steps": max_steps,
+            "envs": [r.to_json() for r in reports],
+        }
+        print_json(out if figure is None else {**out, "figure": str(figure)})
         return
     rows, cols = _minigrid_rows(reports)
     _table(f"MiniGrid, median steps to goal over {offsets} trials ({source})", cols, rows)

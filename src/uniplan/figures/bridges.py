@@ -1,8 +1,12 @@
-"""Figures of the bridges: the Moving AI benchmark and the OMPL side-by-side comparison.
+"""Figures of the bridges: Moving AI, MiniGrid and the OMPL side-by-side comparison.
 
 * :func:`movingai_figure`: (a) steps of every run against the 4-connected optimum d_4
   (log-log, the line steps = d_4 for reference), coloured by map family; (b) the
   distribution of steps / d_4 per map (runs over budget counted beside the name);
+* :func:`minigrid_figure`: steps to the goal per MiniGrid env (log scale): the universal
+  plan through MiniGrid's native actions, the uniform random policies (over the same
+  native actions and MiniGrid's usual one over all 7 actions), and the plan with
+  absolute moves; one dot per trial, a bar at the median, failed trials at the right;
 * :func:`ompl_figure`: per planar world, the distribution of validity checks (OMPL) or
   steps (uniplan) to reach the goal ball, one box per method, success rate in the label.
 
@@ -17,7 +21,7 @@ from typing import Any
 import numpy as np
 from matplotlib.figure import Figure
 
-__all__ = ["movingai_figure", "ompl_figure"]
+__all__ = ["minigrid_figure", "movingai_figure", "ompl_figure"]
 
 _FAMILY_COLOURS = {"empty": "#4c72b0", "random": "#dd8452", "maze": "#55a868", "room": "#c44e52"}
 
@@ -110,4 +114,56 @@ def ompl_figure(table: dict, out: str | Path | None = None) -> Figure:
             title=f"{world['world']}, r = {world['goal_radius']:g}",
         )
         ax.invert_yaxis()
+    return _save(fig, out)
+
+
+#: (report attribute, label, colour) of the series of :func:`minigrid_figure`.
+_MINIGRID_SERIES = (
+    ("plan_native", "universal plan, native actions", "#4c72b0"),
+    ("random_native", "random policy, native actions", "#8c8c8c"),
+    ("random_full", "MiniGrid random policy (7 actions)", "#dd8452"),
+    ("plan_absolute", "universal plan, absolute moves", "#55a868"),
+)
+
+
+def minigrid_figure(reports: Any, out: str | Path | None = None) -> Figure:
+    """Steps to the goal per env (:class:`uniplan.bridges.minigrid_bench.MiniGridReport`).
+
+    Trials that did not reach the goal (died on lava, or over budget) are drawn as
+    crosses beyond the largest finite count, right of a dotted line.
+    """
+    ok = [r for r in reports if r.status == "ok"]
+    finite = [
+        s for r in ok for attr, _, _ in _MINIGRID_SERIES for s in getattr(r, attr) if s is not None
+    ]
+    failed_at = 3.0 * max([*finite, 10])
+    fig = Figure(figsize=(8.0, 1.2 + 0.55 * max(len(ok), 1)), layout="constrained")
+    ax = fig.subplots()
+    shift = np.linspace(-0.27, 0.27, len(_MINIGRID_SERIES))
+    for (attr, label, colour), dy in zip(_MINIGRID_SERIES, shift, strict=True):
+        for row, report in enumerate(ok):
+            steps = getattr(report, attr)
+            y = row + dy
+            done = [max(s, 1) for s in steps if s is not None]
+            ax.scatter(done, [y] * len(done), s=14, color=colour, alpha=0.7, lw=0,
+                       label=label if row == 0 else None)  # fmt: skip
+            missed = len(steps) - len(done)
+            if missed:
+                ax.scatter([failed_at] * missed, [y] * missed, marker="x", s=18, color=colour)
+            if done and len(done) * 2 > len(steps):
+                median = float(np.median([s if s is not None else np.inf for s in steps]))
+                ax.plot([median] * 2, [y - 0.09, y + 0.09], color=colour, lw=2.2)
+    ax.axvline(failed_at / 1.7, color="0.5", lw=0.8, ls=":")
+    ax.text(failed_at, -0.75, "not\nreached", ha="center", va="bottom", fontsize=7)
+    ax.set_yticks(range(len(ok)), [r.env_id.removeprefix("MiniGrid-") for r in ok], fontsize=8)
+    ax.set_ylim(len(ok) - 0.5, -0.8)
+    skipped = len(reports) - len(ok)
+    ax.set(
+        xscale="log",
+        xlabel="steps to the goal (one dot per trial, bar: median)",
+        title="MiniGrid: universal plan vs random policies"
+        + (f" ({skipped} env(s) skipped)" if skipped else ""),
+    )
+    if ok:
+        ax.legend(fontsize=7, loc="lower right")
     return _save(fig, out)
