@@ -35,7 +35,7 @@ def test_minigrid_figure_draws_every_series_and_failures(tmp_path):
     ax = fig.axes[0]
     assert [t.get_text() for t in ax.get_yticklabels()] == ["Empty-8x8-v0", "LavaGapS5-v0"]
     assert ax.get_xscale() == "log" and "1 env(s) skipped" in ax.get_title()
-    labels = [t.get_text() for t in ax.get_legend().get_texts()]
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
     assert labels == [
         "universal plan, native actions",
         "random policy, native actions",
@@ -43,8 +43,10 @@ def test_minigrid_figure_draws_every_series_and_failures(tmp_path):
         "universal plan, absolute moves",
     ]
     crosses = [c for c in ax.collections if len(c.get_offsets()) and c.get_offsets()[0][0] > 856]
-    # failures: plan 2, random (native) 1, random (7) 1, drawn right of every finite count
-    assert sorted(len(c.get_offsets()) for c in crosses) == [1, 1, 2]
+    # failures: plan 2, random (native) 1, random (7) 1: one cross per series, right of
+    # every finite count, with the number of failed trials beside it
+    assert len(crosses) == 3
+    assert sorted(t.get_text() for t in ax.texts if t.get_text().isdigit()) == ["1", "1", "2"]
 
 
 def test_minigrid_figure_without_any_run():

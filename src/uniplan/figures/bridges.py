@@ -129,8 +129,9 @@ _MINIGRID_SERIES = (
 def minigrid_figure(reports: Any, out: str | Path | None = None) -> Figure:
     """Steps to the goal per env (:class:`uniplan.bridges.minigrid_bench.MiniGridReport`).
 
-    Trials that did not reach the goal (died on lava, or over budget) are drawn as
-    crosses beyond the largest finite count, right of a dotted line.
+    Trials that did not reach the goal (died on lava, or over budget) are drawn as one
+    cross per series beyond the largest finite count, right of a dotted line, with
+    their number beside it.
     """
     ok = [r for r in reports if r.status == "ok"]
     finite = [
@@ -149,13 +150,15 @@ def minigrid_figure(reports: Any, out: str | Path | None = None) -> Figure:
                        label=label if row == 0 else None)  # fmt: skip
             missed = len(steps) - len(done)
             if missed:
-                ax.scatter([failed_at] * missed, [y] * missed, marker="x", s=18, color=colour)
+                ax.scatter([failed_at], [y], marker="x", s=18, color=colour)
+                ax.text(failed_at * 1.25, y, f"{missed}", va="center", fontsize=6, color=colour)
             if done and len(done) * 2 > len(steps):
                 median = float(np.median([s if s is not None else np.inf for s in steps]))
                 ax.plot([median] * 2, [y - 0.09, y + 0.09], color=colour, lw=2.2)
     ax.axvline(failed_at / 1.7, color="0.5", lw=0.8, ls=":")
-    ax.text(failed_at, -0.75, "not\nreached", ha="center", va="bottom", fontsize=7)
+    ax.text(failed_at, -0.75, "not\nreached", ha="center", va="top", fontsize=7)
     ax.set_yticks(range(len(ok)), [r.env_id.removeprefix("MiniGrid-") for r in ok], fontsize=8)
+    ax.set_xlim(min([*finite, failed_at]) / 2, failed_at * 2.2)
     ax.set_ylim(len(ok) - 0.5, -0.8)
     skipped = len(reports) - len(ok)
     ax.set(
@@ -165,5 +168,5 @@ def minigrid_figure(reports: Any, out: str | Path | None = None) -> Figure:
         + (f" ({skipped} env(s) skipped)" if skipped else ""),
     )
     if ok:
-        ax.legend(fontsize=7, loc="lower right")
+        fig.legend(fontsize=7, loc="outside lower center", ncol=2)
     return _save(fig, out)
