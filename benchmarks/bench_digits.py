@@ -141,6 +141,7 @@ def _raw_and_cold(filled: int, bits: int, threads: int, repeat: int, cache: str)
         "cold_all_s": colds,
         "cold_phases": phases,
         "cold_ratio": min(colds) / min(raws),
+        "pair_ratios": [c / r for c, r in zip(colds, raws, strict=True)],
         "inner_pi_all_s": inner,
         # our whole cold path / the arb.pi() call inside it: the overhead, free of the
         # run-to-run noise of a shared machine
@@ -184,7 +185,8 @@ def report(r: dict) -> str:
             f"{', '.join(f'{t:.1f}' for t in r['raw_all_s'])})",
             f"  uniplan cold (empty cache)    {r['cold_s']:8.2f} s   (min of "
             f"{', '.join(f'{t:.1f}' for t in r['cold_all_s'])})",
-            f"  cold / raw (separate runs)    {r['cold_ratio']:8.3f}     (goal <= 1.1)",
+            f"  cold / raw (separate runs)    {r['cold_ratio']:8.3f}     (goal <= 1.1; per pair "
+            f"{', '.join(f'{x:.2f}' for x in r['pair_ratios'])})",
             f"  cold / its own arb.pi() call  {r['cold_overhead_ratio']:8.3f}     "
             f"(arb.pi() inside: {', '.join(f'{t:.1f}' for t in r['inner_pi_all_s'])} s; "
             f"last cold run: {phases})",

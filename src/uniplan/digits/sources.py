@@ -25,6 +25,7 @@ from uniplan.digits.radix import (
     integer_digits,
     power_of_two_exponent,
     to_string,
+    unpack_bits,
 )
 from uniplan.errors import DigitSourceError
 
@@ -190,8 +191,6 @@ class ConstantSource(DigitSource):
         if k is not None:
             byte0, byte1 = first * k // 8, -(-stop * k // 8)
             self._check_size(byte1, f"{stop:,} base-{base} fractional digits")
-            from uniplan.digits.radix import unpack_bits
-
             buf = self._read_bits(byte0, byte1, grow)
             return unpack_bits(buf, first * k - 8 * byte0, stop - first, k)
         needed = max(self._bits_bytes(stop, base), stop)  # bits file, digits file
