@@ -4,7 +4,8 @@
 * :func:`plot_run`: a run as in Figure 5: visited cells shaded, the path, the caption
   "N of M states visited in K steps";
 * :func:`plot_steps_hist`, :func:`plot_steps_ecdf`: the distribution of steps of a
-  study; :func:`compare_sources`: several digit sources on one plot;
+  study; :func:`compare_sources`: several digit sources on one plot (defined in
+  :mod:`uniplan.figures.steps`, re-exported here);
 * :func:`animate_walk`: an animated GIF of a walk (matplotlib ``PillowWriter``).
 
 Inputs are a world (or a :class:`~uniplan.problem.Problem`) and either the engine's
@@ -16,7 +17,6 @@ matplotlib (Agg when there is no display); close figures you no longer need.
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -26,6 +26,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.patches import Rectangle
 
 from uniplan.errors import InputError
+from uniplan.figures.steps import PATH, _save, compare_sources, plot_steps_ecdf, plot_steps_hist
 
 __all__ = [
     "animate_walk",
@@ -40,7 +41,6 @@ __all__ = [
 FREE = (1.0, 1.0, 1.0)
 BLOCKED = (0.15, 0.15, 0.15)
 VISITED = (0.70, 0.82, 0.95)
-PATH = "#1f4e9c"
 START = "red"
 GOAL = "#1a9e3a"
 
@@ -78,30 +78,9 @@ def _trajectory(run: Any) -> np.ndarray:
     return traj
 
 
-def _steps_array(trials: Any) -> np.ndarray:
-    """int64 steps with -1 where not reached, from a TrialSet or an array."""
-    steps = np.asarray(getattr(trials, "steps", trials), dtype=np.int64).ravel()
-    reached = getattr(trials, "reached", None)
-    if reached is not None:
-        steps = np.where(np.asarray(reached, dtype=bool), steps, -1)
-    return steps
-
-
-def _label_of(trials: Any, default: str) -> str:
-    return str(getattr(trials, "source", "") or default)
-
-
-def _save(fig, out: str | Path | None, dpi: int = 150):
-    if out is not None:
-        fig.savefig(out, dpi=dpi, bbox_inches="tight")
-    return fig
-
-
-def _new_axes(ax, world=None, size: float = 5.0):
+def _new_axes(ax, world, size: float = 5.0):
     if ax is not None:
         return ax.figure, ax
-    if world is None:
-        return plt.subplots(figsize=(6.0, 4.0))
     h, w = world.free.shape
     scale = size / max(h, w)
     return plt.subplots(figsize=(max(2.0, w * scale), max(2.0, h * scale) + 0.4))
@@ -232,125 +211,6 @@ def plot_run(
     _draw_marks(ax, start, goals)
     _finish_axes(ax, title)
     ax.set_xlabel(run_caption(int(visited.sum()), world.n_states, int(steps), reached), fontsize=9)
-    return _save(fig, out)
-
-
-# -- studies --------------------------------------------------------------------------
-def _reached_steps(trials: Any) -> tuple[np.ndarray, int]:
-    steps = _steps_array(trials)
-    if steps.size == 0:
-        raise InputError("trials: expected at least one trial")
-    return steps[steps >= 0], int(np.count_nonzero(steps < 0))
-
-
-def _log_bins(values: np.ndarray, bins: int) -> np.ndarray:
-    lo = max(1.0, float(values.min()))
-    hi = max(lo * 1.0001, float(values.max()) + 1.0)
-    return np.geomspace(lo, hi, bins + 1)
-
-
-def plot_steps_hist(
-    trials: Any,
-    *,
-    bins: int = 40,
-    log: bool = True,
-    label: str | None = None,
-    ax=None,
-    title: str | None = None,
-    out: str | Path | None = None,
-):
-    """Histogram of the steps to the goal of a study (log-spaced bins by default).
-
-    Trials that did not reach the goal (steps -1) are not binned; their number is
-    given in the legend. The mean of the reached trials is marked.
-    """
-    reached, missed = _reached_steps(trials)
-    fig, ax = _new_axes(ax)
-    name = label or _label_of(trials, "steps")
-    if reached.size:
-        edges = _log_bins(reached, bins) if log else bins
-        ax.hist(reached, bins=edges, color=PATH, alpha=0.75, label=f"{name} (n={reached.size})")
-        ax.axvline(
-            reached.mean(), color="black", lw=1, ls="--", label=f"mean {reached.mean():,.0f}"
-        )
-    if missed:
-        ax.plot([], [], " ", label=f"{missed} not reached")
-    if log:
-        ax.set_xscale("log")
-    ax.set_xlabel("steps to the goal")
-    ax.set_ylabel("trials")
-    ax.legend(fontsize=8)
-    if title:
-        ax.set_title(title, fontsize=9)
-    return _save(fig, out)
-
-
-def _ecdf_line(ax, trials: Any, label: str, **style) -> None:
-    steps = _steps_array(trials)
-    reached = np.sort(steps[steps >= 0])
-    n = steps.size
-    if reached.size == 0:
-        ax.plot([], [], label=f"{label}: none of {n} reached", **style)
-        return
-    y = np.arange(1, reached.size + 1) / n  # tops out below 1 when trials were missed
-    mean = f"mean {reached.mean():,.0f}" + (
-        "" if reached.size == n else f", {n - reached.size} missed"
-    )
-    ax.step(reached, y, where="post", label=f"{label} ({mean})", **style)
-
-
-def plot_steps_ecdf(
-    trials: Any,
-    *,
-    label: str | None = None,
-    log: bool = True,
-    ax=None,
-    title: str | None = None,
-    out: str | Path | None = None,
-):
-    """Empirical CDF of the steps to the goal (fraction of all trials reached by k steps)."""
-    fig, ax = _new_axes(ax)
-    _ecdf_line(ax, trials, label or _label_of(trials, "trials"), color=PATH)
-    _style_ecdf(ax, log, title)
-    return _save(fig, out)
-
-
-def _style_ecdf(ax, log: bool, title: str | None) -> None:
-    if log:
-        ax.set_xscale("log")
-    ax.set_ylim(0, 1.02)
-    ax.set_xlabel("steps to the goal")
-    ax.set_ylabel("fraction of trials reached")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
-    if title:
-        ax.set_title(title, fontsize=9)
-
-
-def compare_sources(
-    studies: Mapping[str, Any] | Sequence[Any],
-    *,
-    log: bool = True,
-    ax=None,
-    title: str | None = None,
-    out: str | Path | None = None,
-):
-    """Several digit sources on one plot: one ECDF of steps per source.
-
-    ``studies`` maps a label (e.g. ``"pi"``, ``"champernowne"``) to a TrialSet or a
-    steps array, or is a sequence of TrialSets labelled by their ``source``.
-    """
-    if isinstance(studies, Mapping):
-        items = list(studies.items())
-    else:
-        items = [(_label_of(t, f"study {i + 1}"), t) for i, t in enumerate(studies)]
-    if not items:
-        raise InputError("compare_sources: expected at least one study")
-    fig, ax = _new_axes(ax)
-    colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
-    for i, (label, trials) in enumerate(items):
-        _ecdf_line(ax, trials, str(label), color=colours[i % len(colours)])
-    _style_ecdf(ax, log, title)
     return _save(fig, out)
 
 
