@@ -234,3 +234,27 @@ def test_s0_too_small_for_lattice():
     world = PlanarWorld((0, 0, 1, 1))
     with pytest.raises(InputError, match="s0"):
         run_planar(PlanarProblem(world), ScaleFreePlan(ArraySource([0] * 10), s0=1e-17), 5)
+
+
+@pytest.mark.parametrize("scale", [1, 1 << 40], ids=["small", "needs-shift"])
+def test_distinct_points_count_matches_a_set(scale, monkeypatch):
+    from uniplan.planar import _distinct
+
+    monkeypatch.setattr(_distinct, "_MIN_BATCH", 64)  # many flushes
+    rng = np.random.default_rng(3)
+    acc = _distinct.DistinctPoints()
+    expected = {(0, 0)}
+    for _ in range(20):
+        pts = rng.integers(-40, 40, size=(50, 2)) * scale
+        acc.add(pts)
+        expected.update(map(tuple, pts.tolist()))
+    assert acc.count == len(expected)
+
+
+def test_distinct_points_unpackable_coordinates_use_the_exact_fallback():
+    from uniplan.planar._distinct import DistinctPoints
+
+    acc = DistinctPoints()
+    pts = np.array([[1, 0], [(1 << 49) + 1, 3], [1, 0], [-(1 << 49) + 1, 5]], dtype=np.int64)
+    acc.add(pts)
+    assert acc.count == 4  # (0, 0) and three distinct points

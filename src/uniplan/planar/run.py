@@ -26,6 +26,7 @@ import numpy as np
 from uniplan.errors import InputError
 from uniplan.planar import _kernels
 from uniplan.planar import _walks as K
+from uniplan.planar._distinct import DistinctPoints
 from uniplan.planar.plans import DynamicStepPlan, PlanarPlan, resolve_source
 from uniplan.planar.problem import PlanarProblem
 from uniplan.planar.results import PlanarOutcome, PlanarRunResult
@@ -38,6 +39,7 @@ __all__ = ["DEFAULT_MAX_STEPS", "lattice_depth", "planar_trials", "run_planar"]
 DEFAULT_MAX_STEPS = 10_000_000
 _FIRST_CHUNK = 1 << 12
 _MAX_CHUNK = 1 << 22
+_COUNTING_CHUNK = 1 << 18  # steps per chunk when positions are recorded for counting
 _LATTICE_BITS = 50
 _OUTCOMES = {
     K.REACHED: PlanarOutcome.REACHED,
@@ -94,18 +96,29 @@ class _Setup:
         self.start_in_goal = problem.in_goal(problem.start)
 
 
-def _advance(setup: _Setup, digits: np.ndarray, state, keys, traj):
+def _advance(setup: _Setup, ip: np.ndarray, digits: np.ndarray, state, keys, traj):
     if setup.dynamic:
-        return K.walk_dynamic(setup.geo, setup.fp, setup.ip, digits, state, keys, traj)
+        return K.walk_dynamic(setup.geo, setup.fp, ip, digits, state, keys, traj)
     return K.walk_schedule(
-        setup.geo, setup.fp, setup.ip, digits, setup.seg_first, setup.seg_exp, state, keys, traj
+        setup.geo, setup.fp, ip, digits, setup.seg_first, setup.seg_exp, state, keys, traj
     )
 
 
 def _execute(setup: _Setup, plan: PlanarPlan, source, max_steps: int, record: bool):
+    """Walk the plan chunk by chunk; returns the run state and the trajectory chunks.
+
+    The dynamic plan counts distinct positions by recording them and sorting
+    (:class:`DistinctPoints`) rather than in the kernel's hash set (cache misses).
+    """
     state = np.zeros(8, dtype=np.int64)
     keys, count = _kernels.visit(_kernels.new_visit_set(1024), 0, 0, 0)
     state[6] = count
+    setup_ip = setup.ip
+    distinct = None
+    if setup.dynamic and setup.ip[4]:
+        distinct = DistinctPoints()
+        setup_ip = setup.ip.copy()
+        setup_ip[3], setup_ip[4] = 1, 0  # record positions, no hash set
     chunks: list[np.ndarray] = []
     if setup.start_in_goal:
         state[5] = K.REACHED
@@ -116,12 +129,17 @@ def _execute(setup: _Setup, plan: PlanarPlan, source, max_steps: int, record: bo
             source.digits(plan.offset + int(state[7]), n_steps * plan.digits_per_step, base=4),
             dtype=np.uint8,
         )
-        traj = np.empty((n_steps if record else 0, 3), dtype=np.int64)
+        traj = np.empty((n_steps if record or distinct else 0, 3), dtype=np.int64)
         before = int(state[2])
-        keys = _advance(setup, digits, state, keys, traj)
+        keys = _advance(setup, setup_ip, digits, state, keys, traj)
+        taken = traj[: int(state[2]) - before]
         if record:
-            chunks.append(traj[: int(state[2]) - before])
-        chunk = min(2 * chunk, _MAX_CHUNK)
+            chunks.append(taken)
+        if distinct is not None:
+            distinct.add(taken)
+        chunk = min(2 * chunk, _MAX_CHUNK if distinct is None else _COUNTING_CHUNK)
+    if distinct is not None:
+        state[6] = distinct.count
     return state, chunks
 
 
