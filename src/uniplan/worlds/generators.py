@@ -1,4 +1,4 @@
-"""World generators: random obstacle fields, empty n-D boxes, and mazes (``maze.py``).
+"""World generators: random obstacle fields, empty n-D boxes, and mazes (``mazes.py``).
 
 Generated worlds carry default marks like the paper's Figure 5: the start is the free
 cell nearest the top-left corner, the goal the free cell nearest the bottom-right
@@ -11,6 +11,7 @@ import numpy as np
 
 from uniplan.errors import InputError
 from uniplan.worlds.grid import GridWorld
+from uniplan.worlds.mazes import maze
 
 __all__ = [
     "PAPER_WORLD_B_SPEC",
@@ -96,19 +97,3 @@ def empty_grid(*size: int, name: str | None = None) -> GridWorld:
     start, goal = corner_marks(free)
     spec = name or "grid:" + "x".join(str(s) for s in extents)
     return GridWorld(free, name=spec, start_cell=start, goal_cells=[goal])
-
-
-def maze(
-    width: int,
-    height: int,
-    seed: int = 0,
-    braid: float = 0.0,
-    corridor: int = 1,
-    wall: int = 1,
-    *,
-    name: str | None = None,
-) -> GridWorld:
-    """A maze of ``width`` x ``height`` rooms (see :func:`uniplan.worlds.mazes.make_maze`)."""
-    from uniplan.worlds.mazes import make_maze
-
-    return make_maze(width, height, seed, braid=braid, corridor=corridor, wall=wall, name=name)

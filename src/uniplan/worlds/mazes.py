@@ -22,7 +22,7 @@ import numpy as np
 from uniplan.errors import InputError
 from uniplan.worlds.grid import GridWorld
 
-__all__ = ["braid_passages", "make_maze", "maze_passages", "render_passages", "spanning_tree"]
+__all__ = ["braid_passages", "maze", "maze_passages", "render_passages", "spanning_tree"]
 
 
 def _streams(seed: int) -> list[np.random.SeedSequence]:
@@ -164,11 +164,10 @@ def _positive(value: int, what: str) -> int:
     return int(value)
 
 
-def make_maze(
+def maze(
     width: int,
     height: int,
     seed: int = 0,
-    *,
     braid: float = 0.0,
     corridor: int = 1,
     wall: int = 1,
