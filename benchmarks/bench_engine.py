@@ -14,7 +14,12 @@ cells), with the digits of pi in base 4, this prints steps/s of
    table and digits: one walker, and eight interleaved walkers;
 4. a pure-Python loop; 5. MiniGrid ``env.step`` (if installed);
 6. the JIT cache: first call in a fresh process with an empty numba cache vs a second
-   fresh process reusing it.
+   fresh process reusing it;
+7. digit preparation: digits/s of reading the study's digit window from the pi cache the
+   way the engine does (2^22-digit chunks into one buffer), next to the steps/s it feeds.
+
+The load average (``os.getloadavg()``) is printed at the start and the end: the machine
+is shared, so read the figures with it.
 """
 
 from __future__ import annotations
@@ -189,6 +194,47 @@ def jit_cache_times():
         return times
 
 
+def _load() -> str:
+    one, five, fifteen = os.getloadavg()
+    return f"load average {one:.2f} / {five:.2f} / {fifteen:.2f} (1 / 5 / 15 min)"
+
+
+def digit_prep(source, span, repeat):
+    """Seconds to prepare digits [0, span) as the engine does (chunks into one buffer)."""
+    from uniplan.engine._common import DigitWindow
+
+    def read(position, count):
+        return source.digits(position, count, base=4)
+
+    window = DigitWindow(read)
+    return _best(lambda: window(0, span), repeat)[0]
+
+
+def thread_scaling(problem, mem, args, ref, reference, repeat):
+    """The independent study on 1 and on all threads, alternated so load drifts hit both."""
+    import numba
+
+    from uniplan.engine import trials
+
+    counts = sorted({1, numba.config.NUMBA_NUM_THREADS})
+    best = dict.fromkeys(counts, float("inf"))
+    for _ in range(max(3, repeat)):
+        for threads in counts:
+            began = time.perf_counter()
+            ts = trials(
+                problem, mem, n=args.n, spacing=args.spacing, threads=threads, coalesce=False
+            )
+            best[threads] = min(best[threads], time.perf_counter() - began)
+            assert np.array_equal(ts.steps, reference.steps), "thread count changed results"
+            assert np.array_equal(ts.visited, reference.visited), "thread count changed results"
+    for threads in counts:
+        label = f"trials, independent, {threads} thread(s), digits in memory"
+        _row(label, reference.total_steps, best[threads], ref)
+    if len(counts) == 2:
+        print(f"    ({counts[1]} threads / 1 thread: x{best[1] / best[counts[1]]:.2f})")
+    return best
+
+
 def _coalesced_row(problem, source, n, spacing, mode, threads, reference, ref, repeat):
     """Time a coalesced study, check it against ``reference``, print its row."""
     from uniplan.engine import trials
@@ -225,6 +271,7 @@ def main() -> None:
     world = load_world(args.world)
     problem = Problem(world)
     pi = get_source("pi")
+    print(_load())
     print(
         f"world {world.name}: {world.n_states} free cells, start {problem.start_cell}, "
         f"goal {problem.goal_cells}; numba {numba.__version__}, "
@@ -275,15 +322,12 @@ def main() -> None:
     ref = ref or run_steps / secs
     _row(f"uniplan.engine.run, one walker ({len(plans)} runs)", run_steps, secs, ref)
 
-    for threads in sorted({1, numba.config.NUMBA_NUM_THREADS}):
-        secs, ts = _best(
-            lambda t=threads: trials(
-                problem, mem, n=args.n, spacing=args.spacing, threads=t, coalesce=False
-            ),
-            repeat,
-        )
-        assert np.array_equal(ts.steps, ref_study.steps), "thread count changed results"
-        _row(f"trials, independent, {threads} thread(s), digits in memory", trial_steps, secs, ref)
+    best = thread_scaling(problem, mem, args, ref, ref_study, repeat)
+    prep = digit_prep(pi, span, repeat)
+    print(
+        f"  digits prepared from the pi cache ({span:,}): {span / prep:10.3g} digits/s = "
+        f"{prep:.3f} s, vs {min(best.values()):.3f} s simulating the study in memory"
+    )
     secs, auto = _best(lambda: trials(problem, pi, n=args.n, spacing=args.spacing), repeat)
     _row(f"trials default (coalesce={auto.coalesced!r}), pi cache, end to end", trial_steps, secs,
          ref)  # fmt: skip
@@ -313,6 +357,7 @@ def main() -> None:
         f"JIT cache: fresh process, empty numba cache {first:.2f} s; "
         f"second process, cache reused {second:.2f} s"
     )
+    print(_load())
 
 
 if __name__ == "__main__":

@@ -12,7 +12,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
-from uniplan.cli._common import parse_point, print_json, stderr_console, stdout_console
+from uniplan.cli._common import parse_point, print_json, stdout_console
 
 PLAN_KINDS = ("scale-free", "dynamic", "fixed", "rich")
 
@@ -163,7 +163,9 @@ def trials_planar_cli(
     from uniplan.engine import TrialsInterrupted
 
     interrupted = False
-    with _Bar(n) as bar:
+    from uniplan.cli.run_cmd import TrialsBar
+
+    with TrialsBar(n, enabled=True, label="planar trials") as bar:
         try:
             result = planar_trials(
                 problem,
@@ -204,30 +206,3 @@ def _print_summary(world, the_plan, result) -> None:
         highlight=False,
         soft_wrap=True,
     )
-
-
-class _Bar:
-    """A rich progress bar on stderr counting finished trials."""
-
-    def __init__(self, n: int) -> None:
-        from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-        self.progress = Progress(
-            "planar trials",
-            BarColumn(),
-            MofNCompleteColumn(),
-            TimeElapsedColumn(),
-            console=stderr_console(),
-            transient=True,
-        )
-        self.task = self.progress.add_task("trials", total=n)
-
-    def __enter__(self):
-        self.progress.start()
-        return self
-
-    def __call__(self, done: int, total: int) -> None:
-        self.progress.update(self.task, completed=done)
-
-    def __exit__(self, *exc) -> None:
-        self.progress.stop()

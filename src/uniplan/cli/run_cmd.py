@@ -206,16 +206,16 @@ def _run_figure(problem, result, path: Path) -> Path:
     return path
 
 
-class _Bar:
-    """A rich progress bar on stderr counting finished trials."""
+class TrialsBar:
+    """A rich progress bar on stderr counting finished trials (shared with the planar CLI)."""
 
-    def __init__(self, n: int, enabled: bool):
+    def __init__(self, n: int, enabled: bool, label: str = "trials"):
         self.progress = None
         if enabled:
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
             self.progress = Progress(
-                "trials",
+                label,
                 BarColumn(),
                 MofNCompleteColumn(),
                 TimeElapsedColumn(),
@@ -303,7 +303,7 @@ def trials_command(
     problem = _problem(world_obj, start, goal, goal_radius)
     src = _source(source, seed)
     interrupted = False
-    with _Bar(n, enabled=sys.stderr.isatty()) as bar:
+    with TrialsBar(n, enabled=sys.stderr.isatty()) as bar:
         try:
             result = trials(
                 problem,

@@ -264,6 +264,7 @@ def planar_trials(
         return k
 
     workers = threads or _cpu_count()
+    context, tail = (problem, plan, source), (explicit, spacing, max_steps, workers)
     done = 0
     pool = ThreadPoolExecutor(max_workers=max(1, workers))
     try:
@@ -276,25 +277,9 @@ def planar_trials(
 
         keep = slice(0, done)  # pool.map yields in order: trials [0, done) are finished
         parts = (offsets[keep], steps[keep], reached[keep], visited[keep])
-        raise TrialsInterrupted(
-            _trial_set(
-                problem, plan, source, *parts, explicit, spacing, max_steps, workers, complete=False
-            )
-        ) from None
+        raise TrialsInterrupted(_trial_set(*context, *parts, *tail, complete=False)) from None
     pool.shutdown(wait=True)
-    return _trial_set(
-        problem,
-        plan,
-        source,
-        offsets,
-        steps,
-        reached,
-        visited,
-        explicit,
-        spacing,
-        max_steps,
-        workers,
-    )
+    return _trial_set(*context, offsets, steps, reached, visited, *tail)
 
 
 def _trial_set(
