@@ -12,6 +12,8 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from uniplan.worlds._kernels import trace_word
+
 # --------------------------------------------------------------------------------------
 # Words applied to sets of states
 # --------------------------------------------------------------------------------------
@@ -192,17 +194,7 @@ def subset_bfs(table):
             tail += 1
     if found < 0:
         return np.empty(0, dtype=np.uint8), False
-    length = 0
-    m = found
-    while m != full:
-        length += 1
-        m = parent[m]
-    word = np.empty(length, dtype=np.uint8)
-    m = found
-    for i in range(length - 1, -1, -1):
-        word[i] = via[m]
-        m = parent[m]
-    return word, True
+    return trace_word(parent, via, full, found), True
 
 
 # --------------------------------------------------------------------------------------

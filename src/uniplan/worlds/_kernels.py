@@ -122,17 +122,23 @@ def bfs_target(table, start, goal_mask):
                 tail += 1
     if found < 0:
         return found, np.zeros(0, np.uint8)
+    return found, trace_word(parent, via, start, found)
+
+
+@njit(cache=True)
+def trace_word(parent, via, root, node):
+    """The word labelling the BFS-tree path root -> node (``parent``/``via`` per node)."""
     length = 0
-    y = found
-    while y != start:
+    y = node
+    while y != root:
         length += 1
         y = parent[y]
     word = np.empty(length, np.uint8)
-    y = found
+    y = node
     for i in range(length - 1, -1, -1):
         word[i] = via[y]
         y = parent[y]
-    return found, word
+    return word
 
 
 @njit(cache=True)
