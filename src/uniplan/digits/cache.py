@@ -50,6 +50,7 @@ SUFFIX = ".udc"
 # magic, version, kind, base, payload bytes, block size, name
 _HEADER = struct.Struct("<8sIII4xQQ24s")
 _DIGEST = 32
+_ANNOUNCE_BYTES = 1 << 24  # smaller writes take milliseconds: not worth a progress line
 
 
 class DamagedCacheFile(Exception):
@@ -282,7 +283,7 @@ class DigitCache:
         if cached is not None and cached.size >= need:
             return cached
         with self._lock:
-            cached = self._load(key)
+            cached = self._load(key, quiet=True)
             if cached is not None and cached.size >= need:
                 return cached
             with _file_lock(key):
@@ -297,11 +298,12 @@ class DigitCache:
                     raise CacheError(f"{key}: file vanished or was damaged right after writing")
                 return cached
 
-    def _load(self, path: Path) -> CacheFile | None:
+    def _load(self, path: Path, quiet: bool = False) -> CacheFile | None:
         try:
             cached = CacheFile.open(path)
         except DamagedCacheFile as exc:
-            progress.warn(f"{exc}; rebuilding")
+            if not quiet:  # the caller will look again under the lock, and warn then
+                progress.warn(f"{exc}; rebuilding")
             cached = None
         if cached is None:
             self._files.pop(str(path), None)
@@ -311,8 +313,10 @@ class DigitCache:
 
     def _write(self, path: Path, name: str, base: int, payload: np.ndarray) -> None:
         kind = KIND_BITS if base == 2 else KIND_RADIX
+        announce = payload.size >= _ANNOUNCE_BYTES
+        step = progress.task(f"writing {path.name} ({payload.size:,} bytes)")
         try:
-            with progress.task(f"writing {path.name} ({payload.size:,} bytes)"):
+            with step if announce else contextlib.nullcontext():
                 write_cache_file(path, name, kind, base, payload)
         except OSError as exc:
             raise CacheError(f"{path}: cannot write cache file: {exc}") from None
