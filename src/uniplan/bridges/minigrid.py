@@ -270,13 +270,7 @@ def run_native(env: Any, actions: np.ndarray, native: tuple[int, ...], seed: int
     env.reset(seed=seed)
     base.max_steps = max(int(base.max_steps), actions.size + 1)
     table = np.asarray(native, dtype=np.int64)[np.asarray(actions, dtype=np.int64)]
-    for t, action in enumerate(table.tolist(), start=1):
-        _, reward, terminated, truncated, _ = base.step(action)
-        if terminated:
-            return t if reward > 0 else None
-        if truncated:
-            return None
-    return None
+    return _steps_to_goal(base, table.tolist())
 
 
 def random_policy_steps(
@@ -304,7 +298,12 @@ def random_policy_steps(
     else:
         rng = np.random.default_rng(action_seed)
         draw = iter(np.asarray(native)[rng.integers(0, len(native), int(max_steps))].tolist())
-    for t, action in enumerate(draw, start=1):
+    return _steps_to_goal(base, draw)
+
+
+def _steps_to_goal(base: Any, actions: Any) -> int | None:
+    """Apply MiniGrid actions until the episode ends: steps if it ended on the goal."""
+    for t, action in enumerate(actions, start=1):
         _, reward, terminated, truncated, _ = base.step(action)
         if terminated:
             return t if reward > 0 else None
