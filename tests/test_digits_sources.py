@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -152,6 +153,15 @@ def test_bbp_position_ten_million(shared_data):
     assert src.digit_string(10**7, 14, 16) == "17AF5863EFED8D"
     assert src.digits(10**7 - 1, 1, 4)[0] == 2  # A004603: a(1) = 3 is position 0
     assert src.digits(10**7 - 2, 1, 2)[0] == 0  # A004601: a(2), a(3) = 1, 1 are positions 0, 1
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(
+    not os.environ.get("UNIPLAN_TEST_HUGE"),
+    reason="needs pi to 4e8 bits (1-3 min, ~3 GB); set UNIPLAN_TEST_HUGE=1",
+)
+def test_bbp_position_hundred_million():
+    assert get_source("pi").digit_string(10**8, 14, 16) == "ECB840E21926EC"
 
 
 # -- Champernowne -------------------------------------------------------------------
