@@ -100,4 +100,5 @@ def test_policy_ignores_observation():
     a = [policy(np.zeros(3)) for _ in range(10)]
     policy.reset()
     b = [policy("anything") for _ in range(10)]
-    assert a == b == [3, 0, 2, 1, 0, 0, 3, 3, 3, 1]  # pi in base 4 (DESIGN conv. 1)
+    # pi in base 4 (convention 1, docs/conventions.md)
+    assert a == b == [3, 0, 2, 1, 0, 0, 3, 3, 3, 1]

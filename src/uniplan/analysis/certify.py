@@ -148,7 +148,7 @@ class Certificate:
         return path
 
     def to_json(self) -> dict[str, Any]:
-        """JSON keys of ``uniplan certify`` (DESIGN.md, Interfaces)."""
+        """JSON keys of ``uniplan certify`` (docs/conventions.md, interfaces)."""
         worst, worst_hit = self._worst(self.hit)
         reached = self.hit[self.hit >= 0]
         out: dict[str, Any] = {

@@ -90,7 +90,7 @@ class LearnResult:
         return text
 
     def to_json(self) -> dict[str, Any]:
-        """JSON keys of ``uniplan learn`` (DESIGN.md, Interfaces)."""
+        """JSON keys of ``uniplan learn`` (docs/conventions.md, interfaces)."""
         return {
             "best_length": self.best_length,
             "optimal_length": self.optimal_length,

@@ -145,7 +145,7 @@ class SyncResult:
         )
 
     def to_json(self) -> dict[str, Any]:
-        """JSON keys of ``uniplan sync`` (DESIGN.md, Interfaces)."""
+        """JSON keys of ``uniplan sync`` (docs/conventions.md, interfaces)."""
         return {
             "word": word_text(self.word),
             "length": self.length,

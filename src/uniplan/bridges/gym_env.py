@@ -164,7 +164,8 @@ class PlanarEnv(gym.Env):
     n_scales : int
         Step sizes s0, s0/2, ..., s0 * 2^-(n_scales-1).
     s0 : float, optional
-        Unit step; default half the width of the world's bounding box (DESIGN conv. 6).
+        Unit step; default half the width of the world's bounding box (convention 6,
+        docs/conventions.md).
     collision : {"endpoint", "segment"}
     """
 

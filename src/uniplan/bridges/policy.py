@@ -10,9 +10,10 @@ Seeding story (what makes a run reproducible):
   source is a seeded PCG64 stream with random access (``source="random:seed=7"`` or
   ``get_source("random", seed=7)``), so it is as reproducible as pi;
 * the environment's own randomness (layout, start) comes from ``env.reset(seed=...)``;
-* :func:`run_episodes` runs trial i (i = 1..n) at offset ``(i - 1) * spacing`` (DESIGN
-  convention 5) and resets the environment with the same ``seed`` every time, so the
-  trials differ only by the digits, as in the paper. Pass ``seeds`` to vary both.
+* :func:`run_episodes` runs trial i (i = 1..n) at offset ``(i - 1) * spacing``
+  (convention 5, docs/conventions.md) and resets the environment with the same ``seed``
+  every time, so the trials differ only by the digits, as in the paper. Pass ``seeds``
+  to vary both.
 
 Gymnasium is not imported here: any object with ``action_space.n`` (and optionally
 ``action_space.start``) is accepted, and anything else is refused with the space named.
@@ -73,7 +74,7 @@ class UniversalPlanPolicy:
         k, the number of actions; the plan reads base-k digits. Use
         :meth:`for_env` to take it from an environment's ``Discrete(k)`` space.
     offset : int
-        Digit position of the first action (DESIGN convention 1).
+        Digit position of the first action (convention 1, docs/conventions.md).
     action_map : ActionMap or sequence of int, optional
         c: digit d -> action ``action_map[d]`` (:class:`uniplan.plans.ActionMap`); by
         default digit d is action d.
@@ -171,7 +172,7 @@ class EpisodeOutcome(enum.Enum):
 class EpisodeResult:
     """One episode of a policy in a Gymnasium environment.
 
-    ``steps`` counts actions applied until the episode ended (DESIGN convention 4);
+    ``steps`` counts actions applied until the episode ended (convention 4, docs/conventions.md);
     ``reached`` is True when it ended by termination with a positive reward (a goal).
     """
 

@@ -1,6 +1,6 @@
 """Grid worlds: the paper's X (free cells), U (unit moves) and stay-put f.
 
-Conventions (DESIGN.md, conventions 2-3; docs/architecture.md "Discrete worlds"):
+Conventions 2-3 (docs/conventions.md; docs/architecture.md "Discrete worlds"):
 
 * ``free[row, col]`` is a boolean array, row 0 is the top line of a text map.
 * Cells in the public API are ``(x, y) = (col, row)``; in n-D a cell is
