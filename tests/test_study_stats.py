@@ -46,3 +46,27 @@ def test_verdicts():
     assert compare(far, b).verdict("better") == "contradicted"
     assert compare(a, b).verdict("worse") == "inconclusive"
     assert round(compare(far, a).diff_percent) == 80
+
+
+def test_claim_rows_flag_censoring_on_either_side():
+    import dataclasses
+
+    from uniplan.study.report import StudyResult, claim_rows
+    from uniplan.study.spec import StudySpec
+
+    def study(name, source, n_reached):
+        spec = StudySpec(name=name, worlds=(), sources=(source,), plans=())
+        stats = dataclasses.replace(_stats(50, 40, 60, n_reached), study=name, source=source)
+        return StudyResult(spec, [stats], {"seconds": 0.0, "steps_executed": 0}, "db")
+
+    def verdict(random_reached, pi_reached):
+        studies = [study("grid-a-random", "random:seed=1", random_reached),
+                   study("grid-a-pi", "pi", pi_reached)]  # fmt: skip
+        (row,) = claim_rows(studies)
+        assert row["claim"].startswith("pi vs pseudorandom")
+        return row["verdict"]
+
+    assert verdict(10, 10) == "consistent (CIs overlap)"
+    assert verdict(9, 10).endswith("(A censored: its mean is a lower bound)")
+    assert verdict(10, 9).endswith("(B censored: its mean is a lower bound)")
+    assert verdict(9, 9).endswith("(A and B censored: their means are lower bounds)")

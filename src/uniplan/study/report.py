@@ -9,20 +9,19 @@ are re-creations of the same kind and size.
 
 from __future__ import annotations
 
-import base64
 import csv
 import datetime as _dt
-import html
 import platform
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from uniplan import __version__
+from uniplan.study._render import Figure, html_page, markdown
 from uniplan.study.paper import CHAMPERNOWNE_NOTE, CLAIMS, PAPER
 from uniplan.study.spec import StudySpec
 from uniplan.study.stats import ConditionStats, compare
 
-__all__ = ["ReportPaths", "StudyResult", "claim_rows", "write_report"]
+__all__ = ["Figure", "ReportPaths", "StudyResult", "claim_rows", "write_report"]
 
 CENSORED_NOTE = (
     "“≥” marks conditions where some trials hit the budget: those trials count at the "
@@ -38,6 +37,14 @@ CLUSTER_NOTE = (
     "therefore a cluster bootstrap that resamples hit positions, not single trials."
 )
 
+QUICK_NOTE = (
+    "This is the quick run: the same protocol with fewer trials per condition and capped "
+    "budgets (each study below states its own). With a few dozen independent hit "
+    "positions per condition, verdicts here are noisy: a constant can look twice as good "
+    "or bad as pi by chance, so “not supported” in a quick run is no refutation. Run the "
+    "full “uniplan reproduce” (1000 trials per condition) before drawing conclusions."
+)
+
 DISCLAIMER = (
     "The paper's environments (its grid worlds, maze and disc field) are not published. "
     "Ours are re-creations of the same kind and size (100x100 random grids with the same "
@@ -46,15 +53,6 @@ DISCLAIMER = (
     "at digit offset 100000(i-1), steps counted until the robot first stands in the goal) "
     "and the qualitative findings."
 )
-
-
-@dataclass(frozen=True)
-class Figure:
-    """A PNG figure with its file stem and caption."""
-
-    stem: str
-    png: bytes
-    caption: str
 
 
 @dataclass
@@ -125,7 +123,6 @@ def claim_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
         if a is None or b is None:
             continue
         c = compare(a, b)
-        note = " (A censored: its mean is a lower bound)" if a.censored else ""
         rows.append(
             {
                 "claim": claim.text,
@@ -133,10 +130,19 @@ def claim_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
                 "means differ by": f"{c.diff_percent:+.1f}%",
                 "median ratio": f"{c.median_ratio:.2f}",
                 "CI overlap": "yes" if c.ci_overlap else "no",
-                "verdict": c.verdict(claim.relation) + note,
+                "verdict": c.verdict(claim.relation) + _censoring_note(a, b),
             }
         )
     return rows
+
+
+def _censoring_note(a: ConditionStats, b: ConditionStats) -> str:
+    """' (A censored: ...)' when trials of A and/or B hit their budget, else ''."""
+    which = [name for name, st in (("A", a), ("B", b)) if st.censored]
+    if not which:
+        return ""
+    what = "its mean is a lower bound" if len(which) == 1 else "their means are lower bounds"
+    return f" ({' and '.join(which)} censored: {what})"
 
 
 def _paper_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
@@ -153,31 +159,11 @@ def _paper_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
                 "study": st.spec.name,
                 "paper mean": _fmt(paper.mean, _prec(st.spec)),
                 "our mean": ("≥ " if s.censored else "") + _fmt(s.mean, _prec(st.spec)),
-                "ours / paper": f"{s.mean / paper.mean:.2f}",
+                "ours / paper": f"{s.mean / paper.mean:.3g}",
                 "paper's mean in our CI": "yes" if inside else "no",
             }
         )
     return rows
-
-
-def _md_table(rows: list[dict[str, str]]) -> str:
-    if not rows:
-        return "_(no data)_\n"
-    keys = list(rows[0])
-    lines = ["| " + " | ".join(keys) + " |", "|" + "---|" * len(keys)]
-    lines += ["| " + " | ".join(r[k].replace("|", "/") for k in keys) + " |" for r in rows]
-    return "\n".join(lines) + "\n"
-
-
-def _html_table(rows: list[dict[str, str]]) -> str:
-    if not rows:
-        return "<p><em>(no data)</em></p>"
-    keys = list(rows[0])
-    head = "".join(f"<th>{html.escape(k)}</th>" for k in keys)
-    body = "".join(
-        "<tr>" + "".join(f"<td>{html.escape(r[k])}</td>" for k in keys) + "</tr>" for r in rows
-    )
-    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
 def _timing_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
@@ -261,6 +247,7 @@ def _sections(
         ("p", "“comparable” claims are judged consistent when the 95% bootstrap CIs of the "
               "two means overlap; “worse/better” claims are supported when the CIs are "
               "apart in the claimed direction."),
+        *([("p", QUICK_NOTE)] if quick else []),
         ("h2", "The Champernowne mean"),
         ("p", CHAMPERNOWNE_NOTE),
     ]  # fmt: skip
@@ -280,7 +267,8 @@ def _study_blocks(studies: list[StudyResult]) -> list[tuple[str, object]]:
                   f"{st.spec.spacing}(i-1), budget {st.spec.max_steps:,} steps per trial.")
         )  # fmt: skip
         if paper is not None:
-            blocks.append(("p", f"Paper (Figure {paper.figure}): {paper.caption}"))
+            where = f" (Figure {paper.figure})" if paper.figure != "-" else ""
+            blocks.append(("p", f"Paper{where}: {paper.caption}"))
         for fig in st.figures:
             blocks.append(("figure", fig))
     return blocks
@@ -308,9 +296,9 @@ def write_report(
         if kind == "figure":
             (folder / "figures" / f"{payload.stem}.png").write_bytes(payload.png)
     md = folder / "report.md"
-    md.write_text(_markdown(blocks), encoding="utf-8")
+    md.write_text(markdown(blocks), encoding="utf-8")
     page = folder / "report.html"
-    page.write_text(_html(blocks), encoding="utf-8")
+    page.write_text(html_page(blocks), encoding="utf-8")
     summary = folder / "summary.csv"
     _write_summary_csv(summary, studies)
     trials_csv = None
@@ -318,54 +306,6 @@ def write_report(
         trials_csv = folder / "trials.csv"
         _write_trials_csv(trials_csv, studies, trial_tables)
     return ReportPaths(folder, page, md, summary, trials_csv)
-
-
-def _markdown(blocks) -> str:
-    out = []
-    for kind, payload in blocks:
-        if kind == "h1":
-            out.append(f"# {payload}\n")
-        elif kind == "h2":
-            out.append(f"## {payload}\n")
-        elif kind == "p":
-            out.append(f"{payload}\n")
-        elif kind == "table":
-            out.append(_md_table(payload))
-        elif kind == "figure":
-            out.append(f"![{payload.caption}](figures/{payload.stem}.png)\n\n*{payload.caption}*\n")
-    return "\n".join(out)
-
-
-_CSS = """
-body{font-family:system-ui,sans-serif;max-width:70em;margin:2em auto;padding:0 1em;
-line-height:1.45;color:#222}table{border-collapse:collapse;margin:1em 0;font-size:.9em}
-td,th{border:1px solid #ccc;padding:.3em .6em;text-align:right}th{background:#f2f2f2}
-td:first-child,th:first-child{text-align:left}figure{margin:1em 0}
-figure img{max-width:100%;border:1px solid #ddd}figcaption{font-size:.9em;color:#444}
-"""
-
-
-def _html(blocks) -> str:
-    out = []
-    for kind, payload in blocks:
-        if kind in ("h1", "h2"):
-            out.append(f"<{kind}>{html.escape(payload)}</{kind}>")
-        elif kind == "p":
-            out.append(f"<p>{html.escape(payload)}</p>")
-        elif kind == "table":
-            out.append(_html_table(payload))
-        elif kind == "figure":
-            data = base64.b64encode(payload.png).decode("ascii")
-            alt = html.escape(payload.caption)
-            out.append(
-                f'<figure><img alt="{alt}" src="data:image/png;base64,{data}">'
-                f"<figcaption>{alt}</figcaption></figure>"
-            )
-    title = html.escape(next((p for k, p in blocks if k == "h1"), "uniplan report"))
-    return (
-        f'<!DOCTYPE html><html lang="en"><head><meta charset="utf-8"><title>{title}</title>'
-        f"<style>{_CSS}</style></head><body>{''.join(out)}</body></html>\n"
-    )
 
 
 _SUMMARY_FIELDS = (
