@@ -145,12 +145,12 @@ def _lockstep_marks(table, s, g, digits, seen, r, q, b, n, rb):
     one = np.uint8(1)
     j = U0
     jb = U0
-    blk = np.uint64(BLOCK)
-    while j < n:
+    hit = False
+    # full blocks: a constant trip count, so the four steps are unrolled
+    while j + np.uint64(BLOCK) <= n:
         rb[0], rb[1], rb[2], rb[3], rb[4], rb[5], rb[6], rb[7] = r0, r1, r2, r3, r4, r5, r6, r7
         jb = j
-        m = blk if j + blk <= n else U1
-        for _ in range(m):
+        for _ in range(BLOCK):
             r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
             r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
             r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
@@ -169,7 +169,33 @@ def _lockstep_marks(table, s, g, digits, seen, r, q, b, n, rb):
             seen[b7 + (r7 >> s)] = one
             j += U1
         if (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (r4 >= g or r5 >= g or r6 >= g or r7 >= g):
+            hit = True
             break
+    # the last n % BLOCK steps one at a time (same body)
+    while not hit and j < n:
+        rb[0], rb[1], rb[2], rb[3], rb[4], rb[5], rb[6], rb[7] = r0, r1, r2, r3, r4, r5, r6, r7
+        jb = j
+        for _ in range(1):
+            r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
+            r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
+            r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
+            r3 = np.uint64(table[r3 + np.uint64(digits[q3 + j])])
+            r4 = np.uint64(table[r4 + np.uint64(digits[q4 + j])])
+            r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
+            r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
+            r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
+            seen[b0 + (r0 >> s)] = one
+            seen[b1 + (r1 >> s)] = one
+            seen[b2 + (r2 >> s)] = one
+            seen[b3 + (r3 >> s)] = one
+            seen[b4 + (r4 >> s)] = one
+            seen[b5 + (r5 >> s)] = one
+            seen[b6 + (r6 >> s)] = one
+            seen[b7 + (r7 >> s)] = one
+            j += U1
+        hit = (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (
+            r4 >= g or r5 >= g or r6 >= g or r7 >= g
+        )
     r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7] = r0, r1, r2, r3, r4, r5, r6, r7
     return j, jb
 
