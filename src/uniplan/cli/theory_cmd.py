@@ -291,19 +291,6 @@ def _source_names(text: str) -> list[str]:
     return names
 
 
-def _comparison_entry(stats) -> dict[str, Any]:
-    """One source of ``uniplan compare --json``."""
-    return {
-        "source": stats.source,
-        "p_values": [w.p_value for w in stats.words],
-        "max_rel_dev": [w.max_rel_dev for w in stats.words],
-        "low_expected": [w.n_blocks / w.counts.size < 5 for w in stats.words],
-        "richness_profile": stats.richness_profile,
-        "runs": stats.runs.to_json(),
-        "drift": None if stats.drift is None else stats.drift.to_json(),
-    }
-
-
 @handle_errors
 def compare_command(
     sources: Annotated[
@@ -321,7 +308,7 @@ def compare_command(
     """Digit statistics of several sources side by side (Section 6: why not Champernowne)."""
     from uniplan.analysis._inputs import check_count
     from uniplan.analysis.digitstats import check_max_k, compare_sources
-    from uniplan.cli._digit_stats import warn_if_too_few
+    from uniplan.cli._digit_stats import comparison_entry, print_comparison, warn_if_too_few
 
     names = _source_names(sources)
     check_max_k(max_k, check_count(base, "base", 2, 36))
@@ -335,7 +322,7 @@ def compare_command(
         "offset": offset,
         "count": count,
         "max_k": max_k,
-        "sources": [_comparison_entry(stats) for stats in all_stats],
+        "sources": [comparison_entry(stats) for stats in all_stats],
     }
     if figure is not None:
         from uniplan.figures.theory import compare_digit_stats
@@ -344,50 +331,9 @@ def compare_command(
     if as_json:
         print_json(out)
         return
-    _print_comparison(all_stats)
+    print_comparison(all_stats)
     if figure is not None:
         stdout_console().print(f"figure: {out['figure']}")
-
-
-def _print_comparison(all_stats) -> None:
-    """Rows: sources; columns: p-value per k, deviations, richness, runs, drift."""
-    from rich import box
-    from rich.table import Table
-
-    first = all_stats[0]
-    max_k = len(first.words)
-    table = Table(
-        title=f"base {first.base}, {first.count:,} digits per source from position "
-        f"{first.offset}; chi-square p-values on disjoint k-blocks",
-        box=box.SIMPLE_HEAD,
-        padding=0,  # the box draws one space between columns: fits 80 characters for k <= 6
-        show_edge=False,
-    )
-    width = max(len(s.source) for s in all_stats)
-    table.add_column("source", no_wrap=True, min_width=width)
-    for k in range(1, max_k + 1):
-        table.add_column(f"p k={k}", justify="right", no_wrap=True)
-    for column in ("dev k=1", f"{first.base}^{max_k} by", "run", "drift"):
-        table.add_column(column, justify="right", no_wrap=True)
-    for stats in all_stats:
-        words, drift = stats.words, stats.drift
-        last = words[-1].complete_at
-        table.add_row(
-            stats.source,
-            *(f"{w.p_value:.2g}" + ("*" if w.n_blocks < 5 * w.counts.size else "") for w in words),
-            f"{words[0].max_rel_dev:.3f}",
-            "-" if last is None else f"{last:,}",
-            str(stats.runs.longest),
-            "-" if drift is None else f"{drift.rms_ratio:.2f}",
-        )
-    console = stdout_console()
-    console.print(table)
-    console.print(
-        "dev: largest |count/expected - 1| of the digits; run: longest run of equal "
-        "digits; drift: RMS displacement of the digit-driven walk over 1000-step windows "
-        "/ its i.i.d. value (1 = diffusive); *: fewer than 5 expected blocks per word "
-        "(--json has every k)"
-    )
 
 
 def register(app: typer.Typer) -> None:
