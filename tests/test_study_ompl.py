@@ -59,6 +59,19 @@ def test_without_ompl_a_one_line_note(monkeypatch):
     assert section.blocks[0][1] == TITLE and "OMPL is not installed" in section.blocks[1][1]
 
 
+def test_a_failing_ompl_is_a_note_not_a_lost_report(monkeypatch):
+    import uniplan.bridges.ompl as bridge
+
+    def broken(*args, **kwargs):
+        raise RuntimeError("planner exploded")
+
+    monkeypatch.setattr(bridge, "ompl_available", lambda: True)
+    monkeypatch.setattr(bridge, "compare_worlds", broken)
+    section = ompl_section([parse_spec(PLANAR)], quick=True)
+    assert not section.ran and _kinds(section.blocks) == ["h2", "p"]
+    assert "failed (RuntimeError: planner exploded)" in section.blocks[1][1]
+
+
 def test_planar_worlds_are_distinct_and_keep_overrides():
     spec = parse_spec(PLANAR)
     other = parse_spec(PLANAR.replace('name = "discs"', 'name = "d"\ngoal_radius = 0.08'))

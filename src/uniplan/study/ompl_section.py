@@ -4,7 +4,8 @@ On the report's planar world(s), uniplan's blind scale-free (w = 1) and dynamic-
 plans run beside OMPL's RRT and RRTConnect (which see the map), through
 :func:`uniplan.bridges.ompl.compare_worlds`: success, validity checks (OMPL) or steps
 (uniplan) to the goal ball, wall time and path length. The section is skipped with a
-one-line note when the ``ompl`` bindings do not import.
+one-line note when the ``ompl`` bindings do not import (or when OMPL fails: the note
+names the error; the studies' report is written regardless).
 
 It is computed when the report is written, not stored: ``n`` runs per method (20 with
 ``--quick``, 100 in the full run) take about a second, and every count is a function of
@@ -89,7 +90,11 @@ def ompl_section(specs: Sequence[StudySpec], quick: bool, progress: bool = False
     if not ompl_available():
         note = "OMPL is not installed (pip install 'uniplan[ompl]'): section skipped."
         return OmplSection([("h2", TITLE), ("p", note)])
-    table = _compare(worlds, OMPL_RUNS[bool(quick)], progress)
+    try:
+        table = _compare(worlds, OMPL_RUNS[bool(quick)], progress)
+    except Exception as exc:  # an optional extra must not cost the finished report
+        note = f"OMPL side by side failed ({type(exc).__name__}: {exc}): section skipped."
+        return OmplSection([("h2", TITLE), ("p", note)])
     return OmplSection(_blocks(table), table)
 
 
