@@ -158,7 +158,7 @@ def test_bbp_position_ten_million(shared_data):
 @pytest.mark.slow
 @pytest.mark.skipif(
     not os.environ.get("UNIPLAN_TEST_HUGE"),
-    reason="needs pi to 4e8 bits (1-3 min, ~3 GB); set UNIPLAN_TEST_HUGE=1",
+    reason="needs pi to 4e8 bits (2-3 min, 1.2 GB peak); set UNIPLAN_TEST_HUGE=1",
 )
 def test_bbp_position_hundred_million():
     assert get_source("pi").digit_string(10**8, 14, 16) == "ECB840E21926EC"
