@@ -26,7 +26,7 @@ def digit_str(name: str, offset: int, count: int, base: int) -> str:
     return get_source(name).digit_string(offset, count, base)
 
 
-# -- the paper's printed prefixes and DESIGN.md convention 1 -------------------------
+# -- the paper's printed prefixes and convention 1 --------------------------------------
 
 
 def test_paper_prefixes():

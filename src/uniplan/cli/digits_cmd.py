@@ -129,7 +129,7 @@ def digits_command(
     cache_dir: CacheDirOption = None,
     as_json: JsonOption = False,
 ) -> None:
-    """Print digits of a normal number (positions per DESIGN.md convention 1)."""
+    """Print digits of a normal number (positions per convention 1, docs/conventions.md)."""
     if stats and precompute is not None:
         raise fail("--stats and --precompute cannot be combined", as_json)
     with _cache_dir(cache_dir), _progress_on_stderr():

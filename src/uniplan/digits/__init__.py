@@ -6,8 +6,8 @@
 
 Sources: ``pi``, ``e``, ``sqrt2``, ``ln2``, ``golden`` (exact, cached on disk),
 ``champernowne``, ``random`` (seeded PCG64; ``random:seed=7``) and ``file:PATH``.
-``src.digits(offset, count, base=4)`` returns a uint8 array; positions follow DESIGN.md
-convention 1 (integer digits first, position 0 is the first of them).
+``src.digits(offset, count, base=4)`` returns a uint8 array; positions follow convention 1
+of docs/conventions.md (integer digits first, position 0 is the first of them).
 """
 
 from __future__ import annotations

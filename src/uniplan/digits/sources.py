@@ -1,9 +1,10 @@
 """Digit sources alpha = alpha_1 alpha_2 ...: the common interface and the constants.
 
-Positions follow DESIGN.md convention 1: a constant's sequence in base b is its base-b
-expansion written without the point, integer digits first; position 0 is the first
-digit of the integer part (pi in base 4: 3 0 2 1 0 0 3 3 3 ...; pi in base 2: 1 1 0 0 1
-0 0 1 ...). A constant whose integer part is 0 (ln 2) starts with that single digit 0.
+Positions follow convention 1 (docs/conventions.md): a constant's sequence in base b
+is its base-b expansion written without the point, integer digits first; position 0 is
+the first digit of the integer part (pi in base 4: 3 0 2 1 0 0 3 3 3 ...; pi in base 2:
+1 1 0 0 1 0 0 1 ...). A constant whose integer part is 0 (ln 2) starts with that
+single digit 0.
 """
 
 from __future__ import annotations
