@@ -271,12 +271,15 @@ def test_ctrl_c_inside_a_batch_keeps_its_finished_trials(tmp_path):
     the trials of that batch that had finished are stored, and resuming completes it."""
     spec = parse_spec(INTERRUPT)
     clean_db = tmp_path / "clean.sqlite"
-    run_study(spec, clean_db, progress=False)  # also warms the JIT and the digits
+    run_study(spec, tmp_path / "warm.sqlite", progress=False)  # warms the JIT and the digits
+    began = time.perf_counter()
+    run_study(spec, clean_db, progress=False)
+    duration = time.perf_counter() - began  # interrupts land at fractions of a warm run
     with ResultStore(clean_db, spec) as store:
         clean = store.table()
-    for k, delay in enumerate((0.08, 0.12, 0.18, 0.25, 0.35, 0.5)):
+    for k, fraction in enumerate((0.3, 0.5, 0.2, 0.6, 0.4, 0.7, 0.15)):
         db = tmp_path / f"cut{k}.sqlite"
-        first = _interrupted_run(spec, db, delay)
+        first = _interrupted_run(spec, db, fraction * duration)
         if first.outcome is RunOutcome.INTERRUPTED and 0 < first.n_done < 40:
             break
     else:
