@@ -2,8 +2,8 @@
 
 A study is the cross product worlds x sources x plans; each element is a *condition*
 that runs ``trials`` trials, trial i (i = 1..n) reading the digits from offset
-``first_offset + (i - 1) * spacing`` (the paper's protocol, DESIGN convention 5), each
-with a budget of ``max_steps`` steps. Example::
+``first_offset + (i - 1) * spacing`` (the paper's protocol, docs/conventions.md item
+5), each with a budget of ``max_steps`` steps. Example::
 
     name = "grid-pi"
     title = "100x100 grid world, digits of pi"
