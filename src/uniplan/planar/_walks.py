@@ -12,7 +12,7 @@ visited (when counted), 7 digits consumed.
 ``ip`` = int64[6]: M (lattice depth), max_steps, collision (0 endpoint, 1 segment),
 record trajectory (0/1), count visited (0/1), use lattice tables (0/1).
 
-Directions (DESIGN conv. 2, y up): digit 0 left, 1 right, 2 up, 3 down.
+Directions (convention 2, y up): digit 0 left, 1 right, 2 up, 3 down.
 
 Lattice tables: within one segment of a schedule plan the robot moves on the coset
 lattice p + S (Z x Z), S = 2^(M - e) lattice units. When the segment is long compared
@@ -270,7 +270,7 @@ def _dynamic_steps(geo, fp, ip, digits, t, i, j, n, d, keys, count, traj):
 
 @njit(cache=True, nogil=True)
 def walk_dynamic(geo, fp, ip, digits, state, keys, traj):
-    """Advance the dynamic step plan (DESIGN conv. 7) over a chunk of digit pairs.
+    """Advance the dynamic step plan (convention 7) over a chunk of digit pairs.
 
     Iteration k reads two digits: the first picks the direction and the robot moves by
     2^(M - d) lattice units; the second updates the depth d: 0, 1, 2 decrement it

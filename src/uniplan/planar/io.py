@@ -1,6 +1,6 @@
 """Planar world files (JSON/TOML) and generator specs.
 
-File schema (DESIGN.md, Interfaces; TOML uses the same keys)::
+File schema (docs/conventions.md, interfaces; TOML uses the same keys)::
 
     {"bounds": [xmin, ymin, xmax, ymax], "discs": [[cx, cy, r], ...],
      "rects": [[x0, y0, x1, y1], ...], "polygons": [[[x, y], ...], ...],

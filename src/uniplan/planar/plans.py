@@ -1,13 +1,13 @@
 """Planar plans: the scale-free plan, the dynamic step plan and a fixed step plan.
 
 Every plan reads base-4 digits alpha from a digit source starting at ``offset`` and maps
-digit 0, 1, 2, 3 to left, right, up, down (DESIGN conv. 2, y up). Step sizes are always
+digit 0, 1, 2, 3 to left, right, up, down (convention 2, y up). Step sizes are always
 s0 * 2^-e for an integer exponent e >= 0, so positions stay on the exact lattice
 x_I + (i, j) * s0 * 2^-M (see :mod:`uniplan.planar.run`).
 
-* :class:`ScaleFreePlan` (paper Section 4.2, DESIGN conv. 6): stage n uses the digit
+* :class:`ScaleFreePlan` (paper Section 4.2, convention 6): stage n uses the digit
   alpha_n and the step s0 * 2^-phi(eta_w(n)); proven universal for GCGR regions.
-* :class:`DynamicStepPlan` (paper Section 6, Fig. 5f, DESIGN conv. 7): iteration k reads
+* :class:`DynamicStepPlan` (paper Section 6, Fig. 5f, convention 7): iteration k reads
   alpha_(2k) for the direction and alpha_(2k+1) to update the size (0, 1, 2 double it up
   to s0, 3 halves it). One iteration is one step. Not proven universal.
 * :class:`FixedStepPlan`: a rich plan at one resolution, step s.
@@ -158,7 +158,7 @@ class FixedStepPlan(PlanarPlan):
 
 @dataclass(frozen=True)
 class DynamicStepPlan(PlanarPlan):
-    """The dynamic step plan of Section 6 (two digits per step, DESIGN conv. 7)."""
+    """The dynamic step plan of Section 6 (two digits per step, convention 7)."""
 
     kind = "dynamic"
     digits_per_step = 2

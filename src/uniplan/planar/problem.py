@@ -1,7 +1,7 @@
 """PlanarProblem: P = (X, U, f, x_I, X_G) for a planar world (paper Section 4).
 
 X_G = B_r(x_G) ∩ int X, the open goal ball intersected with the free set. The transition
-f(x, u) = x + u if the move is allowed, else x, where "allowed" is DESIGN conv. 8:
+f(x, u) = x + u if the move is allowed, else x, where "allowed" is convention 8:
 ``collision="endpoint"`` (the paper: only x + u must be free; the robot may jump over a
 thin obstacle) or ``collision="segment"`` (the whole segment from x to x + u is free).
 """

@@ -22,7 +22,7 @@ class PlanarOutcome(enum.Enum):
 class PlanarRunResult:
     """One execution of a planar plan until the goal detector fired or the budget ran out.
 
-    ``steps`` counts applied actions (blocked ones included; DESIGN conv. 4), None when
+    ``steps`` counts applied actions (blocked ones included; convention 4), None when
     the goal was not reached. ``visited`` is the number of distinct positions occupied,
     start included (-1 when not counted). With ``record_trajectory``: ``positions``
     (steps + 1, 2) floats, ``lattice`` (steps + 1, 2) int64 lattice coordinates (i, j) of

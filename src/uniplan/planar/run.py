@@ -229,7 +229,7 @@ def planar_trials(
     count_visited: bool = True,
     tables: bool = True,
 ) -> TrialSet:
-    """Run trial i = 1..n from digit offset plan.offset + (i - 1) * spacing (DESIGN conv. 5).
+    """Run trial i = 1..n from digit offset plan.offset + (i - 1) * spacing (convention 5).
 
     Returns a :class:`uniplan.engine.TrialSet` (steps -1 where not reached) whose
     ``extra`` holds the plan parameters and the problem. ``offsets`` overrides the

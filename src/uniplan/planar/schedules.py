@@ -1,4 +1,4 @@
-"""Step-size schedules of the scale-free plan (paper Section 4.2, DESIGN convention 6).
+"""Step-size schedules of the scale-free plan (paper Section 4.2, convention 6).
 
 Paper symbols map one-to-one to functions:
 
@@ -6,7 +6,7 @@ Paper symbols map one-to-one to functions:
 * ``beta(n)``: beta_n = max{k : k(k+1)/2 <= n};
 * ``phi(n)``: phi(n) = n - beta_n(beta_n + 1)/2;
 * ``eta_w(n, w)``: eta_w(n) = max{k : L_w(1) + ... + L_w(k) <= n}. The paper prints the
-  summand as L_w(k); we read it as L_w(j) (a typo, DESIGN convention 6).
+  summand as L_w(k); we read it as L_w(j) (a typo, convention 6 of docs/conventions.md).
 
 Stage n (n = 1, 2, ...) of the scale-free plan uses the step s0 * 2^-phi(eta_w(n)) and the
 digit alpha_n. Segment k = eta_w(n) therefore covers the stages

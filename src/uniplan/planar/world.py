@@ -208,7 +208,7 @@ class PlanarWorld:
         return min(self.width, self.height) / 20
 
     def to_dict(self) -> dict:
-        """The world in the planar file schema (DESIGN.md, Interfaces)."""
+        """The world in the planar file schema (docs/conventions.md, interfaces)."""
         out: dict = {
             "bounds": list(self.bounds),
             "discs": [list(d) for d in self.discs],

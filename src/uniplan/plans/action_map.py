@@ -3,7 +3,8 @@
 A rich plan reads the digits alpha_1 alpha_2 ... of a number in base b and applies the
 action c(alpha_n) at stage n. For a world with k actions the default base is b = k and
 c is the identity: digit d -> action d, which for a 2-D grid is the paper's order
-0 -> v_l (left), 1 -> v_r (right), 2 -> v_u (up), 3 -> v_d (down) (DESIGN convention 2).
+0 -> v_l (left), 1 -> v_r (right), 2 -> v_u (up), 3 -> v_d (down)
+(convention 2 of docs/conventions.md).
 """
 
 from __future__ import annotations
@@ -63,7 +64,7 @@ class ActionMap:
 
     @classmethod
     def identity(cls, n_actions: int) -> ActionMap:
-        """The default map of DESIGN convention 2: digit d -> action d, base k."""
+        """The default map of convention 2 of docs/conventions.md: digit d -> action d, base k."""
         return cls(range(int(n_actions)), n_actions=n_actions)
 
     @classmethod

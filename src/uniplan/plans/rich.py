@@ -1,7 +1,8 @@
 """Rich plans: the action sequence u~ = c(alpha_1) c(alpha_2) ... (Section 3).
 
 A rich plan applies, at stage n, the action c(alpha_(offset + n)) where alpha is the
-digit sequence of a number written in base b (positions per DESIGN convention 1) and c
+digit sequence of a number written in base b
+(positions per convention 1 of docs/conventions.md) and c
 is an :class:`~uniplan.plans.action_map.ActionMap`. A world with k actions reads base-k
 digits unless the map says otherwise.
 """
