@@ -289,3 +289,25 @@ def test_an_uncertain_ball_is_never_floored():
     assert _arb_fraction(lambda: arb(0.75, 1e-30), 0, 1) == 1  # [0.75 +/- eps] * 2 -> 1
     with pytest.raises(ArithmeticError, match="certify"):
         _arb_fraction(lambda: arb(0.5, 1e-30), 0, 1)  # 1 +/- 2e-30 straddles 1
+
+
+@pytest.mark.parametrize("base", [2, 4, 8, 16, 32])
+@pytest.mark.parametrize("name", ["pi", "sqrt2", "champernowne", "random:seed=3"])
+def test_packed_unpacks_to_digits(name, base):
+    """``packed()`` holds exactly ``digits()`` (integer part, fraction, odd offsets)."""
+    src = get_source(name)
+    for offset, count in ((0, 1), (0, 37), (1, 5), (2, 1000), (997, 4093), (100_003, 11)):
+        packed = src.packed(offset, count, base)
+        assert (packed.count, packed.base, len(packed)) == (count, base, count)
+        assert not packed.data.flags.writeable
+        bits = np.unpackbits(packed.data)[packed.bit_offset :][: count * packed.bits_per_digit]
+        by_hand = bits.reshape(count, -1) @ (1 << np.arange(packed.bits_per_digit)[::-1])
+        expected = src.digits(offset, count, base)
+        np.testing.assert_array_equal(by_hand, expected)
+        np.testing.assert_array_equal(packed.unpack(), expected)
+    assert src.packed(5, 0, base).unpack().size == 0
+
+
+def test_packed_refuses_other_bases():
+    with pytest.raises(DigitSourceError, match="power of two"):
+        get_source("pi").packed(0, 10, base=10)

@@ -8,6 +8,9 @@ Sources: ``pi``, ``e``, ``sqrt2``, ``ln2``, ``golden`` (exact, cached on disk),
 ``champernowne``, ``random`` (seeded PCG64; ``random:seed=7``) and ``file:PATH``.
 ``src.digits(offset, count, base=4)`` returns a uint8 array; positions follow convention 1
 of docs/conventions.md (integer digits first, position 0 is the first of them).
+``src.packed(offset, count, base=4)`` gives the same digits of a base 2^k as
+:class:`PackedDigits` (k-bit groups of bytes, most significant first; a view of the
+cache for the constants, without unpacking).
 """
 
 from __future__ import annotations
@@ -18,6 +21,7 @@ from typing import Any
 from uniplan.digits.cache import DigitCache, default_cache_dir, get_cache
 from uniplan.digits.constants import CONSTANTS
 from uniplan.digits.filesource import FileSource
+from uniplan.digits.packed import PackedDigits
 from uniplan.digits.radix import DIGIT_CHARS, digits_from_string, to_string
 from uniplan.digits.sources import ConstantSource, DigitSource, PrecomputeResult
 from uniplan.digits.synthetic import ChampernowneSource, RandomSource
@@ -31,6 +35,7 @@ __all__ = [
     "DigitCache",
     "DigitSource",
     "FileSource",
+    "PackedDigits",
     "PrecomputeResult",
     "RandomSource",
     "default_cache_dir",

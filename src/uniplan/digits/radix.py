@@ -13,6 +13,7 @@ import numpy as np
 
 __all__ = [
     "DIGIT_CHARS",
+    "byte_spread_table",
     "digits_from_string",
     "fraction_to_radix",
     "integer_digits",
@@ -39,6 +40,14 @@ def _spread_table(k: int) -> np.ndarray:
 
 
 _SPREAD = {k: _spread_table(k) for k in (1, 2, 4)}
+
+
+def byte_spread_table(k: int) -> np.ndarray:
+    """Byte -> its 8/k digits of k bits (k = 1, 2, 4), as one uint64/32/16 word whose
+    bytes in memory order are the digits, most significant first (read-only)."""
+    table = _SPREAD[k]
+    table.setflags(write=False)
+    return table
 
 
 def power_of_two_exponent(base: int) -> int | None:

@@ -21,6 +21,7 @@ import numpy as np
 from uniplan.digits import progress
 from uniplan.digits.cache import DigitCache, get_cache
 from uniplan.digits.constants import CONSTANTS, fraction_bytes
+from uniplan.digits.packed import PackedDigits, pack_digits, packed_view
 from uniplan.digits.radix import (
     fraction_to_radix,
     integer_digits,
@@ -107,6 +108,8 @@ class DigitSource(ABC):
     """
 
     name: str
+    native_packed: bool = False
+    """True when :meth:`packed` returns the source's own bits (no packing work)."""
 
     def digits(self, offset: int, count: int, base: int = 4) -> np.ndarray:
         """Digits at positions offset, ..., offset + count - 1 in ``base``.
@@ -131,6 +134,38 @@ class DigitSource(ABC):
         if count == 0:
             return np.empty(0, dtype=np.uint8)
         return self._digits(offset, count, base)
+
+    def packed(self, offset: int, count: int, base: int = 4) -> PackedDigits:
+        """The same digits in a base b = 2^k as packed bits, without unpacking them.
+
+        Parameters
+        ----------
+        offset, count : int
+            As for :meth:`digits`.
+        base : int
+            A power of two: 2, 4, 8, 16 or 32.
+
+        Returns
+        -------
+        PackedDigits
+            ``data`` (read-only uint8), ``bit_offset``, ``bits_per_digit`` = k and
+            ``count``: digit i is bits [bit_offset + i k, bit_offset + (i + 1) k) of
+            ``data``, most significant first, and ``.unpack()`` equals
+            ``digits(offset, count, base)``. Constants and ``random`` return views of
+            their binary expansion (no copy); other sources pack their digits.
+        """
+        offset = check_index(offset, "offset")
+        count = check_index(count, "count")
+        k = power_of_two_exponent(check_base(base))
+        if k is None:
+            raise DigitSourceError(f"base: expected a power of two for packed digits, got {base}")
+        if count == 0:
+            return packed_view(np.empty(0, dtype=np.uint8), 0, k, 0)
+        return self._packed(offset, count, k)
+
+    def _packed(self, offset: int, count: int, k: int) -> PackedDigits:
+        """Validated arguments, count >= 1 (default: pack :meth:`_digits`)."""
+        return pack_digits(self._digits(offset, count, 1 << k), k)
 
     def digit_string(self, offset: int, count: int, base: int = 4) -> str:
         """The same digits written as one string of characters 0-9, A-Z."""
@@ -171,6 +206,7 @@ class ConstantSource(DigitSource):
         if name not in CONSTANTS:
             raise DigitSourceError(f"unknown constant {name!r}")
         self.name = name
+        self.native_packed = True
         self.constant = CONSTANTS[name]
         self.cache = cache if cache is not None else get_cache(cache_dir)
 
@@ -186,6 +222,24 @@ class ConstantSource(DigitSource):
         if stop > first:
             out[n_head:] = self._fraction_digits(first, stop, base)
         return out
+
+    def _packed(self, offset: int, count: int, k: int) -> PackedDigits:
+        # the sequence in base 2^k is the integer part in h k-bit digits, then the
+        # fraction's bits: past the head, a view of the bits file
+        head = len(integer_digits(self.constant.integer_part, 1 << k))
+        if offset >= head:
+            first, stop = offset - head, offset + count - head
+            byte0, byte1 = first * k // 8, -(-stop * k // 8)
+            self._check_size(byte1, f"{stop:,} base-{1 << k} fractional digits")
+            return packed_view(self._read_bits(byte0, byte1), first * k - 8 * byte0, k, count)
+        # the head's bits right-aligned in whole bytes, the fraction's bytes after them
+        n_head = -(-head * k // 8)
+        parts = [np.frombuffer(self.constant.integer_part.to_bytes(n_head, "big"), np.uint8)]
+        stop = offset + count - head
+        if stop > 0:
+            self._check_size(-(-stop * k // 8), f"{stop:,} base-{1 << k} fractional digits")
+            parts.append(np.asarray(self._read_bits(0, -(-stop * k // 8))))
+        return packed_view(np.concatenate(parts), 8 * n_head - head * k + offset * k, k, count)
 
     def _fraction_digits(self, first: int, stop: int, base: int, grow: bool = True):
         k = power_of_two_exponent(base)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from uniplan.digits.packed import PackedDigits, packed_view
 from uniplan.digits.radix import power_of_two_exponent, unpack_bits
 from uniplan.digits.sources import DigitSource
 from uniplan.errors import DigitSourceError
@@ -97,11 +98,18 @@ class RandomSource(DigitSource):
             raise DigitSourceError(f"seed: expected a non-negative integer, got {seed!r}")
         self.seed = int(seed)
         self.name = f"random:seed={self.seed}"
+        self.native_packed = True
 
     def _words(self, first: int, count: int) -> np.ndarray:
         generator = np.random.PCG64(self.seed)
         generator.advance(first)
         return generator.random_raw(count)
+
+    def _packed(self, offset: int, count: int, k: int) -> PackedDigits:
+        bit0, bit1 = offset * k, (offset + count) * k
+        word0, word1 = bit0 // 64, -(-bit1 // 64)
+        raw = self._words(word0, word1 - word0).astype(">u8").view(np.uint8)
+        return packed_view(raw, bit0 - 64 * word0, k, count)
 
     def _digits(self, offset: int, count: int, base: int) -> np.ndarray:
         k = power_of_two_exponent(base)

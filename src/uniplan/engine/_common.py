@@ -37,15 +37,39 @@ def world_name(problem: Any) -> str:
     return str(getattr(problem.world, "name", type(problem.world).__name__))
 
 
-class DigitWindow:
-    """Digits [w0, w0 + length) of a study, read CHUNK at a time into one reused buffer.
+class SourceReader:
+    """Reads the digits of ``source`` in ``base``: ``reader(position, count)``.
 
-    Reading a long stream in chunks is faster than one huge read (the unpacking stays in
-    the CPU caches), and the buffer is not reallocated between windows.
+    ``packed`` is set when the source holds its base-2^k digits as bits natively
+    (``source.native_packed``, e.g. the constants' memory-mapped cache) and k divides 8:
+    :class:`DigitWindow` then unpacks them straight into its buffer.
+    """
+
+    def __init__(self, source: Any, base: int):
+        self.source, self.base = source, base
+        k = base.bit_length() - 1
+        native = getattr(source, "native_packed", False) and base == 1 << k and 8 % k == 0
+        self.packed = self._packed if native else None
+
+    def __call__(self, position: int, count: int) -> np.ndarray:
+        return np.asarray(self.source.digits(position, count, base=self.base), dtype=np.uint8)
+
+    def _packed(self, position: int, count: int):
+        return self.source.packed(position, count, base=self.base)
+
+
+class DigitWindow:
+    """Digits [w0, w0 + length) of a study, in one reused buffer.
+
+    With a packed reader (:class:`SourceReader`), the window's bits are read at once (a
+    view of the cache for the constants) and unpacked in parallel into the buffer;
+    otherwise the digits are read CHUNK at a time (each unpacking stays in the CPU
+    caches). The buffer is not reallocated between windows.
     """
 
     def __init__(self, read: Callable[[int, int], np.ndarray]):
         self.read = read
+        self.packed = getattr(read, "packed", None)
         self._buffer = np.zeros(0, dtype=np.uint8)
         self.digits_read = 0
         self.seconds = 0.0
@@ -54,8 +78,18 @@ class DigitWindow:
         import time
 
         began = time.perf_counter()
-        if self._buffer.size < length:
-            self._buffer = np.empty(length, dtype=np.uint8)
+        # room for the packed path's word-aligned writes: up to 7 digits each side
+        need = -(-(length + 16) // 8) * 8
+        if self._buffer.size < need:
+            self._buffer = np.empty(need, dtype=np.uint8)
+        digits = self._fill_packed(w0, length) if self.packed else self._fill(w0, length)
+        if digits.size == 0:
+            raise DigitSourceError(f"digit source: no digits at position {w0}")
+        self.digits_read += digits.size
+        self.seconds += time.perf_counter() - began
+        return digits
+
+    def _fill(self, w0: int, length: int) -> np.ndarray:
         filled = 0
         while filled < length:
             piece = self.read(w0 + filled, min(CHUNK, length - filled))
@@ -63,11 +97,34 @@ class DigitWindow:
             filled += piece.size
             if piece.size == 0:
                 break
-        if filled == 0:
-            raise DigitSourceError(f"digit source: no digits at position {w0}")
-        self.digits_read += filled
-        self.seconds += time.perf_counter() - began
         return self._buffer[:filled]
+
+    def _fill_packed(self, w0: int, length: int) -> np.ndarray:
+        """Unpack whole bytes of the window's bits with one word store per byte.
+
+        Byte j of the packed bits covering the window goes to buffer bytes
+        [j * per, (j + 1) * per), per = 8 / k digits a byte, so every store is aligned;
+        the window's digits then start ``skip`` digits into the buffer.
+        """
+        from uniplan.digits.radix import byte_spread_table
+        from uniplan.engine._kernels import spread_bytes
+
+        bits = self.packed(w0, length)
+        k = bits.bits_per_digit
+        per = 8 // k
+        first = bits.bit_offset // k  # k divides 8, so the offset is whole digits
+        byte0, skip = divmod(first, per)
+        n_bytes = -(-(skip + bits.count) // per)
+        chunk = bits.data[byte0 : byte0 + n_bytes]
+        if bits.bit_offset % k:  # digits not on k-bit boundaries: the generic unpacking
+            self._buffer[: bits.count] = bits.unpack()
+            return self._buffer[: bits.count]
+        if k == 8:
+            self._buffer[:n_bytes] = chunk
+        else:
+            words = self._buffer[: n_bytes * per].view(byte_spread_table(k).dtype)
+            spread_bytes(byte_spread_table(k), chunk, words)
+        return self._buffer[skip : skip + bits.count]
 
 
 def deal_tasks(active: np.ndarray, n_tasks: int) -> np.ndarray:

@@ -398,3 +398,15 @@ def coalesced_sweep(
                     return j
                 stamp[x] = tag
     return j
+
+
+@njit(parallel=True, cache=True, nogil=True)
+def spread_bytes(table, data, out):
+    """``out[j] = table[data[j]]``: byte j of packed digits to its 8/k digits at once.
+
+    ``table`` is :func:`uniplan.digits.radix.byte_spread_table` (uint16/32/64 words
+    holding a byte's digits in memory order); ``out`` is the digit buffer viewed with
+    that word type, so each byte is written with one store. Parallel over j.
+    """
+    for j in prange(out.size):
+        out[j] = table[data[j]]

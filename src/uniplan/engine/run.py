@@ -10,6 +10,8 @@ from uniplan.engine import _kernels
 from uniplan.engine._common import (
     CHUNK,
     DEFAULT_MAX_STEPS,
+    DigitWindow,
+    SourceReader,
     check_max_steps,
     check_problem,
     world_name,
@@ -26,7 +28,13 @@ __all__ = ["run"]
 def _plan_reader(plan: Any, n_actions: int):
     """(action map folded into the table, function (start, count, base) -> digits)."""
     if isinstance(plan, RichPlan):
-        return plan.map_for(n_actions), plan.digits
+        amap = plan.map_for(n_actions)
+        reader = SourceReader(plan.source, amap.base)
+        if reader.packed is None:
+            return amap, plan.digits
+        # packed bits unpacked into one reused buffer (each chunk is walked before the next)
+        window, offset = DigitWindow(reader), plan.offset
+        return amap, lambda start, count, base: window(offset + start, count)
     if not callable(getattr(plan, "actions", None)):
         raise TypeError(f"plan: expected a RichPlan or an object with actions(), got {plan!r}")
     return ActionMap.identity(n_actions), lambda start, count, base: np.asarray(

@@ -9,7 +9,13 @@ from typing import Any
 import numpy as np
 
 from uniplan.engine._coalesced import Sweep
-from uniplan.engine._common import DEFAULT_MAX_STEPS, check_max_steps, check_problem, world_name
+from uniplan.engine._common import (
+    DEFAULT_MAX_STEPS,
+    SourceReader,
+    check_max_steps,
+    check_problem,
+    world_name,
+)
 from uniplan.engine._compile import compile_problem
 from uniplan.engine._independent import EXHAUSTED, REACHED, RUNNING, IndependentStudy
 from uniplan.engine._merging import BYTES_PER_CELL, MergingStudy, fits_memory
@@ -133,9 +139,7 @@ def trials(
         amap = action_map if isinstance(action_map, ActionMap) else ActionMap(action_map)
     cp = compile_problem(problem, amap)
 
-    def read(position: int, count: int) -> np.ndarray:
-        return np.asarray(src.digits(position, count, base=cp.base), dtype=np.uint8)
-
+    read = SourceReader(src, cp.base)
     meta = {
         "world": world_name(problem),
         "source": source_name(src),
