@@ -6,8 +6,9 @@ On the paper-size world (default ``random:100x100:density=0.28:seed=226``, 7,124
 cells), with the digits of pi in base 4, this prints steps/s of
 
 1. ``uniplan.engine.run`` (one walker) over the first trials' offsets;
-2. ``uniplan.engine.trials``: the 1000-trial study at offsets 100000(i-1), with 1 and
-   with all threads, kernel time only (digits preloaded) and end to end, and with exact
+2. ``uniplan.engine.trials``: the 1000-trial study at offsets 100000(i-1): its kernel
+   alone on the preloaded digits (the C reference's work), ``trials`` with 1 and all
+   threads on digits in memory, and end to end from the pi cache, and with exact
    coalescing (``coalesce='merge'`` on 1 and all threads, ``coalesce='sweep'``), where
    the share of trial-steps actually executed is also printed; the same at spacing 1000;
 3. a plain C loop compiled on the spot with ``gcc -O3`` (if gcc is present) on the same
@@ -16,7 +17,8 @@ cells), with the digits of pi in base 4, this prints steps/s of
 6. the JIT cache: first call in a fresh process with an empty numba cache vs a second
    fresh process reusing it;
 7. digit preparation: digits/s of reading the study's digit window from the pi cache the
-   way the engine does (2^22-digit chunks into one buffer), next to the steps/s it feeds.
+   way the engine does (packed bits unpacked into one buffer), next to the steps/s it
+   feeds.
 
 The load average (``os.getloadavg()``) is printed at the start and the end: the machine
 is shared, so read the figures with it.
@@ -200,14 +202,52 @@ def _load() -> str:
 
 
 def digit_prep(source, span, repeat):
-    """Seconds to prepare digits [0, span) as the engine does (chunks into one buffer)."""
-    from uniplan.engine._common import DigitWindow
+    """Seconds to prepare digits [0, span) as the engine does (its SourceReader and
+    DigitWindow: packed bits unpacked in parallel for the constants)."""
+    from uniplan.engine._common import DigitWindow, SourceReader
 
-    def read(position, count):
-        return source.digits(position, count, base=4)
-
-    window = DigitWindow(read)
+    window = DigitWindow(SourceReader(source, 4))
     return _best(lambda: window(0, span), repeat)[0]
+
+
+def kernel_alone(problem, digits, offsets, reference, ref, repeat):
+    """The study kernel ``advance_trials`` on the preloaded window, 1 and all threads.
+
+    The same work as the C reference (digits already in memory, no window to prepare);
+    checked against ``reference``.
+    """
+    import numba
+
+    from uniplan.engine import _kernels
+    from uniplan.engine._common import deal_tasks
+    from uniplan.engine._compile import compile_problem
+    from uniplan.plans import ActionMap
+
+    cp = compile_problem(problem, ActionMap.identity(problem.world.n_actions))
+    table = _kernels.absorbing_table(cp.table, cp.goal_row, cp.sh)
+    n = offsets.size
+    counts = sorted({1, numba.config.NUMBA_NUM_THREADS})
+    best = dict.fromkeys(counts, float("inf"))
+    for _ in range(max(3, repeat)):
+        for threads in counts:
+            numba.set_num_threads(threads)
+            rows = np.full(n, cp.start_row, np.int64)
+            pos = offsets.astype(np.int64).copy()
+            end, status = pos + reference.max_steps, np.zeros(n, np.int8)
+            seen = np.zeros(n * cp.stride, np.uint8)
+            seen[np.arange(n) * cp.stride + (cp.start_row >> cp.sh)] = 1
+            tasks = deal_tasks(np.arange(n), threads)
+            began = time.perf_counter()
+            _kernels.advance_trials(table, cp.sh, cp.goal_row, digits, 0, rows, pos, end,
+                                    status, seen, cp.stride, tasks)  # fmt: skip
+            best[threads] = min(best[threads], time.perf_counter() - began)
+            visited = seen.reshape(n, cp.stride)[:, 1:].sum(axis=1)
+            assert np.array_equal(pos - offsets, reference.steps), "kernel disagrees"
+            assert np.array_equal(visited, reference.visited), "kernel disagrees"
+    numba.set_num_threads(counts[-1])
+    for threads in counts:
+        label = f"advance_trials kernel alone, {threads} thread(s)"
+        _row(label, reference.total_steps, best[threads], ref)
 
 
 def thread_scaling(problem, mem, args, ref, reference, repeat):
@@ -322,6 +362,7 @@ def main() -> None:
     ref = ref or run_steps / secs
     _row(f"uniplan.engine.run, one walker ({len(plans)} runs)", run_steps, secs, ref)
 
+    kernel_alone(problem, digits, ref_study.offsets, ref_study, ref, repeat)
     best = thread_scaling(problem, mem, args, ref, ref_study, repeat)
     prep = digit_prep(pi, span, repeat)
     print(

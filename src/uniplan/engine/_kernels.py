@@ -125,7 +125,7 @@ def _lockstep(table, s, g, digits, seen, r, q, b, v, n):
     return j
 
 
-BLOCK = 4
+BLOCK = 16
 """Steps between goal tests in :func:`_lockstep_marks` (goals absorb, see there)."""
 
 
