@@ -23,7 +23,7 @@ def _error(args, match):
     result = runner.invoke(app, args)
     assert result.exit_code == 2, result.output
     assert match in result.stderr and "Traceback" not in result.output
-    assert len(result.stderr.strip().splitlines()) == 1
+    assert result.stderr.splitlines() == [result.stderr.strip()]  # one line, no blank
 
 
 @pytest.mark.parametrize("method", ["chase", "greedy"])

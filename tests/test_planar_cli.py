@@ -135,7 +135,7 @@ def test_bad_input_one_line(args, message):
         assert result.exit_code == 0, result.output
         return
     assert result.exit_code == 2
-    err = result.stderr.strip().splitlines()
+    err = result.stderr.splitlines()
     assert len(err) == 1 and err[0].startswith("error:") and message in err[0]
     assert "Traceback" not in result.output
 

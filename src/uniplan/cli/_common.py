@@ -1,6 +1,6 @@
 """Shared plumbing for the command-line layer (kept light: typer, rich and stdlib only).
 
-Conventions (DESIGN.md, Interfaces):
+Conventions (docs/conventions.md, "Command-line and file interfaces"):
 
 * ``--json`` prints exactly one JSON object on stdout and nothing else there;
   progress, logs and warnings go to stderr.
@@ -62,6 +62,15 @@ def stderr_console():
     from rich.console import Console
 
     return Console(stderr=True)
+
+
+def bars_enabled(requested: bool = True) -> bool:
+    """Whether to draw progress bars: asked for, and stderr is a terminal.
+
+    In logs and pipes a live bar would leave only stray blank lines (rich cannot redraw
+    there), so long work there reports by its final summary instead.
+    """
+    return requested and stderr_console().is_terminal
 
 
 def stdout_console():

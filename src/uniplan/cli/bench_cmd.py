@@ -12,7 +12,13 @@ from typing import Annotated
 
 import typer
 
-from uniplan.cli._common import JsonOption, handle_errors, print_json, stderr_console
+from uniplan.cli._common import (
+    JsonOption,
+    bars_enabled,
+    handle_errors,
+    print_json,
+    stderr_console,
+)
 
 bench_app = typer.Typer(
     help="Benchmarks side by side: Moving AI maps, MiniGrid, OMPL.", no_args_is_help=True
@@ -28,8 +34,16 @@ SpacingOption = Annotated[int, typer.Option("--spacing", min=0, help="Offset spa
 
 
 def _progress(label: str):
-    """A rich progress bar on stderr; returns (bar, callback(done, total, *_))."""
+    """A rich progress bar on stderr; returns (bar, callback(done, total, *_)).
+
+    Off a terminal, the bar is a no-op context (see ``bars_enabled``).
+    """
+    import contextlib
+
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
+
+    if not bars_enabled():
+        return contextlib.nullcontext(), lambda *args: None
 
     bar = Progress(
         "[progress.description]{task.description}",

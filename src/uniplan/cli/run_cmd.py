@@ -15,6 +15,7 @@ import typer
 
 from uniplan.cli._common import (
     JsonOption,
+    bars_enabled,
     handle_errors,
     parse_cell,
     print_json,
@@ -211,7 +212,7 @@ class TrialsBar:
 
     def __init__(self, n: int, enabled: bool, label: str = "trials"):
         self.progress = None
-        if enabled:
+        if bars_enabled(enabled):
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
             self.progress = Progress(

@@ -14,6 +14,7 @@ import typer
 
 from uniplan.cli._common import (
     JsonOption,
+    bars_enabled,
     handle_errors,
     parse_cell,
     print_json,
@@ -71,23 +72,27 @@ def _goal_cells(world, goal: str | None):
 
 
 class _Progress:
-    """A rich progress bar on stderr, fed by ``callback(done, total)``."""
+    """A rich progress bar on stderr, fed by ``callback(done, total)``.
+
+    The bar starts at the first report, so work that fails before reporting (bad input)
+    leaves stderr holding only its one-line error.
+    """
 
     def __init__(self, label: str, enabled: bool) -> None:
-        self.label, self.enabled, self._bar, self._task = label, enabled, None, None
+        self.label, self._bar, self._task = label, None, None
+        self.enabled = bars_enabled(enabled)
 
     def __enter__(self):
-        if self.enabled:
+        return self
+
+    def __call__(self, done: int, total: int) -> None:
+        if not self.enabled:
+            return
+        if self._bar is None:
             from rich.progress import Progress
 
             self._bar = Progress(console=stderr_console(), transient=True)
             self._bar.start()
-        return self
-
-    def __call__(self, done: int, total: int) -> None:
-        if self._bar is None:
-            return
-        if self._task is None:
             self._task = self._bar.add_task(self.label, total=total)
         self._bar.update(self._task, completed=done)
 

@@ -30,7 +30,7 @@ class RunResult:
     Attributes
     ----------
     steps : int or None
-        Actions applied until the robot first stood in X_G (DESIGN convention 4);
+        Actions applied until the robot first stood in X_G (convention 4 of docs/conventions.md);
         None when the goal was not reached within ``max_steps``.
     reached : bool
     visited : int
@@ -83,7 +83,7 @@ class RunResult:
 
 @dataclass(frozen=True, eq=False)
 class TrialSet:
-    """A study: trial i read the digits from ``offsets[i]`` (DESIGN convention 5).
+    """A study: trial i read the digits from ``offsets[i]`` (convention 5 of docs/conventions.md).
 
     Attributes
     ----------

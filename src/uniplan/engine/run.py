@@ -67,7 +67,7 @@ def run(
     RunResult
         ``steps`` counts the actions applied until x_n first lies in X_G (blocked
         actions count, a start in X_G is 0 steps); ``visited`` the distinct states
-        occupied, x_I included (DESIGN convention 4).
+        occupied, x_I included (convention 4 of docs/conventions.md).
     """
     max_steps = check_max_steps(max_steps)
     check_problem(problem)

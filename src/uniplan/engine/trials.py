@@ -102,7 +102,7 @@ def trials(
     source : DigitSource or str
         alpha.
     n, spacing : int
-        Trial i = 1..n reads from (i-1) * spacing (DESIGN convention 5), unless
+        Trial i = 1..n reads from (i-1) * spacing (convention 5 of docs/conventions.md), unless
         ``offsets`` is given.
     max_steps : int
         Budget per trial.
