@@ -94,6 +94,32 @@ def test_trials_json_csv_figure(tmp_path):
     assert fig.stat().st_size > 0
 
 
+def test_trials_writes_every_requested_file(tmp_path):
+    """--out-json and --parquet work on planar worlds as on grids (nothing ignored)."""
+    pytest.importorskip("pyarrow")
+    import pyarrow.parquet as pq
+
+    js, pa = tmp_path / "t.json", tmp_path / "t.parquet"
+    result, out = invoke_json(
+        "trials", "--world", WORLD, "--plan", "dynamic", "--n", "4", "--spacing", "10",
+        "--out-json", str(js), "--parquet", str(pa),
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    assert (out["out_json"], out["parquet"]) == (str(js), str(pa))
+    written = json.loads(js.read_text())
+    assert written["trials"] == out["trials"]
+    table = pq.read_table(pa).to_pydict()
+    assert table["steps"] == [t["steps"] for t in out["trials"]]
+
+
+def test_trials_refuses_coalescing_on_a_planar_world():
+    result = runner.invoke(app, ["trials", "--world", WORLD, "--n", "2", "--coalesce", "merge"])
+    assert result.exit_code == 2
+    assert result.stderr.splitlines() == [
+        "error: --coalesce: applies to discrete worlds only (this one is planar)"
+    ]
+
+
 def test_run_figure(tmp_path):
     fig = tmp_path / "run.png"
     result = runner.invoke(

@@ -152,6 +152,8 @@ def trials_planar_cli(
     as_json: bool,
     figure: Path | None,
     csv: Path | None,
+    out_json: Path | None = None,
+    parquet: Path | None = None,
 ) -> None:
     """A planar study; prints ``{"trials": [...], "summary": {...}, ...}``."""
     from uniplan.planar import planar_trials
@@ -178,14 +180,16 @@ def trials_planar_cli(
             )
         except TrialsInterrupted as exc:
             result, interrupted = exc.partial, True
-    if csv is not None:
-        result.to_csv(csv)
+    from uniplan.cli.run_cmd import write_out_json, write_tables
+
     out = result.to_json()
+    write_tables(result, out, csv, parquet)
     if figure is not None:
         from uniplan.figures.planar import plot_trial_histogram
 
         plot_trial_histogram({the_plan.kind: result}, out=figure)
         out["figure"] = str(figure)
+    write_out_json(out, out_json)
     if as_json:
         print_json(out)
     else:

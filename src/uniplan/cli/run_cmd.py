@@ -27,6 +27,8 @@ DEFAULT_MAX_STEPS = 10_000_000  # = uniplan.engine.DEFAULT_MAX_STEPS (kept light
 
 
 class PlanKind(enum.StrEnum):
+    """The ``--plan`` choices: rich (grids) or scale-free, dynamic, fixed (planar worlds)."""
+
     rich = "rich"
     scale_free = "scale-free"
     dynamic = "dynamic"
@@ -34,6 +36,8 @@ class PlanKind(enum.StrEnum):
 
 
 class Coalesce(enum.StrEnum):
+    """The ``--coalesce`` choices: whether and how trials that share digits are merged."""
+
     auto = "auto"
     none = "none"
     merge = "merge"
@@ -41,6 +45,8 @@ class Coalesce(enum.StrEnum):
 
 
 class Collision(enum.StrEnum):
+    """The ``--collision`` choices: test the move's endpoint (the paper's model) or segment."""
+
     endpoint = "endpoint"
     segment = "segment"
 
@@ -231,6 +237,7 @@ class TrialsBar:
         return self
 
     def __call__(self, finished: int, total: int) -> None:
+        """Show ``finished`` trials done (the bar's total was fixed at construction)."""
         if self.progress is not None:
             self.progress.update(self.task, completed=finished)
 
@@ -276,6 +283,10 @@ def trials_command(
     if not discrete:
         from uniplan.cli._planar import trials_planar_cli
 
+        if coalesce is not Coalesce.none:
+            from uniplan.errors import InputError
+
+            raise InputError("--coalesce: applies to discrete worlds only (this one is planar)")
         return trials_planar_cli(
             world_obj,
             **_opts(
@@ -295,6 +306,8 @@ def trials_command(
                 as_json=as_json,
                 figure=figure,
                 csv=csv,
+                out_json=out_json,
+                parquet=parquet,
             ),
         )
     from uniplan.engine import DEFAULT_MAX_STEPS as budget
@@ -331,30 +344,41 @@ def _coalesce_arg(coalesce: Coalesce) -> bool | str | None:
 
 
 def _report_trials(problem, result, world, csv, out_json, parquet, figure, as_json) -> None:
-    import json
-
     out = {**result.to_json(), **_problem_json(problem), "plan": "rich", "world": world}
-    if csv is not None:
-        out["csv"] = str(result.to_csv(csv))
-    if parquet is not None:
-        out["parquet"] = str(result.to_parquet(parquet))
+    write_tables(result, out, csv, parquet)
     if figure is not None and len(result):
         from uniplan.figures.grid import plot_steps_hist
 
         plot_steps_hist(result, title=f"{result.source} on {world}", out=figure)
         out["figure"] = str(figure)
-    if out_json is not None:
-        from uniplan.errors import InputError
-
-        try:
-            out_json.write_text(json.dumps(out) + "\n", encoding="utf-8")
-        except OSError as exc:
-            raise InputError(f"{out_json}: cannot write ({exc.strerror})") from None
-        out["out_json"] = str(out_json)
+    write_out_json(out, out_json)
     if as_json:
         print_json(out)
     else:
         _print_table(result, world)
+
+
+def write_tables(result, out: dict, csv: Path | None, parquet: Path | None) -> None:
+    """Write the per-trial CSV / Parquet files asked for; record their paths in ``out``."""
+    if csv is not None:
+        out["csv"] = str(result.to_csv(csv))
+    if parquet is not None:
+        out["parquet"] = str(result.to_parquet(parquet))
+
+
+def write_out_json(out: dict, out_json: Path | None) -> None:
+    """Write ``out`` (the ``--json`` object) to the ``--out-json`` file, if asked for."""
+    if out_json is None:
+        return
+    import json
+
+    from uniplan.errors import InputError
+
+    try:
+        out_json.write_text(json.dumps(out) + "\n", encoding="utf-8")
+    except OSError as exc:
+        raise InputError(f"{out_json}: cannot write ({exc.strerror})") from None
+    out["out_json"] = str(out_json)
 
 
 def _print_table(result, world: str) -> None:
@@ -394,5 +418,6 @@ def _print_table(result, world: str) -> None:
 
 
 def register(app: typer.Typer) -> None:
+    """Add ``run`` and ``trials`` to the ``uniplan`` command."""
     app.command("run")(run_command)
     app.command("trials")(trials_command)
