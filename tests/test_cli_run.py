@@ -112,6 +112,9 @@ def test_trials_table_and_figure(tmp_path):
         (["run", "--world", "nosuch.map"], "nosuch.map"),
         (["run", "--world", WORLD, "--source", "nosuch"], "nosuch"),
         (["trials", "--world", WORLD, "--max-steps", "-1"], "max_steps"),
+        (["run", "--world", WORLD, "--w", "2"], "--w: applies to planar worlds only"),
+        (["trials", "--world", WORLD, "--s0", "0.1"], "--s0: applies to planar worlds only"),
+        (["run", "--world", WORLD, "--collision", "segment"], "--collision: applies to planar"),
     ],
 )
 def test_errors_exit_2_with_one_line(args, message):
@@ -119,6 +122,7 @@ def test_errors_exit_2_with_one_line(args, message):
     assert result.exit_code == 2, result.output
     assert message in result.output
     assert "Traceback" not in result.output
+    assert len(result.stderr.splitlines()) == 1
     result = runner.invoke(app, [*args, "--json"])
     assert result.exit_code == 2
     assert "error" in json.loads(result.stdout.splitlines()[0])

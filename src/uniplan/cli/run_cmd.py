@@ -27,7 +27,7 @@ DEFAULT_MAX_STEPS = 10_000_000  # = uniplan.engine.DEFAULT_MAX_STEPS (kept light
 
 
 class PlanKind(enum.StrEnum):
-    """The ``--plan`` choices: rich (grids) or scale-free, dynamic, fixed (planar worlds)."""
+    """The ``--plan`` choices: grids take rich only; planar worlds any (default scale-free)."""
 
     rich = "rich"
     scale_free = "scale-free"
@@ -124,11 +124,17 @@ def _goal_disc(world, centre, radius: float):
     return [tuple(int(v) for v in c) for c in cells[near]]
 
 
-def _require_rich(plan: PlanKind | None) -> None:
+def _require_rich(plan: PlanKind | None, w: float, s0: float | None, collision: Collision) -> None:
+    """Refuse the planar-only options on a discrete world (rather than ignore them)."""
     from uniplan.errors import InputError
 
     if plan not in (None, PlanKind.rich):
         raise InputError(f"--plan {plan.value}: discrete worlds take --plan rich only")
+    planar_only = {"--w": w != 1.0, "--s0": s0 is not None}
+    planar_only["--collision"] = collision is not Collision.endpoint
+    for option, given in planar_only.items():
+        if given:
+            raise InputError(f"{option}: applies to planar worlds only (this one is discrete)")
 
 
 def _problem_json(problem) -> dict[str, Any]:
@@ -184,7 +190,7 @@ def run_command(
     from uniplan.engine import run
     from uniplan.plans import RichPlan
 
-    _require_rich(plan)
+    _require_rich(plan, w, s0, collision)
     problem = _problem(world_obj, start, goal, goal_radius)
     result = run(
         problem,
@@ -313,7 +319,7 @@ def trials_command(
     from uniplan.engine import DEFAULT_MAX_STEPS as budget
     from uniplan.engine import TrialsInterrupted, trials
 
-    _require_rich(plan)
+    _require_rich(plan, w, s0, collision)
     problem = _problem(world_obj, start, goal, goal_radius)
     src = _source(source, seed)
     interrupted = False
