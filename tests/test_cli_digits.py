@@ -46,6 +46,10 @@ def test_json_output():
         (("digits", "pi", "--offset", -1), "offset: expected a non-negative integer"),
         (("digits", "pi", "--count", -2), "count: expected a non-negative integer"),
         (("digits", "e", "--seed", 3), "--seed applies to the random source only"),
+        (("digits", "pi", "--figure", "f.png"), "--figure: applies with --stats only"),
+        (("digits", "pi", "--max-k", 3), "--max-k: applies with --stats only"),
+        (("digits", "pi", "--precompute", 10, "--offset", 5), "drop --offset"),
+        (("digits", "pi", "--precompute", 10, "-n", 5), "drop --count"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(args, message):

@@ -132,6 +132,12 @@ def digits_command(
     """Print digits of a normal number (positions per convention 1, docs/conventions.md)."""
     if stats and precompute is not None:
         raise fail("--stats and --precompute cannot be combined", as_json)
+    if not stats and (figure is not None or max_k != 6):
+        option = "--figure" if figure is not None else "--max-k"
+        raise fail(f"{option}: applies with --stats only", as_json)
+    if precompute is not None and (offset != 0 or count != 100):
+        option = "--offset" if offset != 0 else "--count"
+        raise fail(f"{option}: --precompute N fills positions 0..N-1; drop {option}", as_json)
     with _cache_dir(cache_dir), _progress_on_stderr():
         if stats:
             return _stats(source, base, offset, count, max_k, seed, as_json, figure)
