@@ -107,6 +107,17 @@ class GridEnv(gym.Env):
         return {"cell": tuple(int(c) for c in self.world.cell_of(self.state))}
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode at x_I and return its observation and info.
+
+        x_I is ``options["start"]`` if given, else the fixed start, else a random non-goal state.
+
+        Returns
+        -------
+        observation : int
+            The start state's index.
+        info : dict
+            ``{"cell": (x, y)}``.
+        """
         super().reset(seed=seed)
         if options and "start" in options:
             self.state = int(self.world.state_of(tuple(options["start"])))
@@ -117,6 +128,21 @@ class GridEnv(gym.Env):
         return self.state, self._info()
 
     def step(self, action: Any):
+        """Apply action u: the state becomes f(x, u), or stays x if x + u is blocked.
+
+        Returns
+        -------
+        observation : int
+            The new state's index.
+        reward : float
+            1.0 if the new state is in X_G, else 0.0.
+        terminated : bool
+            Whether the new state is in X_G.
+        truncated : bool
+            Always False (time limits come from the registered ``max_episode_steps``).
+        info : dict
+            ``{"cell": (x, y)}``.
+        """
         if not self.action_space.contains(action):
             raise InputError(
                 f"action: expected an int in 0..{self.action_space.n - 1}, got {action!r}"
@@ -126,6 +152,12 @@ class GridEnv(gym.Env):
         return self.state, 1.0 if terminated else 0.0, terminated, False, self._info()
 
     def render(self):
+        """Draw the world per ``render_mode``, or return None if it is None.
+
+        A 2-D grid is drawn as a text map (``.`` free, ``@`` obstacle, ``G`` goal, ``R`` robot;
+        ``"ansi"``) or as an RGB image of 4 x 4 pixels per cell (``"rgb_array"``). Other worlds
+        give ``"state i of n"`` or a blank 8 x 8 image.
+        """
         if self.render_mode is None:
             return None
         free = getattr(self.world, "free", None)
@@ -208,6 +240,7 @@ class PlanarEnv(gym.Env):
 
     @property
     def position(self) -> np.ndarray:
+        """The robot's position ``origin + lattice * h`` (unclipped)."""
         return self.origin + self.lattice * self.h
 
     def _obs(self) -> np.ndarray:
@@ -215,6 +248,18 @@ class PlanarEnv(gym.Env):
         return np.clip(self.position, lo, hi)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
+        """Start an episode at x_I and return its observation and info.
+
+        x_I is ``options["start"]`` if given, else the fixed start, else a random free point
+        outside X_G. The step lattice is reset to x_I.
+
+        Returns
+        -------
+        observation : numpy.ndarray
+            The start position ``(x, y)``.
+        info : dict
+            ``{"position": (x, y)}``.
+        """
         super().reset(seed=seed)
         if options and "start" in options:
             self.origin = np.asarray(self.geometry.check_start(options["start"]), float)
@@ -226,6 +271,24 @@ class PlanarEnv(gym.Env):
         return self._obs(), {"position": tuple(self.position.tolist())}
 
     def step(self, action: Any):
+        """Move by ``s0 * 2^-(action // 4)`` in direction ``c(action % 4)``, if allowed.
+
+        A move whose endpoint (or segment, per ``collision``) is not free leaves the robot in
+        place.
+
+        Returns
+        -------
+        observation : numpy.ndarray
+            The new position ``(x, y)``, clipped to the bounding box.
+        reward : float
+            1.0 if the new position is in X_G, else 0.0.
+        terminated : bool
+            Whether the new position is in the open goal ball X_G.
+        truncated : bool
+            Always False (time limits come from the registered ``max_episode_steps``).
+        info : dict
+            ``{"position": (x, y)}``, unclipped.
+        """
         if not self.action_space.contains(action):
             raise InputError(
                 f"action: expected an int in 0..{self.action_space.n - 1}, got {action!r}"
@@ -240,6 +303,11 @@ class PlanarEnv(gym.Env):
         return self._obs(), 1.0 if terminated else 0.0, terminated, False, info
 
     def render(self):
+        """Draw the world per ``render_mode``, or return None if it is None.
+
+        ``"ansi"``: a 24 x 48 text raster (``@`` obstacle, ``.`` free, ``G`` goal, ``R`` robot);
+        ``"rgb_array"``: a 96 x 96 RGB image with the same four classes.
+        """
         if self.render_mode is None:
             return None
         if self.render_mode == "ansi":

@@ -122,6 +122,7 @@ class MiniGridLayout:
 
     @property
     def goal_cells(self) -> tuple[tuple[int, int], ...]:
+        """The goal squares (``kind == 2``) as cells (x, y), in row-major order."""
         ys, xs = np.nonzero(self.kind == 2)
         return tuple((int(x), int(y)) for x, y in zip(xs, ys, strict=True))
 

@@ -63,9 +63,11 @@ class MiniGridReport:
 
     @property
     def agree(self) -> bool:
+        """Whether the MiniGrid replay gave the same step counts as the engine."""
         return self.plan_native == self.plan_native_engine
 
     def to_json(self) -> dict[str, Any]:
+        """Every field as a JSON-ready dict (tuples as lists) plus ``agree`` (None if skipped)."""
         out = dict(self.__dict__)
         out.update({k: list(v) for k, v in out.items() if isinstance(v, tuple)})
         out["agree"] = self.agree if self.status == "ok" else None

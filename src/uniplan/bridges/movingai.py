@@ -117,6 +117,7 @@ class ScenarioResult:
 
     @property
     def solvable(self) -> bool:
+        """Whether the goal is 4-connected to the start (d_4 is known)."""
         return self.optimal4 is not None
 
     def ratios(self) -> list[float]:
@@ -127,6 +128,10 @@ class ScenarioResult:
         return [math.inf if s < 0 else (1.0 if self.optimal4 == 0 else s / d) for s in self.steps]
 
     def to_json(self) -> dict[str, Any]:
+        """The scenario, d_8, d_4 and one ``{"offset", "steps", "reached"}`` entry per run.
+
+        Runs that did not reach the goal have ``"steps": None``.
+        """
         s = self.scenario
         return {
             "map": s.map_name,
@@ -158,6 +163,7 @@ class BucketSummary:
     mean_optimal4: float
 
     def to_json(self) -> dict[str, Any]:
+        """Every field as a JSON-ready dict."""
         return dict(self.__dict__)
 
 
@@ -239,6 +245,11 @@ class MovingAIBench:
         return bands
 
     def to_json(self) -> dict[str, Any]:
+        """The bench as a dict that :meth:`from_json` reads back.
+
+        Holds the run parameters, the summaries :meth:`by_map`, :meth:`by_bucket` and
+        :meth:`by_bucket_band`, and every scenario's runs.
+        """
         return {
             "folder": self.folder,
             "source": self.source,

@@ -61,6 +61,7 @@ class MethodRun:
     seed: int
 
     def to_json(self) -> dict[str, Any]:
+        """Every field as a JSON-ready dict."""
         return {
             "method": self.method,
             "solved": self.solved,
@@ -196,6 +197,7 @@ class ComparisonRow:
     median_path_length: float | None
 
     def to_json(self) -> dict[str, Any]:
+        """Every field as a JSON-ready dict."""
         return dict(self.__dict__)
 
 

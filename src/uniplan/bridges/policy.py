@@ -117,14 +117,17 @@ class UniversalPlanPolicy:
 
     @property
     def offset(self) -> int:
+        """Digit position of the plan's first action."""
         return self.plan.offset
 
     @property
     def source(self) -> Any:
+        """The digit source alpha the plan reads."""
         return self.plan.source
 
     @property
     def source_name(self) -> str:
+        """The canonical name of the digit source."""
         return self.plan.source_name
 
     def reset(self, offset: int | None = None) -> None:
@@ -184,13 +187,20 @@ class EpisodeResult:
 
     @property
     def reached(self) -> bool:
+        """True if the episode terminated with a positive total reward (a goal)."""
         return self.outcome is EpisodeOutcome.TERMINATED and self.total_reward > 0
 
     def summary(self) -> str:
+        """A one-line summary, e.g. ``"terminated after 12 steps at offset 0, reward 1"``."""
         where = f" at offset {self.offset}" if self.offset is not None else ""
         return f"{self.outcome.value} after {self.steps} steps{where}, reward {self.total_reward:g}"
 
     def to_json(self) -> dict[str, Any]:
+        """The result as a JSON-ready dict.
+
+        ``"steps"`` is the step count if the goal was reached, else None; ``"steps_taken"`` is
+        always the number of actions applied.
+        """
         return {
             "outcome": self.outcome.value,
             "reached": self.reached,

@@ -1,0 +1,1 @@
+"""The ``uniplan`` command-line interface (typer app in :mod:`uniplan.cli.main`)."""

@@ -24,6 +24,8 @@ from uniplan.cli._common import (
 
 
 class Method(enum.StrEnum):
+    """The ``uniplan sync --method`` choices (:func:`uniplan.analysis.sync.synchronizing_word`)."""
+
     chase = "chase"
     greedy = "greedy"
     exact = "exact"

@@ -62,12 +62,14 @@ class RunResult:
     applied: int = 0
 
     def summary(self) -> str:
+        """One line: steps to X_G (or the budget) and how many of the |X| states were visited."""
         where = f"{self.visited} of {self.n_states} states visited"
         if self.reached:
             return f"reached the goal in {self.steps:,} steps; {where}"
         return f"goal not reached within {self.max_steps:,} steps; {where}"
 
     def to_json(self) -> dict[str, Any]:
+        """The scalar fields as a JSON-ready dict (no trajectory, visit counts or mask)."""
         return {
             "steps": self.steps,
             "reached": self.reached,
@@ -123,9 +125,11 @@ class TrialSet:
         return int(spent.sum())
 
     def summary(self) -> TrialSummary:
+        """Statistics of the steps over the trials that reached X_G (:func:`summarize`)."""
         return summarize(self.steps, self.reached)
 
     def records(self) -> list[dict[str, Any]]:
+        """One dict per trial: offset, steps (None if not reached), reached, visited."""
         return [
             {
                 "offset": int(o),
@@ -137,6 +141,11 @@ class TrialSet:
         ]
 
     def to_json(self) -> dict[str, Any]:
+        """The study as ``{"trials": records(), "summary": {...}, ...}``.
+
+        Also holds the world, source, spacing, budget, ``n``, ``complete``, ``executed_steps``,
+        ``coalesced`` and every key of ``extra``.
+        """
         return {
             "trials": self.records(),
             "summary": self.summary().to_json(),

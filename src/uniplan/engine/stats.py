@@ -55,6 +55,7 @@ class TrialSummary:
     censored: bool = False
 
     def to_json(self) -> dict[str, Any]:
+        """Every field as a JSON-ready dict (``quantiles`` as a nested dict)."""
         return asdict(self)
 
     def __str__(self) -> str:

@@ -84,6 +84,7 @@ class PlanarPlan:
 
     @property
     def name(self) -> str:
+        """A label ``"kind(source@offset)"``, e.g. ``"scale-free(pi@0)"``."""
         return f"{self.kind}({_source_name(self.source)}@{self.offset})"
 
     def params(self) -> dict:
@@ -124,6 +125,7 @@ class ScaleFreePlan(PlanarPlan):
         return segment_table(self.w, max(1, max_steps))
 
     def params(self) -> dict:
+        """JSON-ready parameters of the plan, including w."""
         return {**super().params(), "w": self.w}
 
 
@@ -142,17 +144,21 @@ class FixedStepPlan(PlanarPlan):
         object.__setattr__(self, "s", _check_length(self.s, "s"))
 
     def unit_step(self, world) -> float:
+        """The step s: as given, else s0 / 32 (s0 defaulting to half the box width)."""
         if self.s is not None:
             return self.s
         return super().unit_step(world) / 32
 
     def exponent(self, n: int) -> int:
+        """Step exponent of stage n: always 0 (one resolution)."""
         return 0
 
     def schedule(self, max_steps: int) -> tuple[np.ndarray, np.ndarray]:
+        """(first stage, exponent) of the single segment: stage 1, exponent 0."""
         return np.ones(1, dtype=np.int64), np.zeros(1, dtype=np.int64)
 
     def params(self) -> dict:
+        """JSON-ready parameters of the plan, including s."""
         return {**super().params(), "s": self.s}
 
 

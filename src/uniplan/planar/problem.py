@@ -81,6 +81,7 @@ class PlanarProblem:
         return dx * dx + dy * dy < self.goal_radius**2 and self.world.is_free(point)
 
     def to_json(self) -> dict:
+        """The world's name, x_I, x_G, r and the collision mode as a JSON-ready dict."""
         return {
             "world": self.world.name,
             "start": list(self.start),

@@ -45,6 +45,7 @@ class PlanarRunResult:
     step_sizes: np.ndarray | None = field(default=None, repr=False, compare=False)
 
     def summary(self) -> str:
+        """One line: steps to X_G and positions visited, or steps taken and why the run stopped."""
         if self.reached:
             return (
                 f"{self.plan}: reached the goal in {self.steps:,} steps ({self.visited:,} visited)"
@@ -52,6 +53,7 @@ class PlanarRunResult:
         return f"{self.plan}: not reached after {self.steps_taken:,} steps ({self.outcome.value})"
 
     def to_json(self) -> dict:
+        """The scalar fields as a JSON-ready dict (no arrays; depth and unit as ``lattice_*``)."""
         return {
             "steps": self.steps,
             "reached": self.reached,

@@ -109,6 +109,7 @@ class ActionMap:
             )
 
     def to_json(self) -> list[int]:
+        """The lookup table as a list: entry d is c(d)."""
         return self._lut.tolist()
 
     def __eq__(self, other: object) -> bool:

@@ -64,14 +64,17 @@ class RichPlan:
 
     @property
     def source(self) -> Any:
+        """The digit source alpha."""
         return self._source
 
     @property
     def source_name(self) -> str:
+        """The canonical name of the digit source."""
         return source_name(self._source)
 
     @property
     def offset(self) -> int:
+        """Position of the digit giving the first action u_1."""
         return self._offset
 
     @property
@@ -100,6 +103,7 @@ class RichPlan:
         return digits if amap.is_identity else amap.apply(digits)
 
     def to_json(self) -> dict[str, Any]:
+        """The plan as ``{"plan": "rich", "source", "offset", "action_map"}``."""
         amap = None if self._action_map is None else self._action_map.to_json()
         return {
             "plan": "rich",

@@ -31,6 +31,8 @@ __all__ = ["RunOutcome", "StudyRun", "run_study"]
 
 
 class RunOutcome(enum.Enum):
+    """How a ``run_study`` call ended: every trial stored, or interrupted (resumable)."""
+
     COMPLETE = "complete"
     INTERRUPTED = "interrupted"
 
@@ -50,6 +52,7 @@ class StudyRun:
     executor: str
 
     def summary(self) -> str:
+        """One line: outcome, trials stored of the total, trials computed now, speed and the db."""
         rate = self.steps_executed / self.seconds if self.seconds > 0 else 0.0
         state = "complete" if self.outcome is RunOutcome.COMPLETE else "interrupted"
         return (
@@ -59,6 +62,7 @@ class StudyRun:
         )
 
     def to_json(self) -> dict[str, Any]:
+        """Every field as a JSON-ready dict (``outcome`` as its string value)."""
         return {**dataclasses.asdict(self), "outcome": self.outcome.value}
 
 

@@ -55,6 +55,7 @@ class OmplSection:
 
     @property
     def ran(self) -> bool:
+        """Whether the OMPL comparison ran (``table`` holds its results)."""
         return self.table is not None
 
 

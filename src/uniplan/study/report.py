@@ -68,6 +68,8 @@ class StudyResult:
 
 @dataclass(frozen=True)
 class ReportPaths:
+    """The files of a written report; ``trials_csv`` is None unless per-trial tables were given."""
+
     folder: Path
     html: Path
     markdown: Path
@@ -75,6 +77,7 @@ class ReportPaths:
     trials_csv: Path | None
 
     def to_json(self) -> dict[str, str]:
+        """The paths as strings, omitting ``trials_csv`` if None."""
         return {k: str(v) for k, v in self.__dict__.items() if v is not None}
 
 

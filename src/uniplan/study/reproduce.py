@@ -47,9 +47,11 @@ class Reproduction:
 
     @property
     def complete(self) -> bool:
+        """True if every study's run stored all of its trials."""
         return all(r.outcome is RunOutcome.COMPLETE for r in self.runs)
 
     def summary(self) -> str:
+        """One line: where the report was written, or how to resume an interrupted run."""
         r = self.report
         if not self.complete:
             return (
@@ -62,6 +64,7 @@ class Reproduction:
         )
 
     def to_json(self) -> dict[str, Any]:
+        """A JSON-ready dict: complete, quick, seconds, each study's run, report and OMPL paths."""
         return {
             "complete": self.complete,
             "quick": self.quick,

@@ -113,6 +113,7 @@ class Condition:
 
     @property
     def key(self) -> str:
+        """The store key ``"world|source|plan"`` (world name, source, plan label)."""
         return f"{self.world.name}|{self.source}|{self.plan.label}"
 
 
@@ -179,10 +180,12 @@ class StudySpec:
 
     @property
     def spec_hash(self) -> str:
+        """First 16 hex digits of the SHA-256 of :meth:`identity` as canonical JSON."""
         text = json.dumps(self.identity(), sort_keys=True, separators=(",", ":"))
         return hashlib.sha256(text.encode()).hexdigest()[:16]
 
     def to_json(self) -> dict[str, Any]:
+        """The spec as a JSON-ready dict: :meth:`identity`, ``spec_hash`` and the other fields."""
         return {
             "name": self.name,
             "title": self.title,

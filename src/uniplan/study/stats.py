@@ -51,6 +51,7 @@ class ConditionStats:
         return self.n_reached < self.n
 
     def to_json(self) -> dict[str, Any]:
+        """Every field as a JSON-ready dict, plus ``censored``."""
         return {**self.__dict__, "censored": self.censored}
 
 

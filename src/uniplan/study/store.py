@@ -153,10 +153,12 @@ class ResultStore:
 
     # ------------------------------------------------------------------ reading
     def done_trials(self, condition: int) -> set[int]:
+        """The trial numbers already stored for condition index ``condition``."""
         cur = self._db.execute("SELECT trial FROM trials WHERE condition=?", (condition,))
         return {t for (t,) in cur}
 
     def count(self) -> int:
+        """The number of trial rows stored, over all conditions."""
         return self._db.execute("SELECT COUNT(*) FROM trials").fetchone()[0]
 
     def rows(self, condition: int | None = None) -> list[TrialRow]:
@@ -199,6 +201,10 @@ class ResultStore:
 
     # ------------------------------------------------------------------ export
     def export_csv(self, path: str | Path) -> Path:
+        """Write :meth:`table` as CSV (steps empty where not reached); return the path.
+
+        Parent folders are created as needed.
+        """
         path = Path(path)
         path.parent.mkdir(parents=True, exist_ok=True)
         with path.open("w", newline="") as fh:
@@ -209,6 +215,13 @@ class ResultStore:
         return path
 
     def export_parquet(self, path: str | Path) -> Path:
+        """Write :meth:`table` as Parquet, the spec's JSON in its metadata; return the path.
+
+        Raises
+        ------
+        InputError
+            If pyarrow is not installed.
+        """
         try:
             import pyarrow as pa
             import pyarrow.parquet as pq
@@ -239,6 +252,7 @@ class ResultStore:
         return path
 
     def close(self) -> None:
+        """Close the SQLite connection."""
         self._db.close()
 
     def __enter__(self) -> ResultStore:

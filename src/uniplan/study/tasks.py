@@ -47,6 +47,7 @@ class Task:
 
     @property
     def key(self) -> str:
+        """A unique task name, ``"uniplan-task-<condition>-<first trial>-<n trials>"``."""
         return f"uniplan-task-{self.condition}-{self.trials[0]}-{len(self.trials)}"
 
 
