@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -98,8 +99,24 @@ def test_bad_text_map_names_file_and_line(tmp_path):
 
 
 def test_info_of_a_planar_world():
-    planar = pytest.importorskip("uniplan.planar")
-    if not hasattr(planar, "load_planar_world"):
-        pytest.skip("uniplan.planar.load_planar_world not available")
     info = _json(runner.invoke(app, ["world", "info", "discs:n=3:seed=1", "--json"]))
     assert info["kind"] == "planar" and len(info["discs"]) == 3 and info["n_obstacles"] == 3
+    assert (info["start"], info["goal"], info["goal_radius"]) == ([0.05, 0.95], [0.9, 0.1], 0.05)
+    moved = ["world", "info", "discs:n=3:seed=1", "--start", "0.2,0.3", "--goal", "0.6,0.4"]
+    info = _json(runner.invoke(app, [*moved, "--json"]))
+    assert (info["start"], info["goal"]) == ([0.2, 0.3], [0.6, 0.4])
+
+
+def test_show_a_planar_world(tmp_path):
+    out = tmp_path / "discs.png"
+    args = ["world", "show", "discs:n=5:seed=1", "--start", "0.1,0.1", "--out", str(out)]
+    info = _json(runner.invoke(app, [*args, "--json"]))
+    assert info["path"] == str(out) and info["start"] == [0.1, 0.1]
+    from PIL import Image
+
+    with Image.open(out) as image:
+        assert image.size[0] > 300 and image.size[1] > 300
+        pixels = np.asarray(image.convert("RGB"))
+    assert (np.abs(pixels.astype(int) - [214, 39, 40]).sum(axis=2) < 60).any()  # start: red
+    bad = runner.invoke(app, ["world", "show", "discs:n=5:seed=1", "--start", "5,5"])
+    assert bad.exit_code == 2 and bad.stderr.startswith("error: start (5.0, 5.0)")

@@ -27,11 +27,15 @@ WorldArg = Annotated[
     ),
 ]
 StartOption = Annotated[
-    str | None, typer.Option("--start", help="Start cell x,y (default: the map's S mark).")
-]
+    str | None,
+    typer.Option("--start", help="Start x,y: a cell, or a point of a planar world "
+                 "(default: the map's S mark or the world's start)."),
+]  # fmt: skip
 GoalOption = Annotated[
-    str | None, typer.Option("--goal", help="Goal cell x,y (default: the map's G marks).")
-]
+    str | None,
+    typer.Option("--goal", help="Goal x,y: a cell, or a point of a planar world "
+                 "(default: the map's G marks or the world's goal)."),
+]  # fmt: skip
 
 
 _FILE_SUFFIXES = (".map", ".txt", ".png", ".gif", ".bmp", ".json", ".toml")
@@ -69,9 +73,19 @@ def _grid_info(world: Any, start: str | None, goal: str | None) -> dict[str, Any
     return info
 
 
-def _planar_info(world: Any) -> dict[str, Any]:
+def _planar_problem(world: Any, start: str | None, goal: str | None):
+    """x_I and the goal ball (options first, then the world's defaults), validated."""
+    from uniplan.cli._planar import _problem
+
+    return _problem(world, start, goal, None, "endpoint")
+
+
+def _planar_info(world: Any, start: str | None, goal: str | None) -> dict[str, Any]:
     info = {"name": getattr(world, "name", ""), "kind": "planar"}
     info.update(world.to_dict())
+    problem = _planar_problem(world, start, goal)
+    info.update(start=list(problem.start), goal=list(problem.goal))
+    info.update(goal_radius=problem.goal_radius)
     info.update(width=world.width, height=world.height, n_obstacles=world.n_obstacles)
     return info
 
@@ -108,7 +122,7 @@ def info_cmd(
     reachable and the shortest path length.
     """
     loaded, discrete = _load(world)
-    info = _grid_info(loaded, start, goal) if discrete else _planar_info(loaded)
+    info = _grid_info(loaded, start, goal) if discrete else _planar_info(loaded, start, goal)
     if as_json:
         print_json(info)
     else:
@@ -123,19 +137,10 @@ def _render(loaded: Any, discrete: bool, out: Path, start, goal, title: str | No
         fig = plot_world(loaded, start_cell, goal_cells, title=title, out=out)
         close(fig)
         return
-    try:
-        from uniplan.figures.planar import plot_world as plot_planar
-    except ImportError:
-        from uniplan.errors import InputError
+    from uniplan.figures.planar import plot_world as plot_planar
 
-        raise InputError(
-            f"{loaded.name}: drawing planar worlds needs uniplan.figures.planar.plot_world"
-        ) from None
-    import matplotlib.pyplot as plt
-
-    fig = plot_planar(loaded, title=title)
-    fig.savefig(out, dpi=150, bbox_inches="tight")
-    plt.close(fig)
+    problem = _planar_problem(loaded, start, goal)
+    plot_planar(loaded, problem.start, problem.goal, problem.goal_radius, title=title, out=out)
 
 
 @world_app.command("show")
@@ -159,7 +164,7 @@ def show_cmd(
     out = out or Path(f"{_slug(loaded.name) or 'world'}.png")
     if out.suffix.lower() != ".png":
         raise InputError(f"--out {out}: expected a .png file name")
-    info = _grid_info(loaded, start, goal) if discrete else _planar_info(loaded)
+    info = _grid_info(loaded, start, goal) if discrete else _planar_info(loaded, start, goal)
     try:
         _render(loaded, discrete, out, start, goal, title)
     except OSError as exc:

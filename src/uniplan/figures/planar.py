@@ -15,7 +15,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.colors import BoundaryNorm
 from matplotlib.patches import Circle, Polygon, Rectangle
 
-__all__ = ["draw_world", "plot_planar_run", "plot_trial_histogram"]
+__all__ = ["draw_world", "plot_planar_run", "plot_trial_histogram", "plot_world"]
 
 
 def draw_world(ax, world, goal=None, goal_radius=None, start=None) -> None:
@@ -40,6 +40,20 @@ def draw_world(ax, world, goal=None, goal_radius=None, start=None) -> None:
     ax.set_aspect("equal")
     ax.set_xticks([])
     ax.set_yticks([])
+    for spine in ax.spines.values():  # the box itself is the frame
+        spine.set_visible(False)
+
+
+def plot_world(world, start=None, goal=None, goal_radius=None, title=None, out=None):
+    """A planar world alone: box, obstacles, goal ball X_G (green), start x_I (red).
+
+    Returns the figure (closed after saving if ``out`` is given).
+    """
+    fig, ax = plt.subplots(figsize=(5, 5))
+    draw_world(ax, world, goal, goal_radius, start)
+    if title:
+        ax.set_title(title, fontsize=9)
+    return _finish(fig, out)
 
 
 def plot_planar_run(problem, result, title: str | None = None, out=None, ax=None):
