@@ -49,7 +49,10 @@ def run_cmd(
     ] = None,
     scheduler: SchedulerOption = None,
     workers: Annotated[int, typer.Option("--workers", min=1, help="Local processes.")] = 1,
-    quick: Annotated[bool, typer.Option("--quick", help="Use the spec's [quick] table.")] = False,
+    quick: Annotated[
+        bool,
+        typer.Option("--quick", help="Use the spec's \\[quick] table (default: 50 trials)."),
+    ] = False,
     no_progress: NoProgress = False,
     as_json: JsonOption = False,
 ) -> None:
