@@ -60,6 +60,30 @@ def test_summary_statistics():
     assert none.n_reached == 0 and none.mean is None and "0 of 1" in str(none)
 
 
+def test_summary_clusters_trials_that_hit_at_one_digit_position():
+    """Trials that merged (same hit position) are one cluster: a wider, honest interval."""
+    rng = np.random.default_rng(3)
+    steps = rng.integers(100, 10_000, 40)
+    offsets = np.arange(40) * 10
+    hits = offsets + steps
+    hits[:30] = hits[0]  # 30 trials merged into one walk
+    steps[:30] = hits[0] - offsets[:30]
+    reached = np.ones(40, bool)
+    plain = summarize(steps, reached)
+    clustered = summarize(steps, reached, hits=hits)
+    assert (plain.ci_clusters, clustered.ci_clusters) == (None, 11)
+    assert plain.mean == clustered.mean
+    assert clustered.ci_high - clustered.ci_low > plain.ci_high - plain.ci_low
+    assert "over 11 hit positions" in str(clustered) and "95% CI" in str(clustered)
+
+
+def test_trial_set_summary_uses_hit_positions(problem, source):
+    ts = trials(problem, source, n=30, spacing=1, max_steps=10_000)
+    summary = ts.summary()
+    hit = (ts.offsets + ts.steps)[ts.reached]
+    assert summary.ci_clusters == np.unique(hit).size < ts.reached.sum()
+
+
 def test_trial_set_outputs(problem, source, tmp_path):
     ts = trials(problem, source, n=6, spacing=100, max_steps=3)
     data = ts.to_json()

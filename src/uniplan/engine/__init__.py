@@ -3,7 +3,7 @@
 from uniplan.engine._common import DEFAULT_MAX_STEPS
 from uniplan.engine.results import Outcome, RunResult, TrialSet
 from uniplan.engine.run import run
-from uniplan.engine.stats import TrialSummary, summarize
+from uniplan.engine.stats import TrialSummary, bootstrap_ci, summarize
 from uniplan.engine.trials import TrialsInterrupted, trials
 
 __all__ = [
@@ -13,6 +13,7 @@ __all__ = [
     "TrialSet",
     "TrialSummary",
     "TrialsInterrupted",
+    "bootstrap_ci",
     "run",
     "summarize",
     "trials",

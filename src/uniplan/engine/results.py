@@ -125,8 +125,9 @@ class TrialSet:
         return int(spent.sum())
 
     def summary(self) -> TrialSummary:
-        """Statistics of the steps over the trials that reached X_G (:func:`summarize`)."""
-        return summarize(self.steps, self.reached)
+        """Statistics of the steps over the trials that reached X_G (:func:`summarize`),
+        with the confidence interval clustered by hit position ``offset + steps``."""
+        return summarize(self.steps, self.reached, hits=self.offsets + self.steps)
 
     def records(self) -> list[dict[str, Any]]:
         """One dict per trial: offset, steps (None if not reached), reached, visited."""

@@ -5,6 +5,12 @@ quantiles and a percentile-bootstrap confidence interval of the mean (fixed seed
 a summary is reproducible). Statistics are over the trials that reached the goal;
 trials stopped by the budget are counted in ``n - n_reached`` and make the mean a
 lower bound (``censored``).
+
+Trials of one study are not independent: walks started at nearby offsets often come to
+stand on the same state at the same digit position and are one walk from then on, so
+they reach X_G at the same digit position ``offset + steps``. Given those hit positions
+the interval is a *cluster* bootstrap (whole clusters of trials sharing a hit position
+are resampled); with every cluster of size one it is the ordinary bootstrap.
 """
 
 from __future__ import annotations
@@ -14,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["QUANTILES", "TrialSummary", "summarize"]
+__all__ = ["QUANTILES", "TrialSummary", "bootstrap_ci", "summarize"]
 
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 BOOTSTRAP_RESAMPLES = 10_000
@@ -36,6 +42,8 @@ class TrialSummary:
         interpolation), over the reached trials.
     ci_low, ci_high : float or None
         Percentile bootstrap confidence interval of the mean at level ``ci_level``.
+    ci_clusters : int or None
+        Number of clusters resampled (distinct hit positions; None: ordinary bootstrap).
     censored : bool
         True when some trials did not reach the goal (the mean is then a lower bound).
     """
@@ -53,6 +61,7 @@ class TrialSummary:
     bootstrap_resamples: int = BOOTSTRAP_RESAMPLES
     bootstrap_seed: int = BOOTSTRAP_SEED
     censored: bool = False
+    ci_clusters: int | None = None
 
     def to_json(self) -> dict[str, Any]:
         """Every field as a JSON-ready dict (``quantiles`` as a nested dict)."""
@@ -61,23 +70,58 @@ class TrialSummary:
     def __str__(self) -> str:
         if self.n_reached == 0:
             return f"0 of {self.n} trials reached the goal"
+        over = "" if self.ci_clusters is None else f" over {self.ci_clusters:,} hit positions"
         text = (
             f"{self.n_reached} of {self.n} trials reached the goal; steps mean "
-            f"{self.mean:,.1f} (95% CI {self.ci_low:,.1f}..{self.ci_high:,.1f}), "
-            f"median {self.median:,.1f}, min {self.min:,}, max {self.max:,}"
+            f"{self.mean:,.1f} ({self.ci_level:.0%} CI {self.ci_low:,.1f}..{self.ci_high:,.1f}"
+            f"{over}), median {self.median:,.1f}, min {self.min:,}, max {self.max:,}"
         )
         return text + (" (censored: mean is a lower bound)" if self.censored else "")
 
 
-def _bootstrap_mean_ci(values: np.ndarray, level: float, resamples: int, seed: int):
+def bootstrap_ci(
+    values: np.ndarray,
+    clusters: np.ndarray | None = None,
+    level: float = 0.95,
+    n_boot: int = BOOTSTRAP_RESAMPLES,
+    seed: int = BOOTSTRAP_SEED,
+) -> tuple[float, float]:
+    """Percentile (cluster) bootstrap interval of the mean, deterministic for a seed.
+
+    Parameters
+    ----------
+    values : array of float
+        The observations (e.g. steps of the reached trials).
+    clusters : array, optional
+        ``clusters[i]`` labels the cluster of ``values[i]`` (default: each value its own).
+        Whole clusters are resampled; a resample's mean is its sum over its count.
+    level, n_boot, seed : float, int, int
+        Confidence level, number of resamples and seed of the resampling.
+
+    Returns
+    -------
+    (low, high) : tuple of float
+        NaN for no values; the mean twice for a single cluster.
+    """
+    values = np.asarray(values, dtype=np.float64)
+    if values.size == 0:
+        return float("nan"), float("nan")
+    if clusters is None:
+        clusters = np.arange(values.size)
+    _, label = np.unique(np.asarray(clusters), return_inverse=True)
+    sums = np.bincount(label, weights=values)
+    counts = np.bincount(label).astype(np.float64)
+    k = sums.size
+    if k == 1:
+        mean = float(values.mean())
+        return mean, mean
     rng = np.random.default_rng(seed)
-    n = values.size
-    means = np.empty(resamples)
-    block = max(1, 2_000_000 // max(n, 1))
-    for lo in range(0, resamples, block):
-        hi = min(resamples, lo + block)
-        idx = rng.integers(0, n, size=(hi - lo, n))
-        means[lo:hi] = values[idx].mean(axis=1)
+    means = np.empty(n_boot)
+    block = max(1, 2_000_000 // k)  # resamples per chunk: memory stays small
+    for lo in range(0, n_boot, block):
+        hi = min(n_boot, lo + block)
+        idx = rng.integers(0, k, size=(hi - lo, k))
+        means[lo:hi] = sums[idx].sum(axis=1) / counts[idx].sum(axis=1)
     alpha = (1.0 - level) / 2.0
     low, high = np.quantile(means, [alpha, 1.0 - alpha])
     return float(low), float(high)
@@ -89,8 +133,13 @@ def summarize(
     level: float = 0.95,
     resamples: int = BOOTSTRAP_RESAMPLES,
     seed: int = BOOTSTRAP_SEED,
+    hits: np.ndarray | None = None,
 ) -> TrialSummary:
-    """The :class:`TrialSummary` of per-trial ``steps`` (ignored where not ``reached``)."""
+    """The :class:`TrialSummary` of per-trial ``steps`` (ignored where not ``reached``).
+
+    ``hits`` (optional, per trial): the digit position ``offset + steps`` at which each
+    trial reached X_G; trials sharing one are a cluster of the bootstrap (see above).
+    """
     steps = np.asarray(steps, dtype=np.int64)
     reached = np.asarray(reached, dtype=bool)
     n = int(steps.size)
@@ -111,7 +160,8 @@ def summarize(
         )
     qs = np.quantile(done, QUANTILES)
     quantiles = {f"q{round(q * 100):02d}": float(v) for q, v in zip(QUANTILES, qs, strict=True)}
-    low, high = _bootstrap_mean_ci(done, level, resamples, seed)
+    clusters = None if hits is None else np.asarray(hits, dtype=np.int64)[reached]
+    low, high = bootstrap_ci(done, clusters, level, resamples, seed)
     return TrialSummary(
         n=n,
         n_reached=k,
@@ -126,4 +176,5 @@ def summarize(
         bootstrap_resamples=resamples,
         bootstrap_seed=seed,
         censored=k < n,
+        ci_clusters=None if clusters is None else int(np.unique(clusters).size),
     )

@@ -20,9 +20,13 @@ from typing import Any
 
 import numpy as np
 
+from uniplan.engine.stats import bootstrap_ci
 from uniplan.study.store import ResultStore
 
 __all__ = ["Comparison", "ConditionStats", "bootstrap_ci", "compare", "condition_stats"]
+
+STUDY_RESAMPLES, STUDY_SEED = 2000, 0
+"""Resamples and seed of the reports' intervals (kept: stored reports stay reproducible)."""
 
 
 @dataclass(frozen=True)
@@ -76,41 +80,6 @@ class Comparison:
         return "supported" if a_below else ("contradicted" if a_above else "inconclusive")
 
 
-def bootstrap_ci(
-    values: np.ndarray,
-    clusters: np.ndarray | None = None,
-    level: float = 0.95,
-    n_boot: int = 2000,
-    seed: int = 0,
-) -> tuple[float, float]:
-    """Percentile (cluster) bootstrap interval of the mean, deterministic for a seed.
-
-    ``clusters[i]`` labels the cluster of ``values[i]`` (default: every value its own);
-    whole clusters are resampled and the mean is sum / count of the resample.
-    """
-    values = np.asarray(values, dtype=np.float64)
-    if values.size == 0:
-        return float("nan"), float("nan")
-    if clusters is None:
-        clusters = np.arange(values.size)
-    _, label = np.unique(np.asarray(clusters), return_inverse=True)
-    sums = np.bincount(label, weights=values)
-    counts = np.bincount(label).astype(np.float64)
-    k_clusters = sums.size
-    if k_clusters == 1:
-        mean = float(values.mean())
-        return mean, mean
-    rng = np.random.default_rng(seed)
-    means = np.empty(n_boot)
-    for k in range(0, n_boot, 250):  # chunks keep memory small for 1000-trial studies
-        m = min(250, n_boot - k)
-        idx = rng.integers(0, k_clusters, size=(m, k_clusters))
-        means[k : k + m] = sums[idx].sum(axis=1) / counts[idx].sum(axis=1)
-    alpha = (1.0 - level) / 2.0
-    lo, hi = np.quantile(means, [alpha, 1.0 - alpha])
-    return float(lo), float(hi)
-
-
 def condition_stats(store: ResultStore) -> list[ConditionStats]:
     """Statistics of every condition of the store's study that has stored trials."""
     spec = store.spec
@@ -122,7 +91,7 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
         steps = np.array([r.steps if r.reached else spec.max_steps for r in rows], float)
         # a trial's cluster: its hit digit position (unreached trials: each its own)
         hits = np.array([r.offset + r.steps if r.reached else -r.trial for r in rows])
-        lo, hi = bootstrap_ci(steps, hits)
+        lo, hi = bootstrap_ci(steps, hits, n_boot=STUDY_RESAMPLES, seed=STUDY_SEED)
         out.append(
             ConditionStats(
                 study=spec.name,
