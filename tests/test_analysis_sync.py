@@ -154,8 +154,7 @@ def test_real_movingai_maps(movingai_dir, name):
 
     world = GridWorld.from_movingai(movingai_dir / name)
     _labels, count = world.components()
-    if count > 1:
-        pytest.skip(f"{name} has {count} components")
+    assert count == 1  # these maps are connected: a synchronizing word exists
     for method in ("chase", "greedy"):
         result = synchronizing_word(world, method)
         assert result.verified

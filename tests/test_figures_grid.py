@@ -5,11 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+import uniplan.figures.grid as grid
 from uniplan.errors import InputError
 from uniplan.problem import Problem
 from uniplan.worlds import GridWorld, apply_actions, load_world
-
-grid = pytest.importorskip("uniplan.figures.grid")
 
 
 @pytest.fixture
@@ -52,9 +51,10 @@ def test_path_segments_are_distinct_moves(small):
 
 
 def test_plot_run_with_a_real_run_result(tmp_path):
-    engine = pytest.importorskip("uniplan.engine")
-    plans = pytest.importorskip("uniplan.plans")
-    digits = pytest.importorskip("uniplan.digits")
+    import uniplan.digits as digits
+    import uniplan.engine as engine
+    import uniplan.plans as plans
+
     problem = Problem(load_world("maze:4x4:seed=1"))
     plan = plans.RichPlan(digits.get_source("random", seed=3), 0)
     result = engine.run(problem, plan, 100_000, record_trajectory=True, record_visits=True)
@@ -114,7 +114,8 @@ def test_animated_gif(small, tmp_path):
 
 
 def test_figures_accept_a_real_trial_set(tmp_path):
-    engine = pytest.importorskip("uniplan.engine")
+    import uniplan.engine as engine
+
     problem = Problem(load_world("maze:3x3:seed=1"))
     pi = engine.trials(problem, "pi", n=6, spacing=1000, max_steps=50)
     rnd = engine.trials(problem, "random", n=6, spacing=1000, max_steps=100_000)

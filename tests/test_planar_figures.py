@@ -36,7 +36,8 @@ def problem():
 
 
 def test_plot_run(tmp_path):
-    figures = pytest.importorskip("uniplan.figures.planar")
+    import uniplan.figures.planar as figures
+
     result = run_planar(problem(), ScaleFreePlan(Digits(1)), 50_000, record_trajectory=True)
     out = tmp_path / "run.png"
     fig = figures.plot_planar_run(problem(), result, title="t", out=out)
@@ -46,7 +47,8 @@ def test_plot_run(tmp_path):
 
 
 def test_plot_histogram(tmp_path):
-    figures = pytest.importorskip("uniplan.figures.planar")
+    import uniplan.figures.planar as figures
+
     sets = {
         "scale-free": planar_trials(
             problem(), ScaleFreePlan(Digits(2)), n=8, spacing=1000, max_steps=50_000

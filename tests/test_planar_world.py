@@ -140,6 +140,7 @@ def test_random_discs_keep_start_free():
 
 
 def test_load_world_delegates():
-    worlds = pytest.importorskip("uniplan.worlds")
+    import uniplan.worlds as worlds
+
     world = worlds.load_world("discs:n=4:seed=2")
     assert isinstance(world, PlanarWorld) and len(world.discs) == 4

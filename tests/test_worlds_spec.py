@@ -54,7 +54,8 @@ def test_unknown_kind_names_the_kind():
 
 
 def test_planar_specs_and_files_are_delegated(tmp_path):
-    planar = pytest.importorskip("uniplan.planar")
+    import uniplan.planar as planar
+
     if not hasattr(planar, "load_planar_world"):
         pytest.skip("uniplan.planar.load_planar_world not available")
     world = load_world("discs:n=3:seed=1")
