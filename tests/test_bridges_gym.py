@@ -30,8 +30,10 @@ def test_grid_env_passes_check_env(render_mode):
 @pytest.mark.filterwarnings("ignore::UserWarning")
 def test_grid_env_from_spec_and_module_syntax():
     env = gym.make("uniplan.bridges.gym_env:uniplan/Grid-v0", world="maze:7x7:seed=3")
-    check_env(env.unwrapped)
+    check_env(env.unwrapped)  # raises on any API violation
+    assert env.unwrapped.world.name == "maze:7x7:seed=3"
     gym_env.register_envs()  # idempotent
+    assert gym.spec("uniplan/Grid-v0").entry_point == env.spec.entry_point
 
 
 def test_grid_env_dynamics_match_the_world_table():
