@@ -58,6 +58,11 @@ class SourceReader:
         return self.source.packed(position, count, base=self.base)
 
 
+LEAD = 64
+"""Digits at the start of a sequence that :class:`DigitWindow` reads plainly (and the
+buffer offset where packed digits begin: a multiple of 8 keeps word stores aligned)."""
+
+
 class DigitWindow:
     """Digits [w0, w0 + length) of a study, in one reused buffer.
 
@@ -78,8 +83,8 @@ class DigitWindow:
         import time
 
         began = time.perf_counter()
-        # room for the packed path's word-aligned writes: up to 7 digits each side
-        need = -(-(length + 16) // 8) * 8
+        # room for the packed path: LEAD digits before, word-aligned writes after
+        need = LEAD + -(-(length + 16) // 8) * 8
         if self._buffer.size < need:
             self._buffer = np.empty(need, dtype=np.uint8)
         digits = self._fill_packed(w0, length) if self.packed else self._fill(w0, length)
@@ -100,31 +105,45 @@ class DigitWindow:
         return self._buffer[:filled]
 
     def _fill_packed(self, w0: int, length: int) -> np.ndarray:
-        """Unpack whole bytes of the window's bits with one word store per byte.
+        """Unpack the window's bits into the buffer; the first LEAD digits of the
+        sequence are read plainly (a constant's integer part has no bits in the cache,
+        so a packed read starting there would copy the whole window)."""
+        lead = min(length, LEAD - w0) if w0 < LEAD else 0
+        start = LEAD
+        if lead < length:
+            start, got = self._spread(w0 + lead, length - lead, LEAD)
+        else:
+            got = 0
+        if lead:
+            self._buffer[start - lead : start] = self.read(w0, lead)
+        return self._buffer[start - lead : start + got]
 
-        Byte j of the packed bits covering the window goes to buffer bytes
-        [j * per, (j + 1) * per), per = 8 / k digits a byte, so every store is aligned;
-        the window's digits then start ``skip`` digits into the buffer.
+    def _spread(self, w0: int, length: int, at: int) -> tuple[int, int]:
+        """Unpack digits [w0, w0 + length) into the buffer from index ``at`` (a multiple
+        of 8) on, with one word store per byte of bits.
+
+        Byte j of the packed bits covering them goes to buffer bytes
+        [at + j * per, at + (j + 1) * per), per = 8 / k digits a byte, so every store is
+        aligned. Returns ``(start, count)``: the digits are ``buffer[start:start+count]``.
         """
         from uniplan.digits.radix import byte_spread_table
         from uniplan.engine._kernels import spread_bytes
 
         bits = self.packed(w0, length)
         k = bits.bits_per_digit
+        if bits.bit_offset % k:  # digits not on k-bit boundaries: the generic unpacking
+            self._buffer[at : at + bits.count] = bits.unpack()
+            return at, bits.count
         per = 8 // k
-        first = bits.bit_offset // k  # k divides 8, so the offset is whole digits
-        byte0, skip = divmod(first, per)
+        byte0, skip = divmod(bits.bit_offset // k, per)
         n_bytes = -(-(skip + bits.count) // per)
         chunk = bits.data[byte0 : byte0 + n_bytes]
-        if bits.bit_offset % k:  # digits not on k-bit boundaries: the generic unpacking
-            self._buffer[: bits.count] = bits.unpack()
-            return self._buffer[: bits.count]
         if k == 8:
-            self._buffer[:n_bytes] = chunk
+            self._buffer[at : at + n_bytes] = chunk
         else:
-            words = self._buffer[: n_bytes * per].view(byte_spread_table(k).dtype)
+            words = self._buffer[at : at + n_bytes * per].view(byte_spread_table(k).dtype)
             spread_bytes(byte_spread_table(k), chunk, words)
-        return self._buffer[skip : skip + bits.count]
+        return at + skip, bits.count
 
 
 def deal_tasks(active: np.ndarray, n_tasks: int) -> np.ndarray:
