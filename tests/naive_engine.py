@@ -4,6 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
+SMALL_GRID = """\
+S..#....
+.#.#.##.
+.#...#..
+.####.#.
+......#G
+"""
+"""An 8x5 text map with walls, S and G: the engine tests' small world."""
+
 
 class ArraySource:
     """A digit source backed by one in-memory array of base-b digits (tests only)."""

@@ -7,7 +7,7 @@ import importlib
 import numpy as np
 import pytest
 
-from naive_engine import ArraySource, naive_run, naive_trials
+from naive_engine import SMALL_GRID, ArraySource, naive_run, naive_trials
 from uniplan.engine import Outcome, _coalesced, _independent, _merging, run, trials
 from uniplan.errors import InputError
 from uniplan.plans import ActionMap, RichPlan
@@ -16,13 +16,7 @@ from uniplan.worlds import Automaton, GridWorld
 
 run_mod = importlib.import_module("uniplan.engine.run")  # the package exports run()
 
-TEXT = """\
-S..#....
-.#.#.##.
-.#...#..
-.####.#.
-......#G
-"""
+TEXT = SMALL_GRID
 
 
 def _grid():

@@ -13,7 +13,7 @@ import importlib
 import numpy as np
 import pytest
 
-from naive_engine import ArraySource, PackedArraySource, naive_run, naive_trials
+from naive_engine import SMALL_GRID, ArraySource, PackedArraySource, naive_run, naive_trials
 from uniplan.digits import get_source
 from uniplan.engine import _independent, _merging, run, trials
 from uniplan.engine._common import DigitWindow, SourceReader
@@ -23,13 +23,7 @@ from uniplan.worlds import Automaton, GridWorld
 
 run_mod = importlib.import_module("uniplan.engine.run")
 
-GRID = """\
-S..#....
-.#.#.##.
-.#...#..
-.####.#.
-......#G
-"""
+GRID = SMALL_GRID
 
 
 class DigitsOnly:
