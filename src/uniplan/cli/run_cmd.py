@@ -413,6 +413,7 @@ def _print_table(result, world: str) -> None:
         ("reached", f"{s.n_reached} of {s.n}"),
         ("mean", fmt(s.mean)),
         (f"{round(100 * s.ci_level)}% CI of mean", f"{fmt(s.ci_low)} .. {fmt(s.ci_high)}"),
+        ("hit positions (CI clusters)", fmt(s.ci_clusters)),
         ("median", fmt(s.median)),
         ("min", fmt(s.min)),
         ("max", fmt(s.max)),
