@@ -369,9 +369,16 @@ def main() -> None:
         f"  digits prepared from the pi cache ({span:,}): {span / prep:10.3g} digits/s = "
         f"{prep:.3f} s, vs {min(best.values()):.3f} s simulating the study in memory"
     )
+    secs, _ = _best(
+        lambda: trials(problem, pi, n=args.n, spacing=args.spacing, coalesce=False), repeat
+    )
+    _row("trials independent (coalesce=False), pi cache, end to end", trial_steps, secs, ref)
     secs, auto = _best(lambda: trials(problem, pi, n=args.n, spacing=args.spacing), repeat)
+    for field in ("steps", "visited"):
+        assert np.array_equal(getattr(auto, field), getattr(ref_study, field)), "default"
     _row(f"trials default (coalesce={auto.coalesced!r}), pi cache, end to end", trial_steps, secs,
          ref)  # fmt: skip
+    print(f"    (executed {auto.executed_steps / trial_steps:.2%} of the trial-steps)")
     for mode, threads in (("merge", 1), ("merge", None), ("sweep", 1)):
         _coalesced_row(problem, mem, args.n, args.spacing, mode, threads, ref_study, ref, repeat)
     dense = max(1, args.spacing // 100)

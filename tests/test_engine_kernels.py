@@ -205,7 +205,8 @@ def test_auto_mode_picks_merging_only_when_trials_can_share_digits():
     auto = {"max_steps": 5000, "coalesce": None}
     assert trials(problem, src, n=20, spacing=50, **auto).coalesced == "merge"
     assert trials(problem, src, n=20, spacing=5000, **auto).coalesced is False
-    assert trials(problem, src, n=20, spacing=50, max_steps=5000).coalesced is False
+    assert trials(problem, src, n=20, spacing=50, max_steps=5000).coalesced == "merge"  # default
+    assert trials(problem, src, n=20, spacing=50, max_steps=5000, coalesce=False).coalesced is False
     with pytest.raises(InputError, match="coalesce"):
         trials(problem, src, n=2, max_steps=10, coalesce="both")
 

@@ -277,7 +277,7 @@ def trials_command(
             help="Merge trials that share digits (exact results either way): auto, none, "
             "merge (multi-threaded) or sweep (one thread).",
         ),
-    ] = Coalesce.none,
+    ] = Coalesce.auto,
     csv: Annotated[Path | None, typer.Option("--csv", help="Write per-trial CSV.")] = None,
     out_json: Annotated[Path | None, typer.Option("--out-json", help="Write JSON.")] = None,
     parquet: Annotated[Path | None, typer.Option("--parquet", help="Write Parquet.")] = None,
@@ -289,7 +289,7 @@ def trials_command(
     if not discrete:
         from uniplan.cli._planar import trials_planar_cli
 
-        if coalesce is not Coalesce.none:
+        if coalesce in (Coalesce.merge, Coalesce.sweep):
             from uniplan.errors import InputError
 
             raise InputError("--coalesce: applies to discrete worlds only (this one is planar)")

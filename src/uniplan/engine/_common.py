@@ -146,12 +146,14 @@ class DigitWindow:
         return at + skip, bits.count
 
 
-def deal_tasks(active: np.ndarray, n_tasks: int) -> np.ndarray:
-    """Deal the active trials round-robin into ``n_tasks`` rows (padded with -1)."""
+def deal_tasks(active: np.ndarray, n_tasks: int, contiguous: bool = False) -> np.ndarray:
+    """Deal the active trials into ``n_tasks`` rows (padded with -1): round-robin, or in
+    ``contiguous`` runs of ``active``'s order (the merging engine keeps a trial and the
+    later trial it may merge into in one task that way)."""
     n_tasks = max(1, min(n_tasks, active.size))
     width = -(-active.size // n_tasks)
     tasks = np.full((n_tasks, width), -1, dtype=np.int64)
     for i in range(n_tasks):
-        part = active[i::n_tasks]
+        part = active[i * width : (i + 1) * width] if contiguous else active[i::n_tasks]
         tasks[i, : part.size] = part
     return tasks

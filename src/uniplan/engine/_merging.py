@@ -16,7 +16,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from uniplan.engine import _merge_kernels
+from uniplan.engine import _kernels, _merge_kernels
 from uniplan.engine._common import CHUNK, DigitWindow, deal_tasks
 from uniplan.engine._compile import CompiledProblem
 from uniplan.engine._independent import MAX_WINDOW, REACHED, RUNNING
@@ -69,6 +69,7 @@ class MergingStudy:
         self.executed = 0
         self._visited = np.zeros(n, dtype=np.int64)
         self.window = DigitWindow(read)
+        self._table = _kernels.absorbing_table(cp.table, cp.goal_row, cp.sh)
         if cp.start_in_goal:
             self.status[:] = REACHED
             self._visited[:] = 1
@@ -95,8 +96,8 @@ class MergingStudy:
             active = active[np.argsort(-self.off[active], kind="stable")]  # latest first
             before = int(pos[active].sum())
             _merge_kernels.advance_merging(
-                cp.table, cp.sh, cp.goal_row, digits, w0, st, self.last, cp.stride,
-                deal_tasks(active, _tasks_for(active.size, self.n_threads)), K, mg,
+                self._table, cp.sh, cp.goal_row, digits, w0, st, self.last, cp.stride,
+                deal_tasks(active, self.n_threads, contiguous=True), K, mg,
             )  # fmt: skip
             self.executed += int(pos[active].sum()) - before
             if on_window is not None:
@@ -127,8 +128,3 @@ class MergingStudy:
             maps = self.last.reshape(self.n, self.cp.stride)[todo, 1:]
             out[todo] = (maps > 0).sum(axis=1)
         return out
-
-
-def _tasks_for(n_active: int, n_threads: int) -> int:
-    """Four tasks per thread, each with at least two trials per slot."""
-    return max(1, min(4 * n_threads, n_active // (2 * _merge_kernels.SLOTS)))

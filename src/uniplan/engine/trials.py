@@ -91,7 +91,7 @@ def trials(
     offsets: Sequence[int] | np.ndarray | None = None,
     threads: int | None = None,
     progress: Progress | None = None,
-    coalesce: bool | str | None = False,
+    coalesce: bool | str | None = None,
 ) -> TrialSet:
     """Run a study: trial i applies the rich plan read from digit ``offsets[i]``.
 
@@ -114,12 +114,12 @@ def trials(
         Called as trials finish.
     coalesce : None, bool or {"merge", "sweep"}
         Merge trials that stand on the same state at the same digit position (exact:
-        identical results, fewer executed steps). ``True``/``"merge"``: in the
-        multi-threaded lockstep kernel, each trial merging into a later one;
-        ``"sweep"``: one thread sweeping the digit positions (merges every pair, best
-        when trials share most digits); ``False`` (default): every trial on its own.
-        ``None``: ``"merge"`` when the trials' digit ranges can overlap and its maps fit
-        in 512 MiB, else ``False``. See docs/engine.md.
+        identical results, fewer executed steps). ``None`` (default): ``"merge"`` when
+        the trials' digit ranges can overlap and its maps fit in 512 MiB, else
+        ``False``. ``True``/``"merge"``: in the multi-threaded lockstep kernel, each
+        trial merging into a later one; ``"sweep"``: one thread sweeping the digit
+        positions (merges every pair, best when trials share most digits); ``False``:
+        every trial on its own. See docs/engine.md.
 
     Returns
     -------
