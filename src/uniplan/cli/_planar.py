@@ -202,11 +202,9 @@ def trials_planar_cli(
 
 
 def _print_summary(world, the_plan, result) -> None:
-    s = result.summary().to_json()
     console = stdout_console()
     console.print(
-        f"{world.name}, {the_plan.kind}, {result.source}: {s['n_reached']}/{s['n']} reached; "
-        f"mean {s['mean']}, min {s['min']}, max {s['max']} steps",
+        f"{world.name}, {the_plan.kind}, {result.source}: {result.summary()}",
         highlight=False,
         soft_wrap=True,
     )
