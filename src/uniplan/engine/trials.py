@@ -118,7 +118,8 @@ def trials(
         the trials' digit ranges can overlap and its maps fit in 512 MiB, else
         ``False``. ``True``/``"merge"``: in the multi-threaded lockstep kernel, each
         trial merging into a later one; ``"sweep"``: one thread sweeping the digit
-        positions (merges every pair, best when trials share most digits); ``False``:
+        positions (merges every pair met, so it executes the fewest steps, but on one
+        thread: slower than "merge" in every case measured); ``False``:
         every trial on its own. See docs/engine.md.
 
     Returns
