@@ -169,6 +169,15 @@ def _paper_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
     return rows
 
 
+TIMING_NOTE = (
+    "Trial-steps: the sum over trials of their steps (the budget for a trial that did not "
+    "reach the goal). With exact coalescing the engine simulates fewer steps than that "
+    "(trials that meet share one walk). Compute seconds include reading the digits and, "
+    "the first time a constant is used at these positions, computing them, which "
+    "dominates a first run."
+)
+
+
 def _timing_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
     rows = []
     for st in studies:
@@ -178,9 +187,9 @@ def _timing_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
             {
                 "study": st.spec.name,
                 "trials": f"{sum(s.n for s in st.stats):,}",
-                "steps executed": f"{t['steps_executed']:,}",
+                "trial-steps": f"{t['steps_executed']:,}",
                 "compute seconds": f"{t['seconds']:.1f}",
-                "M steps/s": f"{rate / 1e6:,.2f}",
+                "M trial-steps/s": f"{rate / 1e6:,.2f}",
             }
         )
     return rows
@@ -225,7 +234,7 @@ def _sections(
     ``extra`` blocks go after the studies, before the compute time.
     """
     tail = [*_study_blocks(studies), *extra, ("h2", "Compute time"),
-            ("table", _timing_rows(studies))]  # fmt: skip
+            ("table", _timing_rows(studies)), ("p", TIMING_NOTE)]  # fmt: skip
     intro = _intro(studies, quick, wall_seconds)
     if title is not None:
         blocks: list[tuple[str, object]] = [
