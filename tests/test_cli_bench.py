@@ -122,3 +122,17 @@ def test_bench_minigrid_figure(tmp_path):
     data = _json(result)
     assert data["figure"] == str(figure) and figure.stat().st_size > 1000
     assert data["envs"][0]["status"] == "ok"
+
+
+def test_bench_conflicting_or_unwritable_options(tmp_path):
+    (tmp_path / "tiny.map").write_text(MAP)
+    (tmp_path / "tiny.scen").write_text(SCEN)
+    for args, message in [
+        (["minigrid", "--env", "MiniGrid-Empty-5x5-v0", "--all"], "--all"),
+        (["movingai", str(tmp_path), "--figure", str(tmp_path / "m.csv")], "--figure"),
+        (["ompl", "--figure", str(tmp_path)], "--figure"),
+    ]:
+        result = runner.invoke(app, ["bench", *args, "--json"])
+        assert result.exit_code == 2, result.output
+        assert message in json.loads(result.stdout)["error"]
+        assert len(result.stderr.splitlines()) == 1 and "Traceback" not in result.output

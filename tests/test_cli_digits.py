@@ -145,3 +145,30 @@ def test_unusable_cache_folder_exits_2(tmp_path):
     result = run("digits", "e", "--cache-dir", blocker)
     assert result.exit_code == 2 and "Not a directory" in result.stderr
     assert result.stderr.count("\n") == 1
+
+
+@pytest.mark.parametrize("command", ["info", "clear"])
+def test_cache_folder_that_is_a_file_is_refused(tmp_path, command):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    result = run("cache", command, "--cache-dir", blocker, "--json")
+    assert result.exit_code == 2 and "not a folder" in json.loads(result.stdout)["error"]
+    assert result.stderr.count("\n") == 1 and blocker.read_text() == "x"
+
+
+def test_stats_figure_with_unknown_format_fails_first(tmp_path):
+    result = run("digits", "pi", "--stats", "-n", 100, "--figure", tmp_path / "f.docx")
+    assert result.exit_code == 2 and "--figure" in result.stderr
+    assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr
+
+
+def test_out_of_memory_is_one_line(monkeypatch):
+    from uniplan.digits.sources import DigitSource
+
+    def too_big(self, offset, count, base=4):
+        raise MemoryError("Unable to allocate 909. TiB")
+
+    monkeypatch.setattr(DigitSource, "digits", too_big)
+    result = run("digits", "champernowne", "--count", 10**15, "--json")
+    assert result.exit_code == 2 and "out of memory" in json.loads(result.stdout)["error"]
+    assert result.stderr.count("\n") == 1 and "Traceback" not in result.stderr

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 
+import pytest
 from typer.testing import CliRunner
 
 from uniplan import __version__
@@ -41,3 +43,32 @@ def test_core_import_stays_light():
     code = "import sys, uniplan\nprint('matplotlib' in sys.modules, 'numba' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False False"
+
+
+@pytest.mark.parametrize(
+    ("args", "option"),
+    [
+        (["run", "--world", "maze:5x5:seed=1", "--offset", "-1"], "'--offset'"),
+        (["trials", "--world", "maze:5x5:seed=1", "--n", "0"], "'--n'"),
+        (["sync", "--world", "maze:5x5:seed=1", "--method", "fastest"], "'--method'"),
+        (["digits", "pi", "--count", "many"], "'--count'"),
+        (["run", "--world", "discs:n=3:seed=1", "--coalesce", "merge"], "--coalesce"),
+        (["certify", "--goal", "1,1"], "'--world'"),
+        (["study", "run"], "'spec_path'"),
+        (["frobnicate"], "'frobnicate'"),
+    ],
+)
+def test_usage_errors_are_one_line(args, option):
+    """Click's own errors (bad values, unknown options or commands) follow the convention."""
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2, result.output
+    assert result.stderr.startswith("error: ") and option in result.stderr
+    assert result.stderr.count("\n") == 1 and "Traceback" not in result.output
+    assert result.stdout == ""
+    as_json = runner.invoke(app, [*args, "--json"])
+    assert as_json.exit_code == 2 and option in json.loads(as_json.stdout)["error"]
+
+
+def test_bare_group_still_shows_its_help():
+    result = runner.invoke(app, ["study"])
+    assert "Usage" in result.stdout and "validate" in result.stdout

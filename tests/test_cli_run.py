@@ -170,3 +170,35 @@ def test_trials_interrupted_writes_what_finished(tmp_path, monkeypatch):
     assert data["complete"] is False and len(data["trials"]) == 2
     assert len(csv_path.read_text().splitlines()) == 3
     assert "interrupted: 2 of 50 trials" in result.output
+
+
+def test_unwritable_outputs_fail_before_the_run(tmp_path):
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    base = ["trials", "--world", WORLD, "--n", "2"]
+    for args, message in [
+        ([*base, "--parquet", str(tmp_path)], "--parquet"),
+        ([*base, "--csv", str(blocker / "t.csv")], "--csv"),
+        ([*base, "--figure", str(tmp_path / "h.txt")], "--figure"),
+        (["run", "--world", WORLD, "--figure", str(blocker / "r.png")], "--figure"),
+    ]:
+        result = runner.invoke(app, [*args, "--json"])
+        assert result.exit_code == 2, result.output
+        assert message in json.loads(result.stdout)["error"]
+        assert len(result.stderr.splitlines()) == 1 and "Traceback" not in result.output
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--spacing", str(10**19)], "beyond 2^63 - 1"),
+        (["--max-steps", str(10**19)], "beyond 2^63 - 1"),
+        (["--n", str(10**14)], "'--n'"),
+    ],
+)
+def test_trials_beyond_64_bit_positions_or_memory(args, message):
+    for world in (WORLD, "discs:n=3:seed=1"):
+        result = runner.invoke(app, ["trials", "--world", world, "--n", "3", *args, "--json"])
+        assert result.exit_code == 2, result.output
+        assert message in json.loads(result.stdout)["error"]
+        assert len(result.stderr.splitlines()) == 1 and "Traceback" not in result.output

@@ -141,3 +141,27 @@ def test_unreachable_scheduler_is_a_clean_error(spec_file, tmp_path):
             "--scheduler", "tcp://127.0.0.1:9"]  # fmt: skip
     result = runner.invoke(app, args)
     assert result.exit_code == 2 and "cannot reach the Dask scheduler" in result.stderr
+
+
+def test_output_paths_and_option_conflicts_are_one_line(tmp_path, spec_file):
+    db = tmp_path / "r.sqlite"
+    assert runner.invoke(app, ["study", "run", str(spec_file), "--db", str(db)]).exit_code == 0
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    for args, message in [
+        (["study", "export", str(db), "--out", str(blocker / "t.csv")], "--out"),
+        (["study", "export", str(db), "--out", str(blocker / "t.parquet")], "--out"),
+        (["study", "report", str(db), "--out", str(blocker)], "is a file, expected a folder"),
+        (["demo", "--out", str(blocker)], "is a file, expected a folder"),
+        (["study", "run", str(spec_file), "--scheduler", "tcp://h:1", "--workers", "2"], "--w"),
+    ]:
+        result = runner.invoke(app, [*args, "--json"])
+        assert result.exit_code == 2, result.output
+        assert message in json.loads(result.stdout)["error"]
+        assert len(result.stderr.splitlines()) == 1 and "Traceback" not in result.output
+
+
+def test_report_help_documents_no_figures():
+    result = runner.invoke(app, ["study", "report", "--help"], env={"COLUMNS": "200"})
+    assert "--no-figures" in result.stdout and "--no-no-figures" not in result.stdout
+    assert "Leave the figures out" in result.stdout

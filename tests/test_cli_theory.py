@@ -219,3 +219,19 @@ def test_too_few_message_thresholds():
     assert too_few_message(needed_count(4, 6), 4, 6) is None
     assert "k = 6" in too_few_message(needed_count(4, 6) - 6, 4, 6)
     assert "k = 1..2" in too_few_message(9, 2, 2) and "--max-k 0" not in too_few_message(9, 2, 2)
+
+
+def test_unwritable_outputs_are_one_line_errors(tmp_path):
+    """A folder, an unknown figure format or an unusable place fails at once, naming it."""
+    blocker = tmp_path / "file"
+    blocker.write_text("x")
+    _error(["sync", "--world", WORLD, "--figure", str(tmp_path / "w.txt")], "--figure")
+    _error(["sync", "--world", WORLD, "--figure", str(blocker / "w.png")], "cannot write")
+    args = ["certify", "--world", WORLD, "--goal", "0,0", "--length", "100"]
+    _error([*args, "--csv", str(tmp_path)], "--csv")
+    _error([*args, "--figure", str(blocker / "c.png")], "--figure")
+    _error(["learn", "--world", WORLD, "--max-steps", "10", "--figure", "l.svgx"], "--figure")
+    _error(["compare", "--sources", "pi", "-n", "100", "--figure", str(tmp_path)], "is a folder")
+    nested = tmp_path / "new" / "sync.png"
+    assert _json(["sync", "--world", WORLD, "--figure", str(nested)])["figure"] == str(nested)
+    assert nested.stat().st_size > 0

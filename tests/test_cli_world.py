@@ -80,6 +80,10 @@ def test_show_default_name_and_human_output(tmp_path, monkeypatch):
         (["world", "info", "nowhere.map"], "nowhere.map: no such file"),
         (["world", "show", "grid:2x2x2"], "only 2-D grid worlds"),
         (["world", "show", "grid:2x2", "--out", "x.jpg"], "expected a .png"),
+        (["world", "info", "grid:100000x100000"], "too many cells"),
+        (["world", "info", "random:30000x30000:seed=1"], "too many cells"),
+        (["world", "info", "grid:1000x1000x1000"], "too many cells"),
+        (["world", "info", "."], "world '.': is a folder"),
     ],
 )
 def test_bad_input_is_one_line_exit_2(args, message):

@@ -213,3 +213,19 @@ def test_fixed_step_lattice_missing_goal_warns():
     )
     assert result.exit_code == 0
     assert "fixed step" in result.stderr
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--plan", "dynamic", "--w", "2"], "--w: applies to --plan scale-free only"),
+        (["--plan", "fixed", "--w", "0.5"], "--w: applies to --plan scale-free only"),
+        (["--max-steps", str(10**20)], "2^63"),
+    ],
+)
+def test_options_that_would_be_ignored_or_overflow(args, message):
+    for command in (["run"], ["trials", "--n", "2", "--spacing", "0"]):
+        result = runner.invoke(app, [*command, "--world", WORLD, "--max-steps", "100", *args])
+        assert result.exit_code == 2, result.output
+        err = result.stderr.splitlines()
+        assert len(err) == 1 and message in err[0] and "Traceback" not in result.output

@@ -304,3 +304,19 @@ def test_process_pool_equals_in_process(tmp_path):
         ResultStore(tmp_path / "b.sqlite", spec) as y,
     ):
         assert x.table() == y.table()
+
+
+@pytest.mark.parametrize(
+    ("edit", "message"),
+    [
+        ('start = "top-left"\ngoal_radius = 1.5', "world 'maze': goal_radius applies to planar"),
+        ("start = [0, 0]", "world 'maze': start (0,0) is blocked"),
+    ],
+)
+def test_bad_discrete_world_is_refused_naming_it(tmp_path, edit, message):
+    from uniplan.errors import SpecError
+
+    spec = parse_spec(TINY.replace('start = "top-left"', edit))
+    with pytest.raises(SpecError) as info:
+        run_study(spec, tmp_path / "t.sqlite", progress=False)
+    assert message in str(info.value)

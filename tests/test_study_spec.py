@@ -66,6 +66,22 @@ def test_round_trip_through_json_keeps_hash():
         (('kind = "rich"', 'kind = "rich"\nw = "big"'), 16, "plans[0].w", "a number"),
         (("[quick]\ntrials = 3", "[quick]\ntrials = 3\nbudget = 9"), 19, "quick.budget", "unknown"),
         (('spec = "random', 'spek = "random'), 10, "worlds[0].spek", "unknown key"),
+        (('kind = "rich"', 'kind = "rich"\nw = 2.0'), 16, "plans[0].w", "scale-free plans only"),
+        (('kind = "rich"', 'kind = "rich"\ns0 = 0.1'), 16, "plans[0].s0", "not to a rich"),
+        (
+            ('kind = "rich"', 'kind = "rich"\ncollision = "segment"'),
+            16,
+            "plans[0].collision",
+            "a rich",
+        ),
+        (('kind = "rich"', 'kind = "dynamic"\nw = 2.0'), 16, "plans[0].w", "not to a dynamic"),
+        (('kind = "rich"', 'kind = "fixed"\ns = 0.1\nw = 3'), 17, "plans[0].w", "scale-free"),
+        (
+            ('kind = "rich"', 'kind = "dynamic"\naction_map = [0]'),
+            16,
+            "plans[0].action_map",
+            "rich plans only",
+        ),
     ],
 )
 def test_bad_specs_name_key_and_line(edit, line, key, fragment):

@@ -4,8 +4,9 @@ Conventions (docs/conventions.md, "Command-line and file interfaces"):
 
 * ``--json`` prints exactly one JSON object on stdout and nothing else there;
   progress, logs and warnings go to stderr.
-* A :class:`~uniplan.errors.UniplanError` becomes a one-line message on stderr and exit
-  code 2 (with ``--json`` also ``{"error": "..."}`` on stdout). No traceback.
+* A :class:`~uniplan.errors.UniplanError` (or a MemoryError) becomes a one-line message
+  on stderr and exit code 2 (with ``--json`` also ``{"error": "..."}`` on stdout). No
+  traceback.
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import json
 import math
 import sys
 from collections.abc import Callable
+from pathlib import Path
 from typing import Annotated, Any, TypeVar
 
 import typer
@@ -91,7 +93,7 @@ def fail(message: str, as_json: bool = False) -> typer.Exit:
 
 
 def handle_errors(func: F) -> F:
-    """Decorate a command so that UniplanError exits 2 with a one-line message.
+    """Decorate a command so that UniplanError (or MemoryError) exits 2 with one line.
 
     The decorated command must accept a keyword argument ``as_json`` (the ``--json``
     flag) if it supports JSON output.
@@ -106,11 +108,62 @@ def handle_errors(func: F) -> F:
             return func(*args, **kwargs)
         except UniplanError as exc:
             raise fail(str(exc), as_json) from None
+        except MemoryError as exc:  # e.g. a world or a count far too large for this machine
+            raise fail(
+                f"out of memory ({exc}); ask for a smaller world, count or budget", as_json
+            ) from None
         except KeyboardInterrupt:
             sys.stderr.write("interrupted\n")
             raise typer.Exit(code=130) from None
 
     return wrapper  # type: ignore[return-value]
+
+
+def check_output(path: Path | None, option: str, figure: bool = False) -> None:
+    """Check, before any work, that the file ``path`` given to ``option`` can be written.
+
+    Refuses a folder and (with ``figure``) a name whose suffix matplotlib cannot write;
+    creates missing parent folders, then creates and removes the file if it did not
+    exist, so an unwritable place (e.g. ``/proc/x.png``) fails at once, as one line.
+    """
+    if path is None:
+        return
+    from uniplan.errors import InputError
+
+    if path.is_dir():
+        raise InputError(f"{option} {path}: is a folder, expected a file name")
+    if figure:
+        from matplotlib.backend_bases import FigureCanvasBase
+
+        formats = sorted(FigureCanvasBase.get_supported_filetypes())
+        if path.suffix.lower().lstrip(".") not in formats:
+            raise InputError(
+                f"{option} {path}: expected a figure file name ending in one of "
+                f".{', .'.join(formats)}"
+            )
+    existed = path.exists()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        with path.open("ab"):
+            pass
+        if not existed:
+            path.unlink()
+    except OSError as exc:
+        raise InputError(f"{option} {path}: cannot write ({exc.strerror or exc})") from None
+
+
+def check_folder(path: Path, option: str) -> None:
+    """Create the output folder ``path`` of ``option`` now, failing as one line if it cannot."""
+    from uniplan.errors import InputError
+
+    if path.exists() and not path.is_dir():
+        raise InputError(f"{option} {path}: is a file, expected a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise InputError(
+            f"{option} {path}: cannot create the folder ({exc.strerror or exc})"
+        ) from None
 
 
 def parse_cell(text: str, what: str = "cell") -> tuple[int, ...]:

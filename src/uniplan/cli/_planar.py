@@ -35,6 +35,8 @@ def _plan(kind: str, source, offset: int, w: float, s0: float | None):
 
     if kind == "scale-free":
         return ScaleFreePlan(source, offset=offset, w=w, s0=s0)
+    if w != 1.0:
+        raise InputError(f"--w: applies to --plan scale-free only, not --plan {kind}")
     if kind == "dynamic":
         return DynamicStepPlan(source, offset=offset, s0=s0)
     if kind in ("fixed", "rich"):  # a rich plan at one resolution

@@ -15,6 +15,7 @@ import typer
 from uniplan.cli._common import (
     JsonOption,
     bars_enabled,
+    check_output,
     handle_errors,
     print_json,
     stderr_console,
@@ -93,7 +94,9 @@ def movingai(
     source: SourceOption = "pi",
     offsets: OffsetsOption = 3,
     spacing: SpacingOption = 100_000,
-    max_steps: Annotated[int, typer.Option("--max-steps", min=1)] = 10_000_000,
+    max_steps: Annotated[
+        int, typer.Option("--max-steps", min=1, help="Budget per universal-plan run.")
+    ] = 10_000_000,
     per_bucket: Annotated[
         int, typer.Option("--per-bucket", min=0, help="Scenarios per bucket and .scen (0: all).")
     ] = 1,
@@ -106,6 +109,7 @@ def movingai(
     """Universal plan on every .map/.scen pair: steps / 4-connected optimum by map, bucket."""
     from uniplan.bridges.movingai import run_bench
 
+    check_output(figure, "--figure", figure=True)
     bar, update = _progress("movingai")
     with bar:
         bench = run_bench(
@@ -181,7 +185,9 @@ def minigrid(
     offsets: OffsetsOption = 3,
     spacing: SpacingOption = 100_000,
     seed: Annotated[int, typer.Option("--seed", help="Layout seed (env.reset).")] = 0,
-    max_steps: Annotated[int, typer.Option("--max-steps", min=1)] = 200_000,
+    max_steps: Annotated[
+        int, typer.Option("--max-steps", min=1, help="Budget per run (plan and random policy).")
+    ] = 200_000,
     gym_max_steps: Annotated[
         int, typer.Option("--gym-max-steps", min=0, help="Replay trials up to this long in gym.")
     ] = 50_000,
@@ -191,6 +197,11 @@ def minigrid(
     as_json: JsonOption = False,
 ) -> None:
     """Universal plan on MiniGrid: native actions vs random policy vs absolute moves."""
+    from uniplan.errors import InputError
+
+    if all_envs and env_ids:
+        raise InputError("--all: cannot be combined with --env (give one or the other)")
+    check_output(figure, "--figure", figure=True)
     from rich.markup import escape
 
     from uniplan.bridges.minigrid import DEFAULT_ENV_IDS, registered_env_ids
@@ -233,14 +244,19 @@ def ompl(
     n: Annotated[int, typer.Option("--n", min=1, help="Runs per method.")] = 20,
     source: SourceOption = "pi",
     spacing: SpacingOption = 100_000,
-    max_steps: Annotated[int, typer.Option("--max-steps", min=1)] = 100_000,
-    time_limit: Annotated[float, typer.Option("--time-limit", min=0.001)] = 1.0,
+    max_steps: Annotated[
+        int, typer.Option("--max-steps", min=1, help="uniplan's budget per run.")
+    ] = 100_000,
+    time_limit: Annotated[
+        float, typer.Option("--time-limit", min=0.001, help="OMPL's seconds per run.")
+    ] = 1.0,
     figure: Annotated[Path | None, typer.Option("--figure", help="Write a figure.")] = None,
     as_json: JsonOption = False,
 ) -> None:
     """uniplan's blind scale-free/dynamic plans vs OMPL's RRT and RRTConnect."""
     from uniplan.bridges.ompl import compare_worlds
 
+    check_output(figure, "--figure", figure=True)
     specs = list(worlds or ["discs:n=4:seed=1", "discs:n=20:seed=1"])
     bar, update = _progress("ompl")
     with bar:

@@ -14,7 +14,14 @@ from typing import Annotated
 
 import typer
 
-from uniplan.cli._common import JsonOption, fail, handle_errors, print_json, stderr_console
+from uniplan.cli._common import (
+    JsonOption,
+    check_output,
+    fail,
+    handle_errors,
+    print_json,
+    stderr_console,
+)
 
 CacheDirOption = Annotated[
     Path | None,
@@ -138,6 +145,7 @@ def digits_command(
     if precompute is not None and (offset != 0 or count != 100):
         option = "--offset" if offset != 0 else "--count"
         raise fail(f"{option}: --precompute N fills positions 0..N-1; drop {option}", as_json)
+    check_output(figure, "--figure", figure=True)
     with _cache_dir(cache_dir), _progress_on_stderr():
         if stats:
             return _stats(source, base, offset, count, max_k, seed, as_json, figure)
@@ -183,6 +191,15 @@ cache_app = typer.Typer(
 )
 
 
+def _existing_cache(cache):
+    """``cache``, refused when its folder is a file (it would look empty, not wrong)."""
+    from uniplan.errors import CacheError
+
+    if cache.root.exists() and not cache.root.is_dir():
+        raise CacheError(f"{cache.root}: not a folder, cannot be the digit cache")
+    return cache
+
+
 @cache_app.command("info")
 @handle_errors
 def cache_info(cache_dir: CacheDirOption = None, as_json: JsonOption = False) -> None:
@@ -190,7 +207,7 @@ def cache_info(cache_dir: CacheDirOption = None, as_json: JsonOption = False) ->
     from uniplan.digits import get_cache
 
     with _cache_dir(cache_dir):
-        cache = get_cache()
+        cache = _existing_cache(get_cache())
         entries = cache.entries()
     total = sum(e.bytes for e in entries)
     if as_json:
@@ -222,7 +239,7 @@ def cache_clear(cache_dir: CacheDirOption = None, as_json: JsonOption = False) -
     from uniplan.digits import get_cache
 
     with _cache_dir(cache_dir):
-        cache = get_cache()
+        cache = _existing_cache(get_cache())
         removed, freed = cache.clear()
     if as_json:
         print_json({"path": str(cache.root), "removed": removed, "bytes": freed})

@@ -7,13 +7,61 @@ python-flint, matplotlib) inside the command bodies, so ``uniplan --help`` is in
 
 from __future__ import annotations
 
+import contextlib
 import importlib
+from collections.abc import Iterator
+from typing import Any
 
 import typer
+from typer.core import TyperGroup
 
 from uniplan import __version__
+from uniplan.cli._common import fail
+
+
+def _click_exceptions():
+    """The exceptions module of the click that typer runs on (newer typer vendors it)."""
+    try:
+        from typer._click import exceptions
+    except ImportError:  # older typer runs on the click package
+        from click import exceptions
+    return exceptions
+
+
+class _OneLineErrors(TyperGroup):
+    """The root command group, reporting click's own usage errors as one line.
+
+    Bad option values, unknown options or commands and missing options become the
+    ``error: ...`` line of every other error (exit code 2, and ``{"error": ...}`` on
+    stdout under ``--json``; docs/conventions.md) instead of click's framed panel.
+    """
+
+    _as_json = False
+
+    def make_context(self, info_name: str | None, args: list[str], *a: Any, **kw: Any) -> Any:
+        self._as_json = "--json" in args
+        with self._usage_errors():
+            return super().make_context(info_name, args, *a, **kw)
+
+    def invoke(self, ctx: Any) -> Any:
+        with self._usage_errors():
+            return super().invoke(ctx)
+
+    @contextlib.contextmanager
+    def _usage_errors(self) -> Iterator[None]:
+        exceptions = _click_exceptions()
+        try:
+            yield
+        except getattr(exceptions, "NoArgsIsHelpError", ()):
+            raise  # a bare command group: its help is shown
+        except exceptions.ClickException as exc:
+            ctx = getattr(exc, "ctx", None)
+            hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
+            raise fail(exc.format_message() + hint, self._as_json) from None
+
 
 app = typer.Typer(
+    cls=_OneLineErrors,
     name="uniplan",
     help=(
         "Universal plans: one action sequence, the digits of a normal number read as "

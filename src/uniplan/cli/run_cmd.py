@@ -16,6 +16,7 @@ import typer
 from uniplan.cli._common import (
     JsonOption,
     bars_enabled,
+    check_output,
     handle_errors,
     parse_cell,
     print_json,
@@ -24,6 +25,8 @@ from uniplan.cli._common import (
 )
 
 DEFAULT_MAX_STEPS = 10_000_000  # = uniplan.engine.DEFAULT_MAX_STEPS (kept light here)
+MAX_TRIALS = 10**7  # --n: every trial's offset and result are held in memory
+MAX_POSITION = 2**63 - 1  # the engines hold digit positions as int64
 
 
 class PlanKind(enum.StrEnum):
@@ -64,7 +67,7 @@ PlanOpt = Annotated[
     PlanKind | None,
     typer.Option("--plan", help="Grids: rich (default). Planar: scale-free (default) or others."),
 ]
-WOpt = Annotated[float, typer.Option("--w", help="Scale-free weight w (planar).")]
+WOpt = Annotated[float, typer.Option("--w", help="Weight w of a planar --plan scale-free.")]
 S0Opt = Annotated[float | None, typer.Option("--s0", help="Unit step s0 (planar).")]
 CollisionOpt = Annotated[Collision, typer.Option("--collision", help="Planar collision test.")]
 RadiusOpt = Annotated[
@@ -165,6 +168,7 @@ def run_command(
 ) -> None:
     """Run one universal plan until the goal detector fires."""
     world_obj, discrete = _load(world)
+    check_output(figure, "--figure", figure=True)
     if not discrete:
         from uniplan.cli._planar import run_planar_cli
 
@@ -256,7 +260,7 @@ class TrialsBar:
 def trials_command(
     world: WorldOpt,
     source: SourceOpt = "pi",
-    n: Annotated[int, typer.Option("--n", min=1, help="Number of trials.")] = 1000,
+    n: Annotated[int, typer.Option("--n", min=1, max=MAX_TRIALS, help="Number of trials.")] = 1000,
     spacing: Annotated[
         int, typer.Option("--spacing", min=0, help="Trial i reads from (i-1)*spacing.")
     ] = 100_000,
@@ -286,6 +290,10 @@ def trials_command(
 ) -> None:
     """Run a study: trial i applies the plan read from digit (i-1)*spacing."""
     world_obj, discrete = _load(world)
+    _check_last_position(n, spacing, max_steps)
+    check_output(figure, "--figure", figure=True)
+    for path, option in ((csv, "--csv"), (parquet, "--parquet"), (out_json, "--out-json")):
+        check_output(path, option)
     if not discrete:
         from uniplan.cli._planar import trials_planar_cli
 
@@ -343,6 +351,19 @@ def trials_command(
             f"interrupted: {len(result)} of {n} trials had finished", highlight=False
         )
         raise typer.Exit(code=130)
+
+
+def _check_last_position(n: int, spacing: int, max_steps: int | None) -> None:
+    """Refuse a study whose last trial would read past digit position 2^63 - 1."""
+    from uniplan.errors import InputError
+
+    budget = DEFAULT_MAX_STEPS if max_steps is None else max_steps
+    last = (n - 1) * spacing + budget
+    if last > MAX_POSITION:
+        raise InputError(
+            f"--spacing {spacing:,}, --max-steps {budget:,}: trial {n:,} would read digit "
+            f"position {last:,}, beyond 2^63 - 1 (positions are 64-bit integers)"
+        )
 
 
 def _coalesce_arg(coalesce: Coalesce) -> bool | str | None:

@@ -12,7 +12,14 @@ from typing import Annotated
 
 import typer
 
-from uniplan.cli._common import JsonOption, handle_errors, print_json, stderr_console
+from uniplan.cli._common import (
+    JsonOption,
+    check_folder,
+    check_output,
+    handle_errors,
+    print_json,
+    stderr_console,
+)
 
 study_app = typer.Typer(
     help="Studies: worlds x sources x plans x trials, stored in SQLite, resumable.",
@@ -57,8 +64,11 @@ def run_cmd(
     as_json: JsonOption = False,
 ) -> None:
     """Run (or resume) a study; every finished batch of trials is committed at once."""
+    from uniplan.errors import InputError
     from uniplan.study import RunOutcome, load_spec, run_study
 
+    if scheduler is not None and workers != 1:
+        raise InputError("--workers: applies without --scheduler only (the cluster has its own)")
     spec = load_spec(spec_path)
     if quick:
         spec = spec.quick()
@@ -120,7 +130,12 @@ def status_cmd(db: DbArg, as_json: JsonOption = False) -> None:
 @study_app.command("report")
 @handle_errors
 def report_cmd(
-    db: DbArg, out: OutOption = None, no_figures: bool = False, as_json: JsonOption = False
+    db: DbArg,
+    out: OutOption = None,
+    no_figures: Annotated[
+        bool, typer.Option("--no-figures", help="Leave the figures out (faster).")
+    ] = False,
+    as_json: JsonOption = False,
 ) -> None:
     """Render a stored study as HTML, Markdown and CSV (figures embedded in the HTML)."""
     from uniplan.study.report import write_report
@@ -128,10 +143,11 @@ def report_cmd(
     from uniplan.study.store import ResultStore
 
     with ResultStore.open_existing(db) as store:
+        folder = out or Path(f"{store.spec.name}-report")
+        check_folder(folder, "--out")
         result = study_result(store, figures=not no_figures)
         table = store.table()
         title = f"Study {store.spec.name}" + (f": {store.spec.title}" if store.spec.title else "")
-    folder = out or Path(f"{store.spec.name}-report")
     paths = write_report(folder, [result], trial_tables=[table], title=title)
     if as_json:
         print_json({"report": paths.to_json(), "stats": [s.to_json() for s in result.stats]})
@@ -154,6 +170,7 @@ def export_cmd(
     if suffix not in (".csv", ".parquet"):
         raise InputError(f"--out {out}: expected a .csv or .parquet file name")
     with ResultStore.open_existing(db) as store:
+        check_output(out, "--out")
         path = store.export_csv(out) if suffix == ".csv" else store.export_parquet(out)
         n = store.count()
     if as_json:
@@ -165,6 +182,7 @@ def export_cmd(
 def _reproduce(out: Path, quick: bool, only, scheduler, progress: bool, as_json: bool) -> None:
     from uniplan.study.reproduce import reproduce
 
+    check_folder(out, "--out")
     result = reproduce(out, quick=quick, only=only, scheduler=scheduler, progress=progress)
     if not result.complete:
         sys.stderr.write(f"partial report (stored trials only): {result.report.html}\n")

@@ -15,6 +15,7 @@ import typer
 from uniplan.cli._common import (
     JsonOption,
     bars_enabled,
+    check_output,
     handle_errors,
     parse_cell,
     print_json,
@@ -124,6 +125,7 @@ def sync_command(
 
     w = _discrete_world(world)
     goal_mask = None if goal is None else goal_mask_of(w, parse_cell(goal, "--goal"))
+    check_output(figure, "--figure", figure=True)
     with _Progress("merging states", not as_json) as progress:
         result = synchronizing_word(w, method.value, progress=lambda m, n: progress(n - m, n - 1))
     out = result.to_json()
@@ -169,9 +171,14 @@ def certify_command(
 ) -> None:
     """Exact hitting and cover times of a plan prefix from every start state."""
     from uniplan.analysis.certify import certify
+    from uniplan.errors import InputError
 
     w = _discrete_world(world)
     plan = _plan(source, offset, seed)
+    if figure is not None and getattr(w, "ndim", None) != 2:
+        raise InputError("--figure: expected a 2-D grid world")
+    check_output(figure, "--figure", figure=True)
+    check_output(csv, "--csv")
     with _Progress("certifying", not as_json) as progress:
         cert = certify(
             w,
@@ -185,11 +192,8 @@ def certify_command(
     if csv is not None:
         out["csv"] = str(cert.to_csv(csv))
     if figure is not None:
-        from uniplan.errors import InputError
         from uniplan.figures.theory import plot_certificate
 
-        if getattr(w, "ndim", None) != 2:
-            raise InputError("--figure: expected a 2-D grid world")
         out["figure"] = str(plot_certificate(cert, w, figure))
     if as_json:
         print_json(out)
@@ -263,6 +267,7 @@ def learn_command(
         parse_cell(goal, "--goal") if goal else None,
     )
     plan = _plan(source, offset, seed)
+    check_output(figure, "--figure", figure=True)
     with _Progress("learning", not as_json) as progress:
         result = learn_optimal_plan(problem, plan, max_steps, progress=progress)
     out = result.to_json()
@@ -319,6 +324,7 @@ def compare_command(
 
     names = _source_names(sources)
     check_max_k(max_k, check_count(base, "base", 2, 36))
+    check_output(figure, "--figure", figure=True)
     with _Progress("digit statistics", not as_json) as progress:
         all_stats = compare_sources(
             names, base, offset, count, max_k, progress=lambda d, t, _n: progress(d, t)

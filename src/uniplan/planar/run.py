@@ -62,6 +62,8 @@ def _check_budget(max_steps) -> int:
         return DEFAULT_MAX_STEPS
     if isinstance(max_steps, bool) or not isinstance(max_steps, int | np.integer) or max_steps < 1:
         raise InputError(f"max_steps: expected an integer >= 1, got {max_steps!r}")
+    if max_steps > np.iinfo(np.int64).max:  # the kernels count steps in int64
+        raise InputError(f"max_steps: expected an integer below 2^63, got {max_steps:,}")
     return int(max_steps)
 
 

@@ -30,6 +30,13 @@ _TOP_KEYS = {
 }  # fmt: skip
 _WORLD_KEYS = {"name", "spec", "start", "goal", "goal_radius"}
 _PLAN_KEYS = {"kind", "name", "action_map", "w", "s0", "s", "collision"}
+# the keys each plan kind reads (any other would be silently ignored, so it is refused)
+_PLAN_KIND_KEYS = {
+    "rich": {"action_map"},
+    "scale-free": {"w", "s0", "collision"},
+    "dynamic": {"s0", "collision"},
+    "fixed": {"s0", "s", "collision"},
+}
 _QUICK_KEYS = {"trials", "max_steps", "spacing"}
 
 
@@ -267,6 +274,11 @@ class SpecChecker:
         collision = self.get(item, "collision", (str,), at("collision"), "endpoint")
         if collision not in ("endpoint", "segment"):
             raise self.error(at("collision"), f"expected endpoint or segment, got {collision!r}")
+        ignored = sorted(set(item) & (_PLAN_KEYS - {"kind", "name"} - _PLAN_KIND_KEYS[kind]))
+        if ignored:
+            users = [k for k, keys in _PLAN_KIND_KEYS.items() if ignored[0] in keys]
+            message = f"applies to {', '.join(users)} plans only, not to a {kind} plan"
+            raise self.error(at(ignored[0]), message)
         return PlanSpec(
             kind=kind,
             name=self.get(item, "name", (str,), at("name"), ""),

@@ -14,7 +14,7 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from uniplan.errors import SpecError
+from uniplan.errors import InputError, SpecError
 from uniplan.study.spec import Condition, PlanSpec, StudySpec, WorldSpec
 from uniplan.study.store import TrialRow
 
@@ -172,10 +172,17 @@ def problem_for(world: WorldSpec, collision: str = "endpoint"):
         return PlanarProblem(loaded, world.start, world.goal, world.goal_radius, collision)
     from uniplan.problem import Problem
 
+    if world.goal_radius is not None:
+        raise SpecError(f"world {world.name!r}: goal_radius applies to planar worlds only")
     start = _cell(loaded, world.start, getattr(loaded, "start_cell", None), world, "start")
     goal = _cell(loaded, world.goal, getattr(loaded, "goal_cells", None), world, "goal")
-    problem = Problem(loaded, start, goal)
-    problem.require_reachable()
+    try:
+        problem = Problem(loaded, start, goal)
+        problem.require_reachable()
+    except SpecError:
+        raise
+    except InputError as exc:  # a blocked or outside cell, an unreachable goal: say where
+        raise SpecError(f"world {world.name!r}: {exc}") from None
     return problem
 
 

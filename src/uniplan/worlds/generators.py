@@ -7,6 +7,8 @@ corner (nearest in Manhattan distance, ties broken by state order).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from uniplan.errors import InputError
@@ -33,6 +35,16 @@ def _check_extent(value: int, what: str) -> int:
     if isinstance(value, bool) or int(value) != value or int(value) < 1:
         raise InputError(f"{what}: expected a positive integer, got {value!r}")
     return int(value)
+
+
+#: Most cells of a generated grid (the maze generator's room limit gives as many cells).
+MAX_CELLS = 200_000_000
+
+
+def _check_cells(extents: tuple[int, ...], what: str) -> None:
+    if math.prod(extents) > MAX_CELLS:
+        size = "x".join(str(e) for e in extents)
+        raise InputError(f"{what} {size}: too many cells (limit {MAX_CELLS:,})")
 
 
 def largest_component(free: np.ndarray) -> np.ndarray:
@@ -74,6 +86,7 @@ def random_world(
         Seed of numpy's PCG64 generator; the same seed gives the same world.
     """
     width, height = _check_extent(width, "width"), _check_extent(height, "height")
+    _check_cells((width, height), "random world")
     if not 0.0 <= float(density) < 1.0:
         raise InputError(f"density: expected 0 <= density < 1, got {density!r}")
     rng = np.random.default_rng(int(seed))
@@ -93,6 +106,7 @@ def empty_grid(*size: int, name: str | None = None) -> GridWorld:
     if not size:
         raise InputError("empty grid: expected at least one extent")
     extents = tuple(_check_extent(s, "grid extent") for s in size)
+    _check_cells(extents, "empty grid")
     free = np.ones(tuple(reversed(extents)), dtype=bool)
     start, goal = corner_marks(free)
     spec = name or "grid:" + "x".join(str(s) for s in extents)

@@ -165,6 +165,8 @@ def load_world(spec: str | Path):
     path = Path(spec)
     if path.is_file():
         return _load_file(path)
+    if path.is_dir():
+        raise SpecError(f"world {spec!r}: is a folder, expected a map file or a spec")
     match = _KIND.match(spec)
     if match and match.group(1) in DISCRETE_KINDS:
         return _generate(spec)
