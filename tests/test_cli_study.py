@@ -141,6 +141,16 @@ def test_unreachable_scheduler_is_a_clean_error(spec_file, tmp_path):
             "--scheduler", "tcp://127.0.0.1:9"]  # fmt: skip
     result = runner.invoke(app, args)
     assert result.exit_code == 2 and "cannot reach the Dask scheduler" in result.stderr
+    assert result.stderr.splitlines() == [result.stderr.strip()]  # no progress line before it
+
+
+def test_progress_off_a_terminal_is_one_line_per_study(tmp_path, spec_file):
+    args = ["study", "run", str(spec_file), "--db", str(tmp_path / "x.sqlite")]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 0, result.output
+    lines = [line for line in result.stderr.splitlines() if line.startswith("cli-tiny:")]
+    assert len(lines) == 1 and "4/4 trials" in lines[0], result.stderr
+    assert "━" not in result.stderr  # no bar drawn into a log
 
 
 def test_output_paths_and_option_conflicts_are_one_line(tmp_path, spec_file):

@@ -183,15 +183,23 @@ def _sigterm_as_interrupt() -> Iterator[None]:
 
 
 class _Progress:
-    """A rich progress bar on stderr: trials done, steps/s, ETA."""
+    """A rich progress bar on stderr: trials done, steps/s, ETA.
+
+    Off a terminal (logs, pipes) no bar is drawn: a finished study prints one plain line
+    instead, and a failing one prints nothing, so its error stays the only line.
+    """
 
     def __init__(self, spec: StudySpec, total: int, done: int, enabled: bool) -> None:
-        self.enabled = enabled
+        from rich.console import Console
+
+        self.console = Console(stderr=True)
+        self.enabled = enabled and self.console.is_terminal
+        self.log_line = enabled and not self.enabled
+        self.name, self.total, self.done = spec.name, total, done
         self.steps = 0
         self.t0 = time.perf_counter()
-        if not enabled:
+        if not self.enabled:
             return
-        from rich.console import Console
         from rich.progress import (
             BarColumn,
             MofNCompleteColumn,
@@ -210,13 +218,14 @@ class _Progress:
             TimeElapsedColumn(),
             TextColumn("ETA"),
             TimeRemainingColumn(),
-            console=Console(stderr=True),
+            console=self.console,
             transient=False,
         )
         self.task = self.progress.add_task(spec.name, total=total, completed=done, rate="")
 
     def advance(self, n: int, steps: int) -> None:
         self.steps += steps
+        self.done += n
         if not self.enabled:
             return
         elapsed = max(time.perf_counter() - self.t0, 1e-9)
@@ -228,6 +237,13 @@ class _Progress:
             self.progress.start()
         return self
 
-    def __exit__(self, *exc: object) -> None:
+    def __exit__(self, exc_type: object, *exc: object) -> None:
         if self.enabled:
             self.progress.stop()
+        elif self.log_line and exc_type is None:
+            elapsed = max(time.perf_counter() - self.t0, 1e-9)
+            self.console.print(
+                f"{self.name}: {self.done:,}/{self.total:,} trials, "
+                f"{self.steps / elapsed / 1e6:,.1f} M steps/s, {elapsed:,.1f} s",
+                highlight=False,
+            )

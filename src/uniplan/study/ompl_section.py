@@ -104,9 +104,10 @@ def _compare(worlds: list[Any], n: int, progress: bool) -> dict[str, Any]:
 
     kwargs = {"n": n, "source": "pi", "spacing": 100_000, "max_steps": OMPL_MAX_STEPS}
     kwargs["time_limit"] = OMPL_TIME_LIMIT
-    if not progress:
-        return compare_worlds(worlds, **kwargs)
     from rich.console import Console
+
+    if not (progress and Console(stderr=True).is_terminal):  # no bar in logs and pipes
+        return compare_worlds(worlds, **kwargs)
     from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn
 
     with Progress(
