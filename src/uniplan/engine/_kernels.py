@@ -17,7 +17,8 @@ wraparound code. ``seen`` arrays are flat byte maps, ``seen[base + state] = 1``;
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit, prange, types
+from numba.extending import overload
 
 U0 = np.uint64(0)
 U1 = np.uint64(1)
@@ -89,64 +90,44 @@ def _fill_slot(k, queue, nxt, status, pos, end, rows, w0, wend, s_t, s_r, s_q, s
     return nxt
 
 
-@njit(cache=True)
-def _lockstep(table, s, g, digits, seen, r, q, b, v, n):
-    """Eight walkers, walker k on its own digits ``digits[q[k]:]``, for up to n steps.
-
-    Walker k writes ``seen[b[k] + state] = v[k]``. Stops after the step on which some walker
-    enters the goal. Rows are written back to ``r``; returns the number of steps taken.
-    """
-    r0, r1, r2, r3, r4, r5, r6, r7 = r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]
-    q0, q1, q2, q3, q4, q5, q6, q7 = q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]
-    b0, b1, b2, b3, b4, b5, b6, b7 = b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]
-    v0, v1, v2, v3, v4, v5, v6, v7 = v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]
-    j = U0
-    while j < n:
-        r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
-        r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
-        r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
-        r3 = np.uint64(table[r3 + np.uint64(digits[q3 + j])])
-        r4 = np.uint64(table[r4 + np.uint64(digits[q4 + j])])
-        r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
-        r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
-        r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
-        seen[b0 + (r0 >> s)] = v0
-        seen[b1 + (r1 >> s)] = v1
-        seen[b2 + (r2 >> s)] = v2
-        seen[b3 + (r3 >> s)] = v3
-        seen[b4 + (r4 >> s)] = v4
-        seen[b5 + (r5 >> s)] = v5
-        seen[b6 + (r6 >> s)] = v6
-        seen[b7 + (r7 >> s)] = v7
-        j += U1
-        if (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (r4 >= g or r5 >= g or r6 >= g or r7 >= g):
-            break
-    r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7] = r0, r1, r2, r3, r4, r5, r6, r7
-    return j
-
-
 BLOCK = 16
 """Steps between goal tests in :func:`_lockstep_marks` (goals absorb, see there)."""
 
 
-@njit(cache=True)
-def _lockstep_marks(table, s, g, digits, seen, r, q, b, n, rb):
-    """Eight walkers on an *absorbing* table (a goal row leads to itself), marking 1.
+def _mark_value(v, k):
+    """Walker k's mark: ``v[k]`` for an array of per-walker values, else ``v`` itself."""
+    return v if np.isscalar(v) else v[k]
 
-    Walker k reads ``digits[q[k]:]`` and writes ``seen[b[k] + state] = 1``. The goal is
-    tested once per BLOCK steps: a walker that entered X_G stays on its goal state, so
-    the block is replayed afterwards (:func:`_goal_entry`) from the rows saved in ``rb``
-    at its start. Returns ``(j, jb)``: steps taken (at most n) and the start of the last
-    block; rows are written back to ``r``.
+
+@overload(_mark_value, inline="always")
+def _mark_value_impl(v, k):
+    if isinstance(v, types.Array):
+        return lambda v, k: v[k]
+    return lambda v, k: v  # one value for all walkers: a single register
+
+
+@njit(cache=True)
+def _lockstep_marks(table, s, g, digits, seen, r, q, b, v, n, rb):
+    """Eight walkers on an *absorbing* table (a goal row leads to itself), marking v.
+
+    Walker k reads ``digits[q[k]:]`` and writes ``seen[b[k] + state] = v_k``, where v is
+    one value for every walker (the independent engine's byte maps: 1) or an array of
+    eight (the merging engine's last-visit intervals); numba compiles each case apart,
+    so the scalar case costs no register per walker. The goal is tested once per BLOCK
+    steps: a walker that entered X_G stays on its goal state, so the block is replayed
+    afterwards (:func:`_goal_entry`) from the rows saved in ``rb`` at its start.
+    Returns ``(j, jb)``: steps taken (at most n) and the start of the last block; rows
+    are written back to ``r``.
     """
     r0, r1, r2, r3, r4, r5, r6, r7 = r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]
     q0, q1, q2, q3, q4, q5, q6, q7 = q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]
     b0, b1, b2, b3, b4, b5, b6, b7 = b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]
-    one = np.uint8(1)
+    v0, v1, v2, v3 = _mark_value(v, 0), _mark_value(v, 1), _mark_value(v, 2), _mark_value(v, 3)
+    v4, v5, v6, v7 = _mark_value(v, 4), _mark_value(v, 5), _mark_value(v, 6), _mark_value(v, 7)
     j = U0
     jb = U0
     hit = False
-    # full blocks: a constant trip count, so the four steps are unrolled
+    # full blocks: a constant trip count, so the BLOCK steps are unrolled
     while j + np.uint64(BLOCK) <= n:
         rb[0], rb[1], rb[2], rb[3], rb[4], rb[5], rb[6], rb[7] = r0, r1, r2, r3, r4, r5, r6, r7
         jb = j
@@ -159,19 +140,20 @@ def _lockstep_marks(table, s, g, digits, seen, r, q, b, n, rb):
             r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
             r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
             r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
-            seen[b0 + (r0 >> s)] = one
-            seen[b1 + (r1 >> s)] = one
-            seen[b2 + (r2 >> s)] = one
-            seen[b3 + (r3 >> s)] = one
-            seen[b4 + (r4 >> s)] = one
-            seen[b5 + (r5 >> s)] = one
-            seen[b6 + (r6 >> s)] = one
-            seen[b7 + (r7 >> s)] = one
+            seen[b0 + (r0 >> s)] = v0
+            seen[b1 + (r1 >> s)] = v1
+            seen[b2 + (r2 >> s)] = v2
+            seen[b3 + (r3 >> s)] = v3
+            seen[b4 + (r4 >> s)] = v4
+            seen[b5 + (r5 >> s)] = v5
+            seen[b6 + (r6 >> s)] = v6
+            seen[b7 + (r7 >> s)] = v7
             j += U1
         if (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (r4 >= g or r5 >= g or r6 >= g or r7 >= g):
             hit = True
             break
-    # the last n % BLOCK steps one at a time (same body)
+    # the last n % BLOCK steps one at a time (same body: an inline helper for the
+    # eight-walker step measured 2-3% slower in the study, so it is written out twice)
     while not hit and j < n:
         rb[0], rb[1], rb[2], rb[3], rb[4], rb[5], rb[6], rb[7] = r0, r1, r2, r3, r4, r5, r6, r7
         jb = j
@@ -184,14 +166,14 @@ def _lockstep_marks(table, s, g, digits, seen, r, q, b, n, rb):
             r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
             r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
             r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
-            seen[b0 + (r0 >> s)] = one
-            seen[b1 + (r1 >> s)] = one
-            seen[b2 + (r2 >> s)] = one
-            seen[b3 + (r3 >> s)] = one
-            seen[b4 + (r4 >> s)] = one
-            seen[b5 + (r5 >> s)] = one
-            seen[b6 + (r6 >> s)] = one
-            seen[b7 + (r7 >> s)] = one
+            seen[b0 + (r0 >> s)] = v0
+            seen[b1 + (r1 >> s)] = v1
+            seen[b2 + (r2 >> s)] = v2
+            seen[b3 + (r3 >> s)] = v3
+            seen[b4 + (r4 >> s)] = v4
+            seen[b5 + (r5 >> s)] = v5
+            seen[b6 + (r6 >> s)] = v6
+            seen[b7 + (r7 >> s)] = v7
             j += U1
         hit = (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (
             r4 >= g or r5 >= g or r6 >= g or r7 >= g
@@ -241,7 +223,7 @@ def _trial_task(table, sh, goal_row, digits, w0, rows, pos, end, status, seen, s
         n = (s_lim - s_q).min()
         for k in range(SLOTS):
             s_b[k] = np.uint64(s_t[k]) * np.uint64(stride) if s_t[k] >= 0 else park
-        j, jb = _lockstep_marks(table, s, g, digits, seen, s_r, s_q, s_b, n, s_rb)
+        j, jb = _lockstep_marks(table, s, g, digits, seen, s_r, s_q, s_b, np.uint8(1), n, s_rb)
         for k in range(SLOTS):
             t = s_t[k]
             if t < 0:

@@ -24,83 +24,12 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-from uniplan.engine._kernels import BLOCK, _goal_entry
+from uniplan.engine._kernels import _goal_entry, _lockstep_marks
 
 U0 = np.uint64(0)
 U1 = np.uint64(1)
 SLOTS = 8
 MERGED = 3
-
-
-@njit(cache=True)
-def _lockstep_values(table, s, g, digits, last, r, q, b, v, n, rb):
-    """:func:`uniplan.engine._kernels._lockstep_marks` writing per-walker values.
-
-    Walker k writes ``last[b[k] + state] = v[k]`` (its current interval) instead of 1;
-    the table is absorbing and the goal is tested once per BLOCK steps, replayed with
-    :func:`uniplan.engine._kernels._goal_entry`. Returns ``(j, jb)``. Kept apart from
-    ``_lockstep_marks``: eight more live values there cost the independent engine ~15%
-    (measured).
-    """
-    r0, r1, r2, r3, r4, r5, r6, r7 = r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7]
-    q0, q1, q2, q3, q4, q5, q6, q7 = q[0], q[1], q[2], q[3], q[4], q[5], q[6], q[7]
-    b0, b1, b2, b3, b4, b5, b6, b7 = b[0], b[1], b[2], b[3], b[4], b[5], b[6], b[7]
-    v0, v1, v2, v3, v4, v5, v6, v7 = v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7]
-    j = U0
-    jb = U0
-    hit = False
-    # full blocks: a constant trip count, so the four steps are unrolled
-    while j + np.uint64(BLOCK) <= n:
-        rb[0], rb[1], rb[2], rb[3], rb[4], rb[5], rb[6], rb[7] = r0, r1, r2, r3, r4, r5, r6, r7
-        jb = j
-        for _ in range(BLOCK):
-            r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
-            r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
-            r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
-            r3 = np.uint64(table[r3 + np.uint64(digits[q3 + j])])
-            r4 = np.uint64(table[r4 + np.uint64(digits[q4 + j])])
-            r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
-            r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
-            r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
-            last[b0 + (r0 >> s)] = v0
-            last[b1 + (r1 >> s)] = v1
-            last[b2 + (r2 >> s)] = v2
-            last[b3 + (r3 >> s)] = v3
-            last[b4 + (r4 >> s)] = v4
-            last[b5 + (r5 >> s)] = v5
-            last[b6 + (r6 >> s)] = v6
-            last[b7 + (r7 >> s)] = v7
-            j += U1
-        if (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (r4 >= g or r5 >= g or r6 >= g or r7 >= g):
-            hit = True
-            break
-    # the last n % BLOCK steps one at a time (same body)
-    while not hit and j < n:
-        rb[0], rb[1], rb[2], rb[3], rb[4], rb[5], rb[6], rb[7] = r0, r1, r2, r3, r4, r5, r6, r7
-        jb = j
-        for _ in range(1):
-            r0 = np.uint64(table[r0 + np.uint64(digits[q0 + j])])
-            r1 = np.uint64(table[r1 + np.uint64(digits[q1 + j])])
-            r2 = np.uint64(table[r2 + np.uint64(digits[q2 + j])])
-            r3 = np.uint64(table[r3 + np.uint64(digits[q3 + j])])
-            r4 = np.uint64(table[r4 + np.uint64(digits[q4 + j])])
-            r5 = np.uint64(table[r5 + np.uint64(digits[q5 + j])])
-            r6 = np.uint64(table[r6 + np.uint64(digits[q6 + j])])
-            r7 = np.uint64(table[r7 + np.uint64(digits[q7 + j])])
-            last[b0 + (r0 >> s)] = v0
-            last[b1 + (r1 >> s)] = v1
-            last[b2 + (r2 >> s)] = v2
-            last[b3 + (r3 >> s)] = v3
-            last[b4 + (r4 >> s)] = v4
-            last[b5 + (r5 >> s)] = v5
-            last[b6 + (r6 >> s)] = v6
-            last[b7 + (r7 >> s)] = v7
-            j += U1
-        hit = (r0 >= g or r1 >= g or r2 >= g or r3 >= g) or (
-            r4 >= g or r5 >= g or r6 >= g or r7 >= g
-        )
-    r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7] = r0, r1, r2, r3, r4, r5, r6, r7
-    return j, jb
 
 
 @njit(cache=True)
@@ -194,7 +123,7 @@ def _merge_task(table, sh, goal_row, digits, w0, st, last, stride, queue, K, mg)
                 s_v[k] = (w0 + np.int64(s_chk[k])) // K - rec_first[t] // K + 1
             else:
                 s_v[k] = 1
-        j, jb = _lockstep_values(table, s, g, digits, last, s_r, s_q, s_b, s_v, n, s_rb)
+        j, jb = _lockstep_marks(table, s, g, digits, last, s_r, s_q, s_b, s_v, n, s_rb)
         for k in range(SLOTS):
             t = s_t[k]
             if t < 0:
