@@ -8,7 +8,8 @@ X_G), plus:
   never (instead of a byte map): interval I covers the absolute positions
   ((I-1)K, IK], stored relative to the trial's first interval (+1). A walker never
   crosses an interval boundary inside the lockstep loop, so the value it writes is a
-  per-slot constant and a step costs what it costs with a byte map. Merges happen at
+  per-slot constant held in a register (eight more live values than the independent
+  engine's single mark 1: about 15% per step, measured). Merges happen at
   interval boundaries, so visited sets can be cut exactly there;
 * every K-th absolute digit position a trial records its row in ``rec[t, c]`` (for its
   first C checkpoints) and compares its row with the record of a later trial at the
