@@ -128,6 +128,20 @@ def test_errors_exit_2_with_one_line(args, message):
     assert "error" in json.loads(result.stdout.splitlines()[0])
 
 
+def test_cells_have_as_many_coordinates_as_the_world_has_axes():
+    _, one_d = _json(["run", "--world", "grid:10", "--start", "0", "--goal", "5"])
+    assert one_d["reached"] and one_d["goal"] == [[5]]
+    _, three_d = _json(["run", "--world", "grid:4x4x4", "--goal", "3,3,3"])
+    assert three_d["reached"] and three_d["goal"] == [[3, 3, 3]]
+    for world, goal, message in (
+        ("grid:10", "5,1", "--goal '5,1': expected 1 coordinate 'x' (1-D world), got 2"),
+        ("grid:4x4x4", "3,3", "--goal '3,3': expected 3 coordinates 'x,y,z' (3-D world), got 2"),
+        (WORLD, "1", "--goal '1': expected 2 coordinates 'x,y' (2-D world), got 1"),
+    ):
+        result = runner.invoke(app, ["run", "--world", world, "--goal", goal])
+        assert result.exit_code == 2 and result.stderr.splitlines() == [f"error: {message}"]
+
+
 def test_unreachable_goal_exit_2(tmp_path):
     path = tmp_path / "walled.txt"
     path.write_text("S.#.\n..#G\n")

@@ -166,15 +166,26 @@ def check_folder(path: Path, option: str) -> None:
         ) from None
 
 
-def parse_cell(text: str, what: str = "cell") -> tuple[int, ...]:
-    """Parse ``"x,y"`` (or more coordinates) into a tuple of ints, with a clear error."""
+def parse_cell(text: str, what: str = "cell", world: Any = None) -> tuple[int, ...]:
+    """Parse ``"x,y"`` (one integer per axis) into a tuple of ints, with a clear error.
+
+    With ``world``, the number of coordinates must be its ``ndim`` (1 for ``grid:N``,
+    3 for ``grid:AxBxC``); without, at least two (a 2-D cell).
+    """
     from uniplan.errors import InputError
 
     try:
         parts = tuple(int(p) for p in text.split(","))
     except ValueError:
         raise InputError(f"{what} {text!r}: expected integers 'x,y'") from None
-    if len(parts) < 2:
+    ndim = getattr(world, "ndim", None)
+    if ndim is not None and len(parts) != ndim:
+        axes = ",".join("xyzw"[i] if i < 4 else f"x{i}" for i in range(ndim))
+        raise InputError(
+            f"{what} {text!r}: expected {ndim} coordinate{'s' if ndim > 1 else ''} "
+            f"'{axes}' ({ndim}-D world), got {len(parts)}"
+        )
+    if ndim is None and len(parts) < 2:
         raise InputError(f"{what} {text!r}: expected at least two coordinates 'x,y'")
     return parts
 

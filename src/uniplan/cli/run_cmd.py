@@ -99,8 +99,8 @@ def _source(name: str, seed: int | None):
 def _problem(world, start: str | None, goal: str | None, goal_radius: float | None):
     from uniplan.problem import Problem
 
-    start_cell = parse_cell(start, "--start") if start else None
-    goal_cells: Any = parse_cell(goal, "--goal") if goal else None
+    start_cell = parse_cell(start, "--start", world) if start else None
+    goal_cells: Any = parse_cell(goal, "--goal", world) if goal else None
     if goal_radius is not None:
         goal_cells = _goal_disc(world, goal_cells, goal_radius)
     return Problem(world, start_cell, goal_cells)

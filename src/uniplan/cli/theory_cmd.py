@@ -67,7 +67,7 @@ def _goal_cells(world, goal: str | None):
     from uniplan.errors import InputError
 
     if goal is not None:
-        return parse_cell(goal, "--goal")
+        return parse_cell(goal, "--goal", world)
     marks = getattr(world, "goal_cells", None)
     if not marks:
         raise InputError(f"{world.name}: no --goal given and the map has no G mark")
@@ -124,7 +124,7 @@ def sync_command(
     from uniplan.analysis.sync import synchronizing_word
 
     w = _discrete_world(world)
-    goal_mask = None if goal is None else goal_mask_of(w, parse_cell(goal, "--goal"))
+    goal_mask = None if goal is None else goal_mask_of(w, parse_cell(goal, "--goal", w))
     check_output(figure, "--figure", figure=True)
     with _Progress("merging states", not as_json) as progress:
         result = synchronizing_word(w, method.value, progress=lambda m, n: progress(n - m, n - 1))
@@ -263,8 +263,8 @@ def learn_command(
     w = _discrete_world(world)
     problem = Problem(
         w,
-        parse_cell(start, "--start") if start else None,
-        parse_cell(goal, "--goal") if goal else None,
+        parse_cell(start, "--start", w) if start else None,
+        parse_cell(goal, "--goal", w) if goal else None,
     )
     plan = _plan(source, offset, seed)
     check_output(figure, "--figure", figure=True)

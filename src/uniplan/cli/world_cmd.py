@@ -50,8 +50,8 @@ def _slug(name: str) -> str:
 
 def _marks(world: Any, start: str | None, goal: str | None) -> tuple[Any, Any]:
     """Validated start and goal cells (options first, then the map's marks)."""
-    start_cell = parse_cell(start, "start") if start else getattr(world, "start_cell", None)
-    goal_cells = [parse_cell(goal, "goal")] if goal else getattr(world, "goal_cells", None)
+    start_cell = parse_cell(start, "start", world) if start else getattr(world, "start_cell", None)
+    goal_cells = [parse_cell(goal, "goal", world)] if goal else getattr(world, "goal_cells", None)
     if start_cell is not None:
         world.state_of(start_cell, "start")
     for cell in goal_cells or ():
