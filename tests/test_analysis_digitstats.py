@@ -61,8 +61,8 @@ def test_pi_and_champernowne_prefixes():
 @pytest.mark.parametrize(
     ("base", "max_k", "count", "match"),
     [
-        (4, 0, 100, "max k"),
-        (4, 9, 100, "max k"),
+        (4, 0, 100, "max_k"),
+        (4, 9, 100, "max_k"),
         (10, 8, 100, "allows k up to 7"),
         (4, 3, 2, "count"),
         (1, 1, 10, "base"),

@@ -79,7 +79,7 @@ def test_certify_human_table():
 
 
 def test_certify_errors(tmp_path):
-    _error(["certify", "--world", WORLD, "--goal", "0,0", "--length", "0"], "prefix length")
+    _error(["certify", "--world", WORLD, "--goal", "0,0", "--length", "0"], "length: expected an integer in 1..")
     two = tmp_path / "two.txt"
     two.write_text("..#..\n")
     _error(["certify", "--world", str(two), "--goal", "0,0", "--length", "10"], "unreachable")
@@ -118,7 +118,7 @@ def test_learn_json_and_figure(tmp_path):
 def test_learn_errors(tmp_path):
     _error(
         ["learn", "--world", WORLD, "--start", "0,0", "--goal", "3,0", "--max-steps", "0"],
-        "max steps",
+        "max_steps: expected",
     )
     two = tmp_path / "two.txt"
     two.write_text("..#..\n")
@@ -139,7 +139,7 @@ def test_digit_stats_json_and_figure(tmp_path):
 def test_digit_stats_table_and_errors():
     result = runner.invoke(app, ["digits", "e", "--stats", "--count", "5000", "--max-k", "2"])
     assert result.exit_code == 0 and "p-value" in result.stdout
-    _error(["digits", "pi", "--stats", "--max-k", "9"], "max k")
+    _error(["digits", "pi", "--stats", "--max-k", "9"], "max_k: expected")
     _error(["digits", "pi", "--stats", "--max-k", "3", "--count", "2"], "count")
 
 
@@ -195,7 +195,7 @@ def test_compare_table_and_offset():
 def test_compare_errors():
     _error(["compare", "--sources", "pi,tau"], "unknown digit source 'tau'")
     _error(["compare", "--sources", " , "], "--sources")
-    _error(["compare", "--max-k", "9"], "max k")
+    _error(["compare", "--max-k", "9"], "max_k: expected")
     _error(["compare", "--sources", "pi", "--count", "2", "--max-k", "3"], "count")
     result = runner.invoke(app, ["compare", "--sources", "pi,tau", "--json"])
     assert result.exit_code == 2 and "tau" in json.loads(result.stdout)["error"]

@@ -217,7 +217,7 @@ def certify(
     """
     table = table_of(world)
     n = table.shape[0]
-    length = check_count(length, "prefix length", 1, MAX_LENGTH)
+    length = check_count(length, "length", 1, MAX_LENGTH)
     mask = goal_mask_of(world, goal)
     _require_reachable(world, table, mask)
     track_cover = (n <= MAX_COVER_STATES) if cover is None else bool(cover)

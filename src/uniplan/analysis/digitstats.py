@@ -187,10 +187,10 @@ class DigitStats:
 
 def check_max_k(max_k: int, base: int) -> int:
     """1 <= k <= MAX_K and b^k <= MAX_WORDS, else a one-line InputError."""
-    max_k = check_count(max_k, "max k", 1, MAX_K)
+    max_k = check_count(max_k, "max_k", 1, MAX_K)
     if base**max_k > MAX_WORDS:
         top = max(k for k in range(1, MAX_K + 1) if base**k <= MAX_WORDS)
-        raise InputError(f"max k {max_k}: base {base} allows k up to {top} (b^k <= {MAX_WORDS})")
+        raise InputError(f"max_k {max_k}: base {base} allows k up to {top} (b^k <= {MAX_WORDS})")
     return max_k
 
 

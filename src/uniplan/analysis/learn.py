@@ -128,7 +128,7 @@ def learn_optimal_plan(
     """
     world = problem.world
     table = table_of(world)
-    max_steps = check_count(max_steps, "max steps", 1, MAX_STEPS)
+    max_steps = check_count(max_steps, "max_steps", 1, MAX_STEPS)
     init, mask = int(problem.start_state), np.asarray(problem.goal_mask, dtype=bool)
     optimal = _bfs_distance(table, init, mask)
     if optimal is None:
