@@ -102,7 +102,7 @@ def test_unreachable_goal_is_an_error():
 
 @pytest.mark.parametrize("length", [0, -5, 10**12])
 def test_bad_length(length):
-    with pytest.raises(InputError, match="^length: "):
+    with pytest.raises(InputError, match=r"^length: "):
         certify(grid_world(".."), (0, 0), ArrayPlan(np.zeros(3, dtype=np.uint8)), length)
 
 

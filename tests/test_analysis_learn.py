@@ -85,7 +85,7 @@ def test_unreachable_goal():
 @pytest.mark.parametrize("steps", [0, -1, 10**12])
 def test_bad_budget(steps):
     world = grid_world("...")
-    with pytest.raises(InputError, match="^max_steps: "):
+    with pytest.raises(InputError, match=r"^max_steps: "):
         learn_optimal_plan(_Problem(world, 0, [2]), ArrayPlan([1]), steps)
 
 

@@ -79,7 +79,8 @@ def test_certify_human_table():
 
 
 def test_certify_errors(tmp_path):
-    _error(["certify", "--world", WORLD, "--goal", "0,0", "--length", "0"], "length: expected an integer in 1..")
+    args = ["certify", "--world", WORLD, "--goal", "0,0", "--length", "0"]
+    _error(args, "length: expected an integer in 1..")
     two = tmp_path / "two.txt"
     two.write_text("..#..\n")
     _error(["certify", "--world", str(two), "--goal", "0,0", "--length", "10"], "unreachable")

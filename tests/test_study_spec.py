@@ -82,6 +82,13 @@ def test_round_trip_through_json_keeps_hash():
             "plans[0].action_map",
             "rich plans only",
         ),
+        (
+            ('sources = ["pi", "e"]', 'sources = ["pi", "tau"]'),
+            6,
+            "sources",
+            "unknown digit source 'tau'",
+        ),
+        (('sources = ["pi", "e"]', 'sources = ["random:seed=x"]'), 6, "sources", "random:seed=N"),
     ],
 )
 def test_bad_specs_name_key_and_line(edit, line, key, fragment):

@@ -85,7 +85,7 @@ def run_cmd(
 @study_app.command("validate")
 @handle_errors
 def validate_cmd(spec_path: SpecArg, as_json: JsonOption = False) -> None:
-    """Check a spec (keys, types, world files) without running anything."""
+    """Check a spec (keys, types, world files, source names) without running anything."""
     from uniplan.study import load_spec
 
     spec = load_spec(spec_path)

@@ -180,7 +180,20 @@ class SpecChecker:
                 raise self.error(where, f"expected source names (strings), got {s!r}")
         if len(set(sources)) != len(sources):
             raise self.error(where, f"duplicate source in {sources!r}")
+        for s in sources:
+            if not s.startswith("file:"):  # a digit file is read (and checked) at run time
+                self.known_source(s, where)
         return tuple(sources)
+
+    def known_source(self, name: str, where) -> None:
+        """Refuse an unknown digit source name now, naming the key and its line."""
+        from uniplan.digits import get_source
+        from uniplan.errors import DigitSourceError
+
+        try:
+            get_source(name)  # lazy: computes and opens nothing
+        except DigitSourceError as exc:
+            raise self.error(where, str(exc)) from None
 
     def worlds(self, data: dict) -> tuple[WorldSpec, ...]:
         where = (None, None, "worlds")
