@@ -167,7 +167,7 @@ def trials_planar_cli(
     from uniplan.engine import TrialsInterrupted
 
     interrupted = False
-    from uniplan.cli.run_cmd import TrialsBar
+    from uniplan.cli._trials_output import TrialsBar
 
     with TrialsBar(n, enabled=True, label="planar trials") as bar:
         try:
@@ -182,7 +182,7 @@ def trials_planar_cli(
             )
         except TrialsInterrupted as exc:
             result, interrupted = exc.partial, True
-    from uniplan.cli.run_cmd import write_out_json, write_tables
+    from uniplan.cli._trials_output import write_out_json, write_tables
 
     out = result.to_json()
     write_tables(result, out, csv, parquet)

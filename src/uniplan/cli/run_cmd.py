@@ -15,13 +15,18 @@ import typer
 
 from uniplan.cli._common import (
     JsonOption,
-    bars_enabled,
     check_output,
     handle_errors,
     parse_cell,
     print_json,
     stderr_console,
     stdout_console,
+)
+from uniplan.cli._trials_output import (
+    TrialsBar,
+    print_trials_table,
+    write_out_json,
+    write_tables,
 )
 
 DEFAULT_MAX_STEPS = 10_000_000  # = uniplan.engine.DEFAULT_MAX_STEPS (kept light here)
@@ -223,39 +228,6 @@ def _run_figure(problem, result, path: Path) -> Path:
     return path
 
 
-class TrialsBar:
-    """A rich progress bar on stderr counting finished trials (shared with the planar CLI)."""
-
-    def __init__(self, n: int, enabled: bool, label: str = "trials"):
-        self.progress = None
-        if bars_enabled(enabled):
-            from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-            self.progress = Progress(
-                label,
-                BarColumn(),
-                MofNCompleteColumn(),
-                TimeElapsedColumn(),
-                console=stderr_console(),
-                transient=True,
-            )
-            self.task = self.progress.add_task("trials", total=n)
-
-    def __enter__(self):
-        if self.progress is not None:
-            self.progress.start()
-        return self
-
-    def __call__(self, finished: int, total: int) -> None:
-        """Show ``finished`` trials done (the bar's total was fixed at construction)."""
-        if self.progress is not None:
-            self.progress.update(self.task, completed=finished)
-
-    def __exit__(self, *exc) -> None:
-        if self.progress is not None:
-            self.progress.stop()
-
-
 @handle_errors
 def trials_command(
     world: WorldOpt,
@@ -382,67 +354,7 @@ def _report_trials(problem, result, world, csv, out_json, parquet, figure, as_js
     if as_json:
         print_json(out)
     else:
-        _print_table(result, world)
-
-
-def write_tables(result, out: dict, csv: Path | None, parquet: Path | None) -> None:
-    """Write the per-trial CSV / Parquet files asked for; record their paths in ``out``."""
-    if csv is not None:
-        out["csv"] = str(result.to_csv(csv))
-    if parquet is not None:
-        out["parquet"] = str(result.to_parquet(parquet))
-
-
-def write_out_json(out: dict, out_json: Path | None) -> None:
-    """Write ``out`` (the ``--json`` object) to the ``--out-json`` file, if asked for."""
-    if out_json is None:
-        return
-    import json
-
-    from uniplan.errors import InputError
-
-    try:
-        out_json.write_text(json.dumps(out) + "\n", encoding="utf-8")
-    except OSError as exc:
-        raise InputError(f"{out_json}: cannot write ({exc.strerror})") from None
-    out["out_json"] = str(out_json)
-
-
-def _print_table(result, world: str) -> None:
-    from rich.table import Table
-
-    s = result.summary()
-    console = stdout_console()
-    if len(result) <= 30:
-        table = Table(title=f"{result.source} on {world}")
-        for col in ("trial", "offset", "steps", "reached", "visited"):
-            table.add_column(col, justify="right")
-        for i, rec in enumerate(result.records(), 1):
-            steps = "-" if rec["steps"] is None else f"{rec['steps']:,}"
-            table.add_row(
-                str(i), f"{rec['offset']:,}", steps, str(rec["reached"]), f"{rec['visited']:,}"
-            )
-        console.print(table)
-    table = Table(title=f"summary: {result.source} on {world}, {s.n} trials")
-    table.add_column("statistic")
-    table.add_column("steps", justify="right")
-
-    def fmt(v):
-        return "-" if v is None else f"{v:,.1f}" if isinstance(v, float) else f"{v:,}"
-
-    rows = [
-        ("reached", f"{s.n_reached} of {s.n}"),
-        ("mean", fmt(s.mean)),
-        (f"{round(100 * s.ci_level)}% CI of mean", f"{fmt(s.ci_low)} .. {fmt(s.ci_high)}"),
-        ("hit positions (CI clusters)", fmt(s.ci_clusters)),
-        ("median", fmt(s.median)),
-        ("min", fmt(s.min)),
-        ("max", fmt(s.max)),
-    ]
-    rows += [(k, fmt(v)) for k, v in s.quantiles.items()]
-    for row in rows:
-        table.add_row(*row)
-    console.print(table)
+        print_trials_table(result, world)
 
 
 def register(app: typer.Typer) -> None:
