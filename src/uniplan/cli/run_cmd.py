@@ -296,33 +296,33 @@ def trials_command(
                 parquet=parquet,
             ),
         )
-    from uniplan.engine import DEFAULT_MAX_STEPS as budget
-    from uniplan.engine import TrialsInterrupted, trials
-
     _require_rich(plan, w, s0, collision)
     problem = _problem(world_obj, start, goal, goal_radius)
-    src = _source(source, seed)
-    interrupted = False
-    with TrialsBar(n, enabled=sys.stderr.isatty()) as bar:
-        try:
-            result = trials(
-                problem,
-                src,
-                n=n,
-                spacing=spacing,
-                max_steps=budget if max_steps is None else max_steps,
-                threads=threads,
-                progress=bar,
-                coalesce=_coalesce_arg(coalesce),
-            )
-        except TrialsInterrupted as exc:
-            result, interrupted = exc.partial, True
+    result, interrupted = _grid_trials(problem, _source(source, seed), n, spacing, max_steps,
+                                       threads, _coalesce_arg(coalesce))  # fmt: skip
     _report_trials(problem, result, world, csv, out_json, parquet, figure, as_json)
     if interrupted:
         stderr_console().print(
             f"interrupted: {len(result)} of {n} trials had finished", highlight=False
         )
         raise typer.Exit(code=130)
+
+
+def _grid_trials(problem, src, n, spacing, max_steps, threads, coalesce):
+    """``(TrialSet, interrupted)``: the study, or on Ctrl-C the trials that finished."""
+    from uniplan.engine import DEFAULT_MAX_STEPS as budget
+    from uniplan.engine import TrialsInterrupted, trials
+
+    with TrialsBar(n, enabled=sys.stderr.isatty()) as bar:
+        try:
+            result = trials(
+                problem, src, n=n, spacing=spacing,
+                max_steps=budget if max_steps is None else max_steps,
+                threads=threads, progress=bar, coalesce=coalesce,
+            )  # fmt: skip
+        except TrialsInterrupted as exc:
+            return exc.partial, True
+    return result, False
 
 
 def _check_last_position(n: int, spacing: int, max_steps: int | None) -> None:
