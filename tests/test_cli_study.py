@@ -113,6 +113,9 @@ def test_reproduce_only_one_quick_study(tmp_path):
     assert rows[0]["study"] == "discs-dynamic" and rows[0]["paper_mean"] == "741.7"
     result = runner.invoke(app, ["reproduce", "--only", "nope", "--out", str(out)])
     assert result.exit_code == 2 and "unknown study" in result.stderr
+    fresh = tmp_path / "never-made"
+    result = runner.invoke(app, ["reproduce", "--quick", "--only", "nope", "--out", str(fresh)])
+    assert result.exit_code == 2 and not fresh.exists()  # bad input leaves no folder behind
 
 
 def test_run_with_scheduler_address(tmp_path, spec_file):

@@ -180,8 +180,9 @@ def export_cmd(
 
 
 def _reproduce(out: Path, quick: bool, only, scheduler, progress: bool, as_json: bool) -> None:
-    from uniplan.study.reproduce import reproduce
+    from uniplan.study.reproduce import builtin_specs, reproduce
 
+    builtin_specs(only)  # an unknown --only name fails before the folder is made
     check_folder(out, "--out")
     result = reproduce(out, quick=quick, only=only, scheduler=scheduler, progress=progress)
     if not result.complete:
