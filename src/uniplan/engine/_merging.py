@@ -1,7 +1,11 @@
 """Trials in lockstep that merge into later trials on the fly (exact, multi-threaded).
 
-Trials are dealt to the tasks latest offset first, so the trial that started after a
-given one is usually already ahead of it. Every K digits (absolute positions multiple
+Trials, latest offset first, are dealt to one task per thread in contiguous runs, so a
+trial and its successor (the next later offset) are usually in the same task, where the
+successor started first and is ahead; with round-robin dealing the successor sat in
+another task and merges depended on which task ran first (measured in
+docs/benchmarks.md: 37% of the paper protocol's steps executed, against 52-69%). Every
+K digits (absolute positions multiple
 of K) a trial records its state and compares it with the record of its successor (or of
 the trial its successor merged into) at the same position: equal states mean equal
 futures, and the trial stops. When all have stopped, ``resolve_merges`` gives each
