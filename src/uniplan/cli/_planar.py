@@ -17,7 +17,8 @@ from uniplan.cli._common import parse_point, print_json, stdout_console
 PLAN_KINDS = ("scale-free", "dynamic", "fixed", "rich")
 
 
-def _problem(world, start, goal, goal_radius, collision):
+def planar_problem(world, start, goal, goal_radius, collision):
+    """The PlanarProblem of the CLI options (points parsed; None: the world's defaults)."""
     from uniplan.planar import PlanarProblem
 
     return PlanarProblem(
@@ -109,7 +110,7 @@ def run_planar_cli(
     """One planar run; prints ``{"steps", "reached", "visited", "offset", "plan", ...}``."""
     from uniplan.planar import run_planar
 
-    problem = _problem(world, start, goal, goal_radius, collision)
+    problem = planar_problem(world, start, goal, goal_radius, collision)
     the_plan = _plan(plan, _source(source, seed), offset, w, s0)
     check = _warn_if_unreachable(problem)
     _warn_if_fixed_lattice_misses(problem, the_plan)
@@ -160,7 +161,7 @@ def trials_planar_cli(
     """A planar study; prints ``{"trials": [...], "summary": {...}, ...}``."""
     from uniplan.planar import planar_trials
 
-    problem = _problem(world, start, goal, goal_radius, collision)
+    problem = planar_problem(world, start, goal, goal_radius, collision)
     the_plan = _plan(plan, _source(source, seed), 0, w, s0)
     _warn_if_unreachable(problem)
     _warn_if_fixed_lattice_misses(problem, the_plan)
@@ -169,7 +170,7 @@ def trials_planar_cli(
     interrupted = False
     from uniplan.cli._trials_output import TrialsBar
 
-    with TrialsBar(n, enabled=True, label="planar trials") as bar:
+    with TrialsBar(n, label="planar trials") as bar:
         try:
             result = planar_trials(
                 problem,

@@ -16,9 +16,9 @@ __all__ = ["TrialsBar", "print_trials_table", "write_out_json", "write_tables"]
 class TrialsBar:
     """A rich progress bar on stderr counting finished trials (shared with the planar CLI)."""
 
-    def __init__(self, n: int, enabled: bool, label: str = "trials"):
+    def __init__(self, n: int, label: str = "trials"):
         self.progress = None
-        if bars_enabled(enabled):
+        if bars_enabled():
             from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
             self.progress = Progress(

@@ -191,15 +191,6 @@ cache_app = typer.Typer(
 )
 
 
-def _existing_cache(cache):
-    """``cache``, refused when its folder is a file (it would look empty, not wrong)."""
-    from uniplan.errors import CacheError
-
-    if cache.root.exists() and not cache.root.is_dir():
-        raise CacheError(f"{cache.root}: not a folder, cannot be the digit cache")
-    return cache
-
-
 @cache_app.command("info")
 @handle_errors
 def cache_info(cache_dir: CacheDirOption = None, as_json: JsonOption = False) -> None:
@@ -207,7 +198,7 @@ def cache_info(cache_dir: CacheDirOption = None, as_json: JsonOption = False) ->
     from uniplan.digits import get_cache
 
     with _cache_dir(cache_dir):
-        cache = _existing_cache(get_cache())
+        cache = get_cache()
         entries = cache.entries()
     total = sum(e.bytes for e in entries)
     if as_json:
@@ -239,7 +230,7 @@ def cache_clear(cache_dir: CacheDirOption = None, as_json: JsonOption = False) -
     from uniplan.digits import get_cache
 
     with _cache_dir(cache_dir):
-        cache = _existing_cache(get_cache())
+        cache = get_cache()
         removed, freed = cache.clear()
     if as_json:
         print_json({"path": str(cache.root), "removed": removed, "bytes": freed})

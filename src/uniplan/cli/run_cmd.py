@@ -7,7 +7,6 @@ Imports only typer/rich/stdlib at import time. Planar worlds (``discs:...``, pla
 from __future__ import annotations
 
 import enum
-import sys
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -313,7 +312,7 @@ def _grid_trials(problem, src, n, spacing, max_steps, threads, coalesce):
     from uniplan.engine import DEFAULT_MAX_STEPS as budget
     from uniplan.engine import TrialsInterrupted, trials
 
-    with TrialsBar(n, enabled=sys.stderr.isatty()) as bar:
+    with TrialsBar(n) as bar:
         try:
             result = trials(
                 problem, src, n=n, spacing=spacing,

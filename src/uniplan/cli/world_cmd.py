@@ -73,17 +73,12 @@ def _grid_info(world: Any, start: str | None, goal: str | None) -> dict[str, Any
     return info
 
 
-def _planar_problem(world: Any, start: str | None, goal: str | None):
-    """x_I and the goal ball (options first, then the world's defaults), validated."""
-    from uniplan.cli._planar import _problem
-
-    return _problem(world, start, goal, None, "endpoint")
-
-
 def _planar_info(world: Any, start: str | None, goal: str | None) -> dict[str, Any]:
     info = {"name": getattr(world, "name", ""), "kind": "planar"}
     info.update(world.to_dict())
-    problem = _planar_problem(world, start, goal)
+    from uniplan.cli._planar import planar_problem
+
+    problem = planar_problem(world, start, goal, None, "endpoint")
     info.update(start=list(problem.start), goal=list(problem.goal))
     info.update(goal_radius=problem.goal_radius)
     info.update(width=world.width, height=world.height, n_obstacles=world.n_obstacles)
@@ -129,18 +124,20 @@ def info_cmd(
         _print_info(info)
 
 
-def _render(loaded: Any, discrete: bool, out: Path, start, goal, title: str | None) -> None:
+def _render(loaded: Any, discrete: bool, out: Path, info: dict[str, Any], title) -> None:
+    """Draw the world with the start and goal already validated into ``info``."""
+    start, goal = info["start"], info["goal"]
     if discrete:
         from uniplan.figures.grid import close, plot_world
 
-        start_cell, goal_cells = _marks(loaded, start, goal)
-        fig = plot_world(loaded, start_cell, goal_cells, title=title, out=out)
+        goal_cells = None if goal is None else [tuple(c) for c in goal]
+        fig = plot_world(loaded, None if start is None else tuple(start), goal_cells,
+                         title=title, out=out)  # fmt: skip
         close(fig)
         return
     from uniplan.figures.planar import plot_world as plot_planar
 
-    problem = _planar_problem(loaded, start, goal)
-    plot_planar(loaded, problem.start, problem.goal, problem.goal_radius, title=title, out=out)
+    plot_planar(loaded, tuple(start), tuple(goal), info["goal_radius"], title=title, out=out)
 
 
 @world_app.command("show")
@@ -166,7 +163,7 @@ def show_cmd(
         raise InputError(f"--out {out}: expected a .png file name")
     info = _grid_info(loaded, start, goal) if discrete else _planar_info(loaded, start, goal)
     try:
-        _render(loaded, discrete, out, start, goal, title)
+        _render(loaded, discrete, out, info, title)
     except OSError as exc:
         raise InputError(f"--out {out}: cannot write ({exc.strerror or exc})") from None
     info["path"] = str(out)

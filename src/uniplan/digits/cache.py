@@ -330,8 +330,14 @@ class DigitCache:
             self._write(damaged.path, damaged.name, damaged.base, builder(damaged.size))
             self._load(damaged.path)
 
+    def _check_root(self) -> None:
+        """A root that exists as a file would look like an empty cache: refuse it."""
+        if self.root.exists() and not self.root.is_dir():
+            raise CacheError(f"{self.root}: not a folder, cannot be the digit cache")
+
     def entries(self) -> list[CacheEntry]:
         """Every cache file in the folder with its source, length, size and status."""
+        self._check_root()
         out = []
         for path in sorted(self.root.glob("*" + SUFFIX)):
             try:
@@ -351,6 +357,7 @@ class DigitCache:
 
     def clear(self) -> tuple[int, int]:
         """Remove the cache's files (and stray temporary/lock files); return (files, bytes)."""
+        self._check_root()
         removed = freed = 0
         with self._lock:
             self._files.clear()
