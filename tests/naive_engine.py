@@ -62,27 +62,27 @@ def naive_trials(table, start, goal_states, digits, offsets, max_steps, lut=None
 class PackedArraySource(ArraySource):
     """An :class:`ArraySource` that also serves its base-2^k digits as packed bits.
 
-    The bits are built one digit at a time as a Python bit string, after ``pad_digits``
-    leading filler digits, so ``packed()`` returns data whose ``bit_offset`` is not 0.
+    The bits are built one digit at a time as a Python bit string, after ``pad_bits``
+    leading filler bits (default: 3 digits' worth), so ``packed()`` returns data whose
+    ``bit_offset`` is not 0, and with a ``pad_bits`` that is not a multiple of k, not on
+    a k-bit boundary either (the engine's generic unpacking).
     """
 
     native_packed = True
 
-    def __init__(self, digits, base: int, pad_digits: int = 3, name: str = "packed-array"):
+    def __init__(self, digits, base: int, pad_bits: int | None = None, name: str = "packed-array"):
         super().__init__(digits, base, name)
         self._k = base.bit_length() - 1
         assert base == 1 << self._k
-        text = "1" * (pad_digits * self._k) + "".join(
-            format(int(d), f"0{self._k}b") for d in self._digits
-        )
+        self._pad = 3 * self._k if pad_bits is None else pad_bits
+        text = "1" * self._pad + "".join(format(int(d), f"0{self._k}b") for d in self._digits)
         text += "0" * (-len(text) % 8)
         self._data = np.array([int(text[i : i + 8], 2) for i in range(0, len(text), 8)], np.uint8)
-        self._pad = pad_digits
 
     def packed(self, offset: int, count: int, base: int = 4):
         from uniplan.digits import PackedDigits
 
         assert base == self._base
         count = max(0, min(count, self._digits.size - offset))  # short read at the end
-        bit = (self._pad + offset) * self._k
+        bit = self._pad + offset * self._k
         return PackedDigits(self._data[bit // 8 :], bit % 8, self._k, count)

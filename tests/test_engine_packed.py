@@ -72,17 +72,20 @@ def test_window_equals_digits_at_odd_offsets(name, base):
 
 
 @pytest.mark.parametrize(("base", "make"), [(2, None), (4, "grid"), (16, None)])
-@pytest.mark.parametrize("pad", [0, 1, 3])
+@pytest.mark.parametrize("pad", [0, 1, 3, "1 bit"], ids=["0", "1 digit", "3 digits", "1 bit"])
 def test_trials_match_naive_through_packed_bits(base, make, pad, small_windows):
+    """Padding in whole digits, and by one bit (digits off k-bit boundaries, k > 1)."""
     problem = Problem(GridWorld.from_text(GRID)) if make == "grid" else _automaton(base)
-    digits = np.random.default_rng(base + pad).integers(0, base, 30_000).astype(np.uint8)
+    k = base.bit_length() - 1
+    pad_bits = 1 if pad == "1 bit" else pad * k
+    digits = np.random.default_rng(base + pad_bits).integers(0, base, 30_000).astype(np.uint8)
     offsets = [int(o) for o in np.arange(23) * 97 + 1] + [0, 5, 5, 2001]
     ref = naive_trials(
         problem.world.table, problem.start_state, problem.goal_states, digits, offsets, 1500
     )
     for coalesce in (False, True):
         out = trials(
-            problem, PackedArraySource(digits, base, pad), offsets=offsets, max_steps=1500,
+            problem, PackedArraySource(digits, base, pad_bits), offsets=offsets, max_steps=1500,
             coalesce=coalesce,
         )  # fmt: skip
         assert out.steps.tolist() == [-1 if s is None else s for s, _ in ref]

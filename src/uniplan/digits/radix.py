@@ -36,7 +36,10 @@ def _spread_table(k: int) -> np.ndarray:
     """byte -> its 8/k k-bit digits, packed in one integer of 8/k bytes (memory order)."""
     shifts = np.arange(8 - k, -1, -k, dtype=np.uint8)
     rows = (np.arange(256, dtype=np.uint8)[:, None] >> shifts[None, :]) & np.uint8((1 << k) - 1)
-    return np.ascontiguousarray(rows).view({1: np.uint64, 2: np.uint32, 4: np.uint16}[k]).ravel()
+    table = np.ascontiguousarray(rows).view({1: np.uint64, 2: np.uint32, 4: np.uint16}[k])
+    table = table.ravel()
+    table.setflags(write=False)  # shared by every caller
+    return table
 
 
 _SPREAD = {k: _spread_table(k) for k in (1, 2, 4)}
@@ -45,9 +48,7 @@ _SPREAD = {k: _spread_table(k) for k in (1, 2, 4)}
 def byte_spread_table(k: int) -> np.ndarray:
     """Byte -> its 8/k digits of k bits (k = 1, 2, 4), as one uint64/32/16 word whose
     bytes in memory order are the digits, most significant first (read-only)."""
-    table = _SPREAD[k]
-    table.setflags(write=False)
-    return table
+    return _SPREAD[k]
 
 
 def power_of_two_exponent(base: int) -> int | None:

@@ -108,8 +108,12 @@ class DigitSource(ABC):
     """
 
     name: str
-    native_packed: bool = False
-    """True when :meth:`packed` returns the source's own bits (no packing work)."""
+
+    @property
+    def native_packed(self) -> bool:
+        """True when :meth:`packed` returns the source's own bits (it overrides the
+        default, which packs :meth:`digits`)."""
+        return type(self)._packed is not DigitSource._packed
 
     def digits(self, offset: int, count: int, base: int = 4) -> np.ndarray:
         """Digits at positions offset, ..., offset + count - 1 in ``base``.
@@ -206,7 +210,6 @@ class ConstantSource(DigitSource):
         if name not in CONSTANTS:
             raise DigitSourceError(f"unknown constant {name!r}")
         self.name = name
-        self.native_packed = True
         self.constant = CONSTANTS[name]
         self.cache = cache if cache is not None else get_cache(cache_dir)
 

@@ -98,7 +98,6 @@ class RandomSource(DigitSource):
             raise DigitSourceError(f"seed: expected a non-negative integer, got {seed!r}")
         self.seed = int(seed)
         self.name = f"random:seed={self.seed}"
-        self.native_packed = True
 
     def _words(self, first: int, count: int) -> np.ndarray:
         generator = np.random.PCG64(self.seed)
