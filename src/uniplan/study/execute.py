@@ -242,8 +242,8 @@ class _Progress:
             self.progress.stop()
         elif self.log_line and exc_type is None:
             elapsed = max(time.perf_counter() - self.t0, 1e-9)
-            self.console.print(
+            self.console.print(  # counts, not a rate: a first run's time is mostly JIT
                 f"{self.name}: {self.done:,}/{self.total:,} trials, "
-                f"{self.steps / elapsed / 1e6:,.1f} M steps/s, {elapsed:,.1f} s",
+                f"{self.steps:,} trial-steps in {elapsed:,.1f} s",
                 highlight=False,
             )
