@@ -50,3 +50,31 @@ def test_bad_input(exact):
         compare_to_exact([1.0], [0], exact)
     with pytest.raises(InputError, match="censored"):
         compare_to_exact([1.0, -1.0], [0, 1], exact)
+
+
+def test_copies_in_a_cluster_weigh_as_one_draw_in_the_ks_test(exact):
+    distinct = _draws(exact, 50, 3)
+    steps, hits = np.repeat(distinct, 10), np.repeat(np.arange(50), 10)
+    c = compare_to_exact(steps, hits, exact)
+    one_each = compare_to_exact(distinct, np.arange(50), exact)
+    assert c.n_effective == 50 and c.ks_statistic == pytest.approx(one_each.ks_statistic)
+    assert c.ks_pvalue == pytest.approx(one_each.ks_pvalue)
+    # counted as 500 independent trials the same statistic would look far less likely
+    naive = compare_to_exact(steps, np.arange(500), exact)
+    assert naive.ks_pvalue < c.ks_pvalue
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_merged_walks_of_iid_digits_pass_the_clustered_tests(exact, seed):
+    """Trials 5 digits apart merge into few walks; the i.i.d. law must still pass."""
+    from uniplan import engine
+    from uniplan.digits import get_source
+    from uniplan.plans import make_plan
+
+    problem = Problem(load_world("grid:6x6"), (0, 0), (5, 5))
+    ts = engine.trials(problem, make_plan("rich", get_source(f"random:seed={seed}")),
+                       n=2000, spacing=5)  # fmt: skip
+    steps, offsets = np.asarray(ts.steps), np.asarray(ts.offsets)
+    c = compare_to_exact(steps, offsets + steps, exact)
+    assert c.n_clusters < 200 and c.n_effective < 60  # heavily clustered
+    assert c.ks_pvalue > 0.01

@@ -43,9 +43,13 @@ def test_single_cluster_and_empty():
     assert np.isnan(lo) and np.isnan(hi)
 
 
-def _stats(mean, lo, hi, n_reached=10, n_eff=400.0, cv=1.0):
+def _stats(mean, lo, hi, n_reached=10, n_eff=400.0, cv=1.0, log_sd=None):
+    """Statistics; ``log_sd`` gives 2000 lognormal resample means around ``mean``."""
+    boot = None
+    if log_sd is not None:
+        boot = mean * np.exp(np.random.default_rng(7).normal(0.0, log_sd, 2000))
     return ConditionStats("s", "w", "pi", "rich", 10, n_reached, 100, mean, lo, hi, mean,
-                          1, 99, 5.0, 10, n_eff, cv)  # fmt: skip
+                          1, 99, 5.0, 10, n_eff, cv, boot)  # fmt: skip
 
 
 def test_effective_size_is_kish_over_clusters():
@@ -77,16 +81,36 @@ def test_too_few_independent_trials_gives_no_verdict():
     for relation in ("comparable", "worse", "better"):
         assert compare(small_a, small_b).verdict(relation) == TOO_FEW
     # the same intervals on enough independent trials give a verdict
-    big_a, big_b = _stats(180, 135, 223), _stats(574, 386, 764)
-    assert compare(big_a, big_b).verdict("comparable") == "not supported (CIs apart)"
+    big_a, big_b = _stats(180, 135, 223, log_sd=0.1), _stats(574, 386, 764, log_sd=0.1)
+    assert compare(big_a, big_b).verdict("comparable") == "contradicted (ratio beyond x2)"
     assert compare(big_a, big_b).verdict("better") == "supported"
     # a looser tolerance accepts the small samples
     assert compare(small_a, small_b).verdict("better", tolerance=10.0) == "supported"
 
 
+def test_comparable_is_an_equivalence_test_on_the_ratio_of_means():
+    a, b = _stats(50, 40, 60, log_sd=0.1), _stats(52, 45, 58, log_sd=0.1)
+    c = compare(a, b)
+    # the 90% interval of the ratio: about exp(+-1.645 * 0.1 * sqrt 2) around 50/52
+    assert c.ratio_low90 == pytest.approx(50 / 52 * math.exp(-0.2326), rel=0.05)
+    assert c.ratio_high90 == pytest.approx(50 / 52 * math.exp(0.2326), rel=0.05)
+    assert c.smallest_margin == pytest.approx(max(c.ratio_high90, 1 / c.ratio_low90))
+    assert c.verdict("comparable") == "supported (equivalent within x2)"
+    assert c.verdict("comparable", tolerance=1.1) == TOO_FEW  # the power rule first
+    many = compare(_stats(50, 40, 60, n_eff=1e4, log_sd=0.1), _stats(52, 45, 58, n_eff=1e4,
+                                                                    log_sd=0.1))  # fmt: skip
+    assert many.verdict("comparable", tolerance=1.1) == "inconclusive (not shown within x1.1)"
+    # wide resamples: equivalence not shown, nor a difference
+    wide = compare(_stats(50, 40, 60, log_sd=0.6), _stats(52, 45, 58, log_sd=0.6))
+    assert wide.verdict("comparable") == "inconclusive (not shown within x2)"
+    # unknown resamples: no ratio interval, never "supported"
+    bare = compare(_stats(50, 40, 60), _stats(52, 45, 58))
+    assert math.isnan(bare.ratio_low90) and bare.smallest_margin == math.inf
+    assert bare.verdict("comparable") == "inconclusive (not shown within x2)"
+
+
 def test_verdicts():
     a, b = _stats(50, 40, 60), _stats(52, 45, 58)
-    assert compare(a, b).verdict("comparable").startswith("consistent")
     far = _stats(90, 80, 99)
     assert compare(far, b).verdict("worse") == "supported"
     assert compare(far, b).verdict("better") == "contradicted"
@@ -102,7 +126,8 @@ def test_claim_rows_flag_censoring_on_either_side():
 
     def study(name, source, n_reached):
         spec = StudySpec(name=name, worlds=(), sources=(source,), plans=())
-        stats = dataclasses.replace(_stats(50, 40, 60, n_reached), study=name, source=source)
+        stats = dataclasses.replace(_stats(50, 40, 60, n_reached, log_sd=0.1), study=name,
+                                    source=source)  # fmt: skip
         return StudyResult(spec, [stats], {"seconds": 0.0, "steps_executed": 0}, "db")
 
     def verdict(random_reached, pi_reached):
@@ -112,7 +137,7 @@ def test_claim_rows_flag_censoring_on_either_side():
         assert row["claim"].startswith("pi vs pseudorandom")
         return row["verdict"]
 
-    assert verdict(10, 10) == "consistent (CIs overlap)"
+    assert verdict(10, 10) == "supported (equivalent within x2)"
     assert verdict(9, 10).endswith("(A censored: its mean is a lower bound)")
     assert verdict(10, 9).endswith("(B censored: its mean is a lower bound)")
     assert verdict(9, 9).endswith("(A and B censored: their means are lower bounds)")

@@ -38,7 +38,13 @@ from uniplan.analysis._inputs import cell_of
 from uniplan.analysis.hitting_dist import HittingDistribution, survival_distribution
 from uniplan.errors import UnreachableGoalError
 
-__all__ = ["HittingTimes", "InfiniteHittingTimeError", "check_probs", "hitting_times"]
+__all__ = [
+    "HittingTimes",
+    "InfiniteHittingTimeError",
+    "check_probs",
+    "hitting_times",
+    "iid_law_probabilities",
+]
 
 #: Iteration cap of the iterative solvers (per right-hand side).
 DEFAULT_MAXITER = 500
@@ -263,3 +269,18 @@ def _cell_text(cell: Any) -> str:
     if isinstance(cell, list):
         return "(" + ",".join(str(c) for c in cell) + ")"
     return str(cell)
+
+
+def iid_law_probabilities(problem: Any, plan: Any) -> np.ndarray | None:
+    """The action probabilities p under which ``plan`` on ``problem`` is the chain of
+    :func:`hitting_times` when its digits are i.i.d. uniform, or None when it is not one.
+
+    A plan is such a chain when every step applies one action read from one digit
+    through a fixed map (the rich plan: ``plan.iid_action_probabilities``); feedback and
+    continuous plans are not, nor are problems without a finite transition table.
+    """
+    probabilities = getattr(plan, "iid_action_probabilities", None)
+    n_actions = getattr(getattr(problem, "world", None), "n_actions", None)
+    if probabilities is None or n_actions is None:
+        return None
+    return np.asarray(probabilities(int(n_actions)), dtype=np.float64)

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["QUANTILES", "TrialSummary", "bootstrap_ci", "summarize"]
+__all__ = ["QUANTILES", "TrialSummary", "bootstrap_ci", "bootstrap_means", "summarize"]
 
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 BOOTSTRAP_RESAMPLES = 10_000
@@ -79,6 +79,39 @@ class TrialSummary:
         return text + (" (censored: mean is a lower bound)" if self.censored else "")
 
 
+def bootstrap_means(
+    values: np.ndarray,
+    clusters: np.ndarray | None = None,
+    n_boot: int = BOOTSTRAP_RESAMPLES,
+    seed: int = BOOTSTRAP_SEED,
+) -> np.ndarray:
+    """The ``n_boot`` (cluster) bootstrap resample means of ``values``, deterministic.
+
+    Whole clusters are resampled (``clusters[i]`` labels the cluster of ``values[i]``;
+    default: each value its own); a resample's mean is its sum over its count. Empty
+    for no values; the mean repeated for a single cluster.
+    """
+    values = np.asarray(values, dtype=np.float64)
+    if values.size == 0:
+        return np.empty(0)
+    if clusters is None:
+        clusters = np.arange(values.size)
+    _, label = np.unique(np.asarray(clusters), return_inverse=True)
+    sums = np.bincount(label, weights=values)
+    counts = np.bincount(label).astype(np.float64)
+    k = sums.size
+    if k == 1:
+        return np.full(n_boot, float(values.mean()))
+    rng = np.random.default_rng(seed)
+    means = np.empty(n_boot)
+    block = max(1, 2_000_000 // k)  # resamples per chunk: memory stays small
+    for lo in range(0, n_boot, block):
+        hi = min(n_boot, lo + block)
+        idx = rng.integers(0, k, size=(hi - lo, k))
+        means[lo:hi] = sums[idx].sum(axis=1) / counts[idx].sum(axis=1)
+    return means
+
+
 def bootstrap_ci(
     values: np.ndarray,
     clusters: np.ndarray | None = None,
@@ -94,7 +127,7 @@ def bootstrap_ci(
         The observations (e.g. steps of the reached trials).
     clusters : array, optional
         ``clusters[i]`` labels the cluster of ``values[i]`` (default: each value its own).
-        Whole clusters are resampled; a resample's mean is its sum over its count.
+        Whole clusters are resampled (:func:`bootstrap_means`).
     level, n_boot, seed : float, int, int
         Confidence level, number of resamples and seed of the resampling.
 
@@ -106,22 +139,7 @@ def bootstrap_ci(
     values = np.asarray(values, dtype=np.float64)
     if values.size == 0:
         return float("nan"), float("nan")
-    if clusters is None:
-        clusters = np.arange(values.size)
-    _, label = np.unique(np.asarray(clusters), return_inverse=True)
-    sums = np.bincount(label, weights=values)
-    counts = np.bincount(label).astype(np.float64)
-    k = sums.size
-    if k == 1:
-        mean = float(values.mean())
-        return mean, mean
-    rng = np.random.default_rng(seed)
-    means = np.empty(n_boot)
-    block = max(1, 2_000_000 // k)  # resamples per chunk: memory stays small
-    for lo in range(0, n_boot, block):
-        hi = min(n_boot, lo + block)
-        idx = rng.integers(0, k, size=(hi - lo, k))
-        means[lo:hi] = sums[idx].sum(axis=1) / counts[idx].sum(axis=1)
+    means = bootstrap_means(values, clusters, n_boot, seed)
     alpha = (1.0 - level) / 2.0
     low, high = np.quantile(means, [alpha, 1.0 - alpha])
     return float(low), float(high)

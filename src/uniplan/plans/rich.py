@@ -130,6 +130,16 @@ class RichPlan(DigitPlan):
 
     kind = "rich"
 
+    def iid_action_probabilities(self, n_actions: int) -> np.ndarray:
+        """P(u_n = a) for every action a when the digits are i.i.d. uniform in base b.
+
+        Under such digits this plan drives a Markov chain on the states (the law of
+        :func:`uniplan.analysis.hitting.hitting_times`); the probability of action a is
+        the share of digits d with c(d) = a (uniform for the identity map).
+        """
+        amap = self.map_for(n_actions)
+        return np.bincount(amap.lut, minlength=n_actions) / float(amap.base)
+
     def digits(self, start: int, count: int, base: int) -> np.ndarray:
         """Digits alpha at positions ``offset + start .. offset + start + count - 1``."""
         start, count = _check_range(start, count)

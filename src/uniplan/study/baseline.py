@@ -6,11 +6,16 @@ random walk (:class:`uniplan.analysis.hitting.HittingTimes`):
 
 * **mean**: is the exact E[tau] inside the cluster-bootstrap 95% interval of the
   sampled mean (clusters resampled, as for the reports' intervals)?
-* **goodness of fit**: a one-sample Kolmogorov-Smirnov test of *one trial per hit
-  position* (the earliest offset of each cluster) against the exact CDF. Trials that
-  share a hit position have merged into one walk and are not independent draws, so
-  the test uses one draw per cluster rather than all trials; the exact law is
-  discrete, for which the KS p-value (``scipy.stats.kstwo``) is conservative.
+* **goodness of fit**: a Kolmogorov-Smirnov test of all trials against the exact CDF
+  whose p-value uses Kish's effective sample size n_eff = n^2 / sum(c_j^2) over the
+  clusters (hit positions) of sizes c_j instead of n. Trials that share a hit position
+  have merged into one walk: when the members of a cluster were exact copies, the
+  empirical CDF would be a cluster-weighted one with variance F(1 - F) / n_eff, so the
+  Kolmogorov limit at n_eff is the right null; members whose steps differ (they started
+  at different offsets) are less correlated than copies, which makes the test
+  conservative. One trial per cluster is not an option: the earliest offset of a
+  cluster has its largest steps (same hit position), a biased draw. The exact law is
+  discrete, for which the KS p-value (``scipy.stats.kstwo``) is conservative too.
 * **equivalence**: two one-sided tests (TOST, level 5% each) on the ratio
   R = sampled mean / E[tau], with the cluster bootstrap's 90% percentile interval:
   equivalent within margin d when the interval lies in [1/(1+d), 1+d]; the smallest
@@ -25,7 +30,9 @@ from typing import Any
 
 import numpy as np
 
+from uniplan.engine.stats import bootstrap_means
 from uniplan.errors import InputError
+from uniplan.study.stats import effective_size
 
 __all__ = ["ExactComparison", "compare_to_exact"]
 
@@ -42,6 +49,7 @@ class ExactComparison:
     ks_pvalue: float
     n_trials: int
     n_clusters: int
+    n_effective: int
     ratio: float
     ratio_low90: float
     ratio_high90: float
@@ -65,14 +73,6 @@ class ExactComparison:
         out = dict(self.__dict__)
         out.update(mean_in_ci=self.mean_in_ci, smallest_margin=self.smallest_margin)
         return out
-
-
-def _cluster_means(steps, labels, n_boot: int, seed: int) -> np.ndarray:
-    _, inv = np.unique(labels, return_inverse=True)
-    sums = np.bincount(inv, weights=steps)
-    sizes = np.bincount(inv).astype(np.float64)
-    pick = np.random.default_rng(seed).integers(0, sums.size, size=(n_boot, sums.size))
-    return sums[pick].sum(axis=1) / sizes[pick].sum(axis=1)
 
 
 def _ks_discrete(sample: np.ndarray, cdf) -> float:
@@ -111,16 +111,16 @@ def compare_to_exact(
         raise InputError(f"steps: expected >= 2 trials with one hit label each, got {steps.size}")
     if (steps < 0).any():
         raise InputError("steps: expected reached trials only (censored trials have no steps)")
-    means = _cluster_means(steps, hits, n_boot, seed)
+    means = bootstrap_means(steps, hits, n_boot, seed)
     lo, hi = np.percentile(means, [2.5, 97.5])
     lo90, hi90 = np.percentile(means, [5.0, 95.0]) / exact.expected_steps
-    _, first = np.unique(hits, return_index=True)
-    reps = steps[np.sort(first)]
+    n_clusters = int(np.unique(hits).size)
+    n_eff = max(1, round(effective_size(hits)))
     if cdf is False:
         d, p = math.nan, math.nan
     else:
-        d = _ks_discrete(reps, exact.cdf if cdf is None else cdf)
-        p = float(stats.kstwo(reps.size).sf(d))
+        d = _ks_discrete(steps, exact.cdf if cdf is None else cdf)
+        p = float(stats.kstwo(n_eff).sf(d))
     return ExactComparison(
         exact_mean=float(exact.expected_steps),
         sample_mean=float(steps.mean()),
@@ -129,7 +129,8 @@ def compare_to_exact(
         ks_statistic=d,
         ks_pvalue=p,
         n_trials=int(steps.size),
-        n_clusters=int(reps.size),
+        n_clusters=n_clusters,
+        n_effective=n_eff,
         ratio=float(steps.mean() / exact.expected_steps),
         ratio_low90=float(lo90),
         ratio_high90=float(hi90),

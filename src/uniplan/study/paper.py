@@ -8,7 +8,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["CHAMPERNOWNE_NOTE", "CLAIMS", "CLAIM_TOLERANCE", "PAPER", "Claim", "PaperResult"]
+__all__ = [
+    "CHAMPERNOWNE_NOTE",
+    "CLAIMS",
+    "CLAIM_TOLERANCE",
+    "PAPER",
+    "Claim",
+    "PaperResult",
+    "exact_relation",
+]
 
 CLAIM_TOLERANCE = 2.0
 """The ratio of means a claim of Section 6 is about. The smallest difference the paper
@@ -116,6 +124,18 @@ CLAIMS: tuple[Claim, ...] = (
     Claim("dynamic step plan more efficient than the scale-free plan",
           ("discs-dynamic", "pi"), ("discs-scale-free", "pi"), "better"),
 )  # fmt: skip
+
+
+def exact_relation(source: str) -> str:
+    """The relation claimed between a source and the exact random walk of i.i.d. digits.
+
+    The paper finds pi "comparable" to pseudorandom actions and the everyday irrationals
+    comparable to pi, so each is claimed "comparable" to the exact random walk (as is the
+    pseudorandom source itself, a check of the generator and the engine); Champernowne's
+    number is "much worse" than pi, hence "worse" than the random walk.
+    """
+    return "worse" if source == "champernowne" else "comparable"
+
 
 CHAMPERNOWNE_NOTE = (
     'The paper prints the Champernowne mean as "107,870.540". Read literally (about '

@@ -10,6 +10,7 @@ are re-creations of the same kind and size.
 from __future__ import annotations
 
 import csv
+import math
 import datetime as _dt
 import platform
 from dataclasses import dataclass, field
@@ -17,8 +18,8 @@ from pathlib import Path
 
 from uniplan import __version__
 from uniplan.study._render import Figure, html_page, markdown
-from uniplan.study.exact_section import exact_blocks
-from uniplan.study.paper import CHAMPERNOWNE_NOTE, CLAIMS, PAPER
+from uniplan.study.exact_section import exact_blocks, exact_claims, exact_records
+from uniplan.study.paper import CHAMPERNOWNE_NOTE, CLAIM_TOLERANCE, CLAIMS, PAPER
 from uniplan.study.spec import StudySpec
 from uniplan.study.stats import ConditionStats, compare
 
@@ -47,9 +48,16 @@ QUICK_NOTE = (
 )
 
 POWER_NOTE = (
-    "“comparable” claims are judged consistent when the 95% bootstrap CIs of the two "
-    "means overlap; “worse/better” claims are supported when the CIs are apart in the "
-    "claimed direction. A verdict needs samples able to reveal the difference a claim "
+    "“comparable” claims are an equivalence test: two one-sided 5% tests (TOST) on the "
+    "ratio of means, with the 90% interval of mean_A / mean_B over independent cluster-"
+    "bootstrap resamples of both sides (the exact law has none); “TOST margin” is the "
+    "smallest factor t with that interval inside [1/t, t], and the claim is supported "
+    "when t ≤ x2, contradicted when the interval lies outside [1/2, 2]. Overlapping CIs "
+    "are no evidence of equivalence. “worse/better” claims are supported when the 95% "
+    "CIs are apart in the claimed direction. The rows “... the exact random walk” put "
+    "each paper study's source beside the exact law of uniform i.i.d. digits on its world "
+    "(KS: all trials against the exact CDF at n_eff independent trials; see the section "
+    "“Against the exact random walk”). A verdict needs samples able to reveal the difference a claim "
     "is about (a factor 2: the paper's dynamic plan needs half the scale-free plan's "
     "steps and is called “more efficient”). “independent trials” is Kish's effective "
     "sample size n²/Σc² over the hit-position clusters of sizes c; “detectable ratio” "
@@ -132,32 +140,47 @@ def _summary_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
     return rows
 
 
-def claim_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
-    """Each claim of Section 6 judged on our data (claims whose studies ran)."""
+def claim_rows(studies: list[StudyResult], exact: list | None = None) -> list[dict[str, str]]:
+    """Each claim of Section 6 judged on our data (claims whose studies ran), then each
+    paper study's source against the exact random walk (``exact``: the records of
+    :func:`uniplan.study.exact_section.exact_records`)."""
+
     index = {(st.spec.name, s.source): s for st in studies for s in st.stats}
     rows = []
     for claim in CLAIMS:
         a, b = index.get(claim.a), index.get(claim.b)
-        if a is None or b is None:
-            continue
-        c = compare(a, b)
-        rows.append(
-            {
-                "claim": claim.text,
-                "A vs B": f"{a.source} ({a.study}) vs {b.source} ({b.study})",
-                "means differ by": f"{c.diff_percent:+.1f}%",
-                "median ratio": f"{c.median_ratio:.2f}",
-                "CI overlap": "yes" if c.ci_overlap else "no",
-                "independent trials (A, B)": f"{a.n_effective:.0f}, {b.n_effective:.0f}",
-                "detectable ratio": _fmt_ratio(c.detectable),
-                "verdict": c.verdict(claim.relation, claim.tolerance) + _censoring_note(a, b),
-            }
-        )
+        if a is not None and b is not None:
+            ab = f"{a.source} ({a.study}) vs {b.source} ({b.study})"
+            rows.append(
+                _claim_row(claim.text, ab, compare(a, b), claim.relation, "–", claim.tolerance)
+            )
+    paper = tuple(st.spec.name for st in studies if st.spec.paper)
+    for text, ab, c, relation, ks in exact_claims(exact or [], paper):
+        rows.append(_claim_row(text, ab, c, relation, ks))
     return rows
 
 
+def _claim_row(
+    text: str, ab: str, c, relation: str, ks: str, tolerance: float = CLAIM_TOLERANCE
+) -> dict[str, str]:
+    a, b = c.a, c.b
+    b_trials = "exact" if math.isinf(b.n_effective) else f"{b.n_effective:.0f}"
+    return {
+        "claim": text,
+        "A vs B": ab,
+        "means differ by": f"{c.diff_percent:+.1f}%",
+        "median ratio": f"{c.median_ratio:.2f}" if math.isfinite(c.median_ratio) else "–",
+        "CI overlap": "yes" if c.ci_overlap else "no",
+        "independent trials (A, B)": f"{a.n_effective:.0f}, {b_trials}",
+        "detectable ratio": _fmt_ratio(c.detectable),
+        "TOST margin": _fmt_ratio(c.smallest_margin) if relation == "comparable" else "–",
+        "KS p (hit positions)": ks,
+        "verdict": c.verdict(relation, tolerance) + _censoring_note(a, b),
+    }
+
+
 def _fmt_ratio(x: float) -> str:
-    return f"x{x:.2f}" if x < 100 else "> x100"
+    return f"x{x:.2f}" if x < 100 else ("> x100" if math.isfinite(x) else "–")
 
 
 def _censoring_note(a: ConditionStats, b: ConditionStats) -> str:
@@ -254,7 +277,8 @@ def _sections(
     gives a plain study report (the paper's numbers only for studies that name them).
     ``extra`` blocks go after the studies, before the compute time.
     """
-    tail = [*_study_blocks(studies), *exact_blocks(studies), *extra, ("h2", "Compute time"),
+    exact = exact_records(studies)
+    tail = [*_study_blocks(studies), *exact_blocks(exact), *extra, ("h2", "Compute time"),
             ("table", _timing_rows(studies)), ("p", TIMING_NOTE)]  # fmt: skip
     intro = _intro(studies, quick, wall_seconds)
     if title is not None:
@@ -276,7 +300,7 @@ def _sections(
         ("h2", "Our means against the paper's"),
         ("table", _paper_rows(studies)),
         ("h2", "The paper's claims on our data"),
-        ("table", claim_rows(studies)),
+        ("table", claim_rows(studies, exact)),
         ("p", POWER_NOTE),
         *([("p", QUICK_NOTE)] if quick else []),
         ("h2", "The Champernowne mean"),

@@ -181,6 +181,7 @@ def study_result(store: ResultStore, figures: bool = True) -> StudyResult:
 
 def _ecdf_figure(store: ResultStore) -> Figure:
     from uniplan.figures.study import steps_ecdf_png
+    from uniplan.study.exact_section import study_law
     from uniplan.study.paper import PAPER
 
     spec = store.spec
@@ -191,11 +192,25 @@ def _ecdf_figure(store: ResultStore) -> Figure:
             steps = np.array([r.steps for r in rows if r.reached])
             groups.append((f"{cond.source}, {cond.plan.label}", steps, len(rows)))
     paper = PAPER.get(spec.paper)
-    png = steps_ecdf_png(groups, paper.mean if paper else None, spec.title or spec.name)
+    law = study_law(spec)
+    curve, mean, with_law = None, None, ""
+    if law is not None:
+        ht, dist = law
+        mean = ht.expected_steps
+        top = max([1.0] + [float(np.max(s)) for _, s, _ in groups if np.size(s)])
+        ts = np.unique(np.geomspace(1, top, 400).astype(np.int64))
+        curve = None if dist.exhausted else (ts, dist.cdf(ts))
+        with_law = (
+            "; in black the exact law of uniform i.i.d. digits on the same problem (its "
+            "mean dotted" + (", its distribution not resolved within the work budget)"
+                             if curve is None else ")")
+        )  # fmt: skip
+    png = steps_ecdf_png(groups, paper.mean if paper else None, spec.title or spec.name,
+                         exact=curve, exact_mean=mean)  # fmt: skip
     caption = (
         f"{spec.title or spec.name}: empirical distribution of steps to the goal over the "
         "trials (log scale); each curve ends at the share of trials that reached the goal "
-        "within budget, and the legend gives their mean and how many missed it."
+        f"within budget, and the legend gives their mean and how many missed it{with_law}."
     )
     return Figure(f"{spec.name}-ecdf", png, caption)
 

@@ -26,12 +26,12 @@ the claim's tolerance the verdict is "inconclusive (too few independent trials)"
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 
-from uniplan.engine.stats import bootstrap_ci
+from uniplan.engine.stats import bootstrap_ci, bootstrap_means
 from uniplan.study.paper import CLAIM_TOLERANCE
 from uniplan.study.store import ResultStore
 
@@ -55,6 +55,11 @@ Z_LEVEL, Z_POWER = 1.959964, 0.841621
 
 TOO_FEW = "inconclusive (too few independent trials)"
 
+_ALPHA = (1.0 - 0.95) / 2.0  # the 95% interval, as engine.stats.bootstrap_ci computes it
+
+RATIO_SEED = 1
+"""Seed of the shuffle pairing A's and B's resamples in :func:`compare`."""
+
 
 @dataclass(frozen=True)
 class ConditionStats:
@@ -77,6 +82,8 @@ class ConditionStats:
     n_clusters: int
     n_effective: float = math.nan
     cv: float = math.nan
+    boot: np.ndarray | None = field(default=None, repr=False, compare=False)
+    """The cluster-bootstrap resample means behind the CI (for ratio intervals)."""
 
     @property
     def censored(self) -> bool:
@@ -94,24 +101,42 @@ class ConditionStats:
         return max(self.cv, 1.0) / math.sqrt(self.n_effective)
 
     def to_json(self) -> dict[str, Any]:
-        """Every field as a JSON-ready dict, plus ``censored``."""
-        return {**self.__dict__, "censored": self.censored}
+        """Every field but the resamples as a JSON-ready dict, plus ``censored``."""
+        out = {k: v for k, v in self.__dict__.items() if k != "boot"}
+        return {**out, "censored": self.censored}
 
 
 @dataclass(frozen=True)
 class Comparison:
-    """Condition A against condition B: relative difference of means and CI overlap."""
+    """Condition A against condition B (a sampled condition or the exact law).
+
+    ``ratio_low90``/``ratio_high90``: the 90% cluster-bootstrap interval of the ratio of
+    means mean_A / mean_B, the interval of two one-sided 5% tests (TOST); NaN when the
+    resamples are not known. ``b_se`` overrides B's log standard error (0 for an exact
+    mean).
+    """
 
     a: ConditionStats
     b: ConditionStats
     diff_percent: float
     median_ratio: float
     ci_overlap: bool
+    ratio_low90: float = math.nan
+    ratio_high90: float = math.nan
+    b_se: float | None = None
 
     @property
     def detectable(self) -> float:
         """The smallest ratio of means these samples reveal (:func:`detectable_ratio`)."""
-        return detectable_ratio(self.a, self.b)
+        sb = self.b.log_se if self.b_se is None else self.b_se
+        return _detectable(self.a.log_se, sb)
+
+    @property
+    def smallest_margin(self) -> float:
+        """The smallest factor t >= 1 with the 90% ratio interval inside [1/t, t] (TOST)."""
+        if math.isnan(self.ratio_low90) or not self.ratio_low90 > 0:
+            return math.inf
+        return max(self.ratio_high90, 1.0 / self.ratio_low90, 1.0)
 
     def verdict(self, relation: str, tolerance: float = CLAIM_TOLERANCE) -> str:
         """Judge a claim: 'comparable', 'worse' (A above B) or 'better' (A below B).
@@ -127,14 +152,21 @@ class Comparison:
         Returns
         -------
         str
-            "consistent (CIs overlap)" / "not supported (CIs apart)" for comparable
-            claims; "supported" / "contradicted" / "inconclusive" otherwise; or
-            :data:`TOO_FEW`.
+            Comparable claims are an equivalence test (TOST on the ratio of means at the
+            margin ``tolerance``): "supported (equivalent within x2)", "contradicted
+            (ratio beyond x2)" when the 90% interval lies outside [1/t, t], else
+            "inconclusive (not shown within x2)". Worse/better claims: "supported" /
+            "contradicted" / "inconclusive" by the 95% CIs. Or :data:`TOO_FEW`.
         """
         if not self.detectable <= tolerance:
             return TOO_FEW
         if relation == "comparable":
-            return "consistent (CIs overlap)" if self.ci_overlap else "not supported (CIs apart)"
+            within = f"x{tolerance:g}"
+            if self.smallest_margin <= tolerance:
+                return f"supported (equivalent within {within})"
+            if self.ratio_low90 > tolerance or self.ratio_high90 < 1.0 / tolerance:
+                return f"contradicted (ratio beyond {within})"
+            return f"inconclusive (not shown within {within})"
         a_above = self.a.ci_low > self.b.ci_high
         a_below = self.a.ci_high < self.b.ci_low
         if relation == "worse":
@@ -154,7 +186,8 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
         # a trial's cluster: its hit digit position (unreached trials: each its own)
         hits = np.array([r.offset + r.steps if r.reached else -r.trial for r in rows])
         sd = float(steps.std(ddof=1)) if steps.size > 1 else math.nan
-        lo, hi = bootstrap_ci(steps, hits, n_boot=STUDY_RESAMPLES, seed=STUDY_SEED)
+        boot = bootstrap_means(steps, hits, n_boot=STUDY_RESAMPLES, seed=STUDY_SEED)
+        lo, hi = (float(q) for q in np.quantile(boot, [_ALPHA, 1.0 - _ALPHA]))
         out.append(
             ConditionStats(
                 study=spec.name,
@@ -174,20 +207,29 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
                 n_clusters=int(np.unique(hits).size),
                 n_effective=effective_size(hits),
                 cv=sd / float(steps.mean()) if steps.mean() > 0 else math.nan,
+                boot=boot,
             )
         )
     return out
 
 
 def compare(a: ConditionStats, b: ConditionStats) -> Comparison:
-    """A against B: (mean_A - mean_B) / mean_B in percent, median ratio, CI overlap."""
+    """A against B: (mean_A - mean_B) / mean_B in percent, median ratio, CI overlap and
+    the 90% interval of mean_A / mean_B over independent cluster-bootstrap resamples."""
     overlap = not (a.ci_low > b.ci_high or b.ci_low > a.ci_high)
+    lo90 = hi90 = math.nan
+    if a.boot is not None and b.boot is not None and a.boot.size == b.boot.size > 0:
+        # both resample with the same seed: shuffle B's so the pairs are independent
+        shuffled = b.boot[np.random.default_rng(RATIO_SEED).permutation(b.boot.size)]
+        lo90, hi90 = (float(q) for q in np.quantile(a.boot / shuffled, [0.05, 0.95]))
     return Comparison(
         a=a,
         b=b,
         diff_percent=100.0 * (a.mean - b.mean) / b.mean,
         median_ratio=a.median / b.median,
         ci_overlap=overlap,
+        ratio_low90=lo90,
+        ratio_high90=hi90,
     )
 
 
@@ -214,7 +256,10 @@ def detectable_ratio(a: ConditionStats, b: ConditionStats) -> float:
     ``0.84 sqrt(s_A^2 + s_B^2)``. ``s`` is :attr:`ConditionStats.log_se`. Infinite when
     either side has fewer than two effective trials.
     """
-    sa, sb = a.log_se, b.log_se
+    return _detectable(a.log_se, b.log_se)
+
+
+def _detectable(sa: float, sb: float) -> float:
     if math.isinf(sa) or math.isinf(sb):
         return math.inf
     return math.exp(Z_LEVEL * (sa + sb) + Z_POWER * math.hypot(sa, sb))
