@@ -55,8 +55,10 @@ def test_claims_table_judges_paper_studies_against_the_exact_walk(tmp_path):
     with ResultStore(tmp_path / "t.sqlite", spec) as store:
         result = study_result(store, figures=False)
     rows = claim_rows([result], exact_records([result]))
-    assert [r["claim"] for r in rows] == ["pi comparable to the exact random walk (box)",
-                                          "random:seed=3 comparable to the exact random walk (box)"]
+    assert [r["claim"] for r in rows] == [
+        "pi comparable to the exact random walk (box)",
+        "random:seed=3 comparable to the exact random walk (box)",
+    ]
     exact = hitting_times(problem_for(spec.conditions[0].world)).expected_steps
     for row in rows:
         assert row["A vs B"].endswith(f"vs exact E = {exact:,.0f}")
@@ -83,3 +85,20 @@ def test_the_law_follows_the_action_map_and_only_chains_get_one():
     plane = load_world("discs:n=3:seed=1")
     planar = make_problem(plane, plane.start, plane.goal)
     assert iid_law_probabilities(planar, make_plan("scale-free", "pi", 0)) is None
+
+
+def test_reproduction_puts_studies_without_paper_under_beyond_the_paper(tmp_path):
+    results = []
+    for name, paper in (("mine", ""), ("theirs", 'paper = "grid-b-pi"')):
+        spec = parse_spec(ONE.replace('name = "one"', f'name = "{name}"\n{paper}'))
+        run_study(spec, tmp_path / f"{name}.sqlite", progress=False)
+        with ResultStore(tmp_path / f"{name}.sqlite", spec) as store:
+            results.append(study_result(store, figures=False))
+    md = write_report(tmp_path / "rep", results).markdown.read_text()
+    heads = [line for line in md.splitlines() if line.startswith("#")]
+    beyond = heads.index("## Beyond the paper")
+    assert heads.index("## theirs") < beyond < heads.index("### mine")
+    assert "NOT IN THE PAPER" in md
+    # a plain study report keeps every study at one level
+    plain = write_report(tmp_path / "plain", results, title="two").markdown.read_text()
+    assert "## mine" in plain and "Beyond the paper" not in plain

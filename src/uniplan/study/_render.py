@@ -1,6 +1,6 @@
 """Rendering of report blocks: Markdown (figures as files) and self-contained HTML.
 
-A report is a list of ``(kind, payload)`` blocks: ``("h1" | "h2" | "p", text)``,
+A report is a list of ``(kind, payload)`` blocks: ``("h1" | "h2" | "h3" | "p", text)``,
 ``("table", [row dicts with the same keys])`` and ``("figure", Figure)``. Both renderers
 take the same blocks, so the two formats always say the same thing; the HTML embeds each
 figure as a base64 PNG, the Markdown links ``figures/STEM.png``.
@@ -50,8 +50,8 @@ def markdown(blocks) -> str:
     for kind, payload in blocks:
         if kind == "h1":
             out.append(f"# {payload}\n")
-        elif kind == "h2":
-            out.append(f"## {payload}\n")
+        elif kind in ("h2", "h3"):
+            out.append(f"{'#' * int(kind[1])} {payload}\n")
         elif kind == "p":
             out.append(f"{payload}\n")
         elif kind == "table":
@@ -74,7 +74,7 @@ def html_page(blocks) -> str:
     """The blocks as one self-contained HTML page (figures embedded)."""
     out = []
     for kind, payload in blocks:
-        if kind in ("h1", "h2"):
+        if kind in ("h1", "h2", "h3"):
             out.append(f"<{kind}>{html.escape(payload)}</{kind}>")
         elif kind == "p":
             out.append(f"<p>{html.escape(payload)}</p>")

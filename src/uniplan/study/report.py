@@ -10,13 +10,22 @@ are re-creations of the same kind and size.
 from __future__ import annotations
 
 import csv
-import math
 import datetime as _dt
+import math
 import platform
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from uniplan import __version__
+from uniplan.study._notes import (
+    BEYOND_NOTE,
+    CENSORED_NOTE,
+    CLUSTER_NOTE,
+    DISCLAIMER,
+    POWER_NOTE,
+    QUICK_NOTE,
+    TIMING_NOTE,
+)
 from uniplan.study._render import Figure, html_page, markdown
 from uniplan.study.exact_section import exact_blocks, exact_claims, exact_records
 from uniplan.study.paper import CHAMPERNOWNE_NOTE, CLAIM_TOLERANCE, CLAIMS, PAPER
@@ -24,58 +33,6 @@ from uniplan.study.spec import StudySpec
 from uniplan.study.stats import ConditionStats, compare
 
 __all__ = ["Figure", "ReportPaths", "StudyResult", "claim_rows", "write_report"]
-
-CENSORED_NOTE = (
-    "“≥” marks conditions where some trials hit the budget: those trials count at the "
-    "budget, so the mean and median are lower bounds and the true maximum is above it."
-)
-
-CLUSTER_NOTE = (
-    "“hit positions” counts the distinct digit positions (offset + steps) at which the "
-    "trials reached the goal. Trials from nearby offsets often funnel into the same walk "
-    "(same state at the same digit position, hence the same future), so in grid worlds "
-    "many trials end at the same digit: they are not independent, and the effective "
-    "sample size is closer to the number of hit positions than to n. The 95% CI is "
-    "therefore a cluster bootstrap that resamples hit positions, not single trials."
-)
-
-QUICK_NOTE = (
-    "This is the quick run: the same protocol with fewer trials per condition (each "
-    "study below states its own). With a dozen or two independent trials per grid "
-    "condition a constant can look twice as good or bad as pi by chance, so those claims "
-    "come out “inconclusive (too few independent trials)”. Run the full “uniplan "
-    "reproduce” (1000 trials per condition) for them."
-)
-
-POWER_NOTE = (
-    "“comparable” claims are an equivalence test: two one-sided 5% tests (TOST) on the "
-    "ratio of means, with the 90% interval of mean_A / mean_B over independent cluster-"
-    "bootstrap resamples of both sides (the exact law has none); “TOST margin” is the "
-    "smallest factor t with that interval inside [1/t, t], and the claim is supported "
-    "when t ≤ x2, contradicted when the interval lies outside [1/2, 2]. Overlapping CIs "
-    "are no evidence of equivalence. “worse/better” claims are supported when the 95% "
-    "CIs are apart in the claimed direction. The rows “... the exact random walk” put "
-    "each paper study's source beside the exact law of uniform i.i.d. digits on its world "
-    "(KS: all trials against the exact CDF at n_eff independent trials; see the section "
-    "“Against the exact random walk”). A verdict needs samples able to reveal the difference a claim "
-    "is about (a factor 2: the paper's dynamic plan needs half the scale-free plan's "
-    "steps and is called “more efficient”). “independent trials” is Kish's effective "
-    "sample size n²/Σc² over the hit-position clusters of sizes c; “detectable ratio” "
-    "is the smallest ratio of means that non-overlapping 95% intervals would reveal "
-    "with 80% power, exp(1.96(s_A + s_B) + 0.84√(s_A² + s_B²)) with s = max(cv, 1)/√n_eff "
-    "the standard error of a log mean (cv: the coefficient of variation of the steps). "
-    "Above x2 the verdict is “inconclusive (too few independent trials)”; "
-    "docs/reproduction.md derives the rule."
-)
-
-DISCLAIMER = (
-    "The paper's environments (its grid worlds, maze and disc field) are not published. "
-    "Ours are re-creations of the same kind and size (100x100 random grids with the same "
-    "number of free cells, a perfect maze, 20 random discs in the unit square), so the "
-    "numbers cannot match exactly; what must match is the protocol (1000 trials, trial i "
-    "at digit offset 100000(i-1), steps counted until the robot first stands in the goal) "
-    "and the qualitative findings."
-)
 
 
 @dataclass
@@ -213,15 +170,6 @@ def _paper_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
     return rows
 
 
-TIMING_NOTE = (
-    "Trial-steps: the sum over trials of their steps (the budget for a trial that did not "
-    "reach the goal). With exact coalescing the engine simulates fewer steps than that "
-    "(trials that meet share one walk). Compute seconds include reading the digits and, "
-    "the first time a constant is used at these positions, computing them, which "
-    "dominates a first run."
-)
-
-
 def _timing_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
     rows = []
     for st in studies:
@@ -278,8 +226,9 @@ def _sections(
     ``extra`` blocks go after the studies, before the compute time.
     """
     exact = exact_records(studies)
-    tail = [*_study_blocks(studies), *exact_blocks(exact), *extra, ("h2", "Compute time"),
-            ("table", _timing_rows(studies)), ("p", TIMING_NOTE)]  # fmt: skip
+    tail = [*_study_blocks(studies, beyond=title is None), *exact_blocks(exact), *extra,
+            ("h2", "Compute time"), ("table", _timing_rows(studies)),
+            ("p", TIMING_NOTE)]  # fmt: skip
     intro = _intro(studies, quick, wall_seconds)
     if title is not None:
         blocks: list[tuple[str, object]] = [
@@ -309,23 +258,33 @@ def _sections(
     return blocks + tail
 
 
-def _study_blocks(studies: list[StudyResult]) -> list[tuple[str, object]]:
-    blocks: list[tuple[str, object]] = []
-    for st in studies:
-        paper = PAPER.get(st.spec.paper)
-        blocks.append(("h2", st.spec.title or st.spec.name))
-        if st.spec.description:
-            blocks.append(("p", st.spec.description))
-        worlds = ", ".join(f"{w.name} = {w.spec}" for w in st.spec.worlds)
-        blocks.append(
-            ("p", f"World: {worlds}. Trials: {st.spec.trials} at offsets "
-                  f"{st.spec.spacing}(i-1), budget {st.spec.max_steps:,} steps per trial.")
-        )  # fmt: skip
-        if paper is not None:
-            where = f" (Figure {paper.figure})" if paper.figure != "-" else ""
-            blocks.append(("p", f"Paper{where}: {paper.caption}"))
-        for fig in st.figures:
-            blocks.append(("figure", fig))
+def _study_blocks(studies: list[StudyResult], beyond: bool = False) -> list[tuple[str, object]]:
+    """Each study's heading, description, protocol and figures; with ``beyond`` the studies
+    without a paper reference go last, under a heading "Beyond the paper"."""
+    if not beyond:
+        return [block for st in studies for block in _one_study(st, "h2")]
+    blocks = [block for st in studies if st.spec.paper for block in _one_study(st, "h2")]
+    others = [st for st in studies if not st.spec.paper]
+    if others:
+        blocks += [("h2", "Beyond the paper"), ("p", BEYOND_NOTE)]
+        blocks += [block for st in others for block in _one_study(st, "h3")]
+    return blocks
+
+
+def _one_study(st: StudyResult, heading: str) -> list[tuple[str, object]]:
+    paper = PAPER.get(st.spec.paper)
+    blocks: list[tuple[str, object]] = [(heading, st.spec.title or st.spec.name)]
+    if st.spec.description:
+        blocks.append(("p", st.spec.description))
+    worlds = ", ".join(f"{w.name} = {w.spec}" for w in st.spec.worlds)
+    blocks.append(
+        ("p", f"World: {worlds}. Trials: {st.spec.trials} at offsets "
+              f"{st.spec.spacing}(i-1), budget {st.spec.max_steps:,} steps per trial.")
+    )  # fmt: skip
+    if paper is not None:
+        where = f" (Figure {paper.figure})" if paper.figure != "-" else ""
+        blocks.append(("p", f"Paper{where}: {paper.caption}"))
+    blocks.extend(("figure", fig) for fig in st.figures)
     return blocks
 
 
