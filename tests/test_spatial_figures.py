@@ -85,3 +85,41 @@ def test_gymnasium_environment_in_three_dimensions():
     assert terminated and reward == 1.0
     np.testing.assert_array_equal(obs, [1, 1, 3])
     assert env.action_space.n == 12
+
+
+def test_spatial_env_renders_the_slice_through_the_robot():
+    import gymnasium as gym
+    import numpy as np
+    import pytest
+
+    import uniplan.bridges.gym_spatial  # noqa: F401  (registers uniplan/Spatial-v0)
+    from uniplan.errors import InputError
+    from uniplan.spatial import SpatialWorld
+
+    # a slab x in [2.5, 3.5] and a ball around (1, 3, 1) of radius 0.5; goal at (1, 1, 3)
+    world = SpatialWorld((0, 0, 0, 4, 4, 4), boxes=((2.5, 0, 0, 3.5, 4, 4),),
+                         balls=((1, 3, 1, 0.5),), start=(1, 1, 1), goal=(1, 1, 3),
+                         goal_radius=0.5)  # fmt: skip
+    env = gym.make("uniplan/Spatial-v0", world=world, n_scales=2, render_mode="ansi").unwrapped
+    env.reset()
+    rows = env.render().splitlines()
+    assert len(rows) == 24 and {len(r) for r in rows} == {48}
+    # x across, y up, through z = 1: the slab is the columns 30..41 (x in [2.5, 3.5])
+    assert all(r[30:42] == "@" * 12 for r in rows) and "@" not in rows[20][:30]
+    assert "@" in "".join(r[12] for r in rows[3:9])  # the ball at y = 3 (rows 3..8), x = 1
+    assert "G" not in "".join(rows)  # the goal ball does not meet the plane z = 1
+    assert rows[18][12] == "R"  # the robot at (1, 1)
+    # the x-z plane through the robot (y = 1) shows the goal above it
+    env = gym.make("uniplan/Spatial-v0", world=world, n_scales=2, render_mode="rgb_array",
+                   render_axes=(0, 2)).unwrapped  # fmt: skip
+    env.reset()
+    image = env.render()
+    assert image.shape == (96, 96, 3) and image.dtype == np.uint8
+    assert (image[24, 24] == [40, 170, 60]).all()  # (x, z) = (1, 3): goal green
+    assert (image[72, 24] == [220, 40, 40]).all()  # the robot at (1, 1): red
+    assert (image[50, 72] == [40, 40, 40]).all()  # the slab: dark
+    for bad in ((0, 0), (0, 3), (0,), "xy"):
+        with pytest.raises(InputError, match="render_axes"):
+            uniplan.bridges.gym_spatial.SpatialEnv(world, render_axes=bad)
+    with pytest.raises(InputError, match="render_mode"):
+        uniplan.bridges.gym_spatial.SpatialEnv(world, render_mode="human")
