@@ -82,3 +82,12 @@ def test_usage_errors_are_one_line(args, option):
 def test_bare_group_still_shows_its_help():
     result = runner.invoke(app, ["study"])
     assert "Usage" in result.stdout and "validate" in result.stdout
+
+
+def test_digits_help_names_every_source_get_source_knows():
+    from uniplan.cli.digits_cmd import SOURCES_HELP
+    from uniplan.digits import _EXPECTED
+
+    assert SOURCES_HELP.rstrip(".") == _EXPECTED.removeprefix("expected ")
+    result = runner.invoke(app, ["digits", "--help"], terminal_width=200)
+    assert "biased[:p=P][:seed=N]" in result.output and "listing[:r=R]" in result.output

@@ -108,13 +108,18 @@ def _open_source(source: str, seed: int | None, base: int):
     return get_source(source, seed=seed) if seed is not None else get_source(source)
 
 
+# the names of uniplan.digits.get_source (a literal: importing uniplan.digits costs numpy)
+SOURCES_HELP = (
+    "pi, e, sqrt2, ln2, golden, champernowne, random[:seed=N], padded[:r=R], listing[:r=R], "
+    "sparse, biased[:p=P][:seed=N] or file:PATH."
+)
+
+
 @handle_errors
 def digits_command(
     source: Annotated[
         str,
-        typer.Argument(
-            help="pi, e, sqrt2, ln2, golden, champernowne, random[:seed=N] or file:PATH."
-        ),
+        typer.Argument(help=SOURCES_HELP),
     ],
     base: Annotated[int, typer.Option("--base", "-b", help="Base b, 2..36.")] = 4,
     offset: Annotated[

@@ -59,8 +59,9 @@ class _OneLineErrors(TyperGroup):
         exceptions = _click_exceptions()
         try:
             yield
-        except getattr(exceptions, "NoArgsIsHelpError", ()):
-            raise  # a bare command group: its help is shown
+        except getattr(exceptions, "NoArgsIsHelpError", ()) as exc:
+            typer.echo(exc.ctx.get_help())  # a bare command group: its help, on stdout
+            raise typer.Exit(2) from None
         except exceptions.ClickException as exc:
             ctx = getattr(exc, "ctx", None)
             hint = f" (see '{ctx.command_path} --help')" if ctx is not None else ""
@@ -77,7 +78,9 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
-    rich_markup_mode="rich",
+    # plain click help: typer's rich help imports rich.markdown and markdown_it, which
+    # doubles the start-up time of `uniplan --help` (docs/benchmarks.md)
+    rich_markup_mode=None,
 )
 
 # One module per command group; each defines register(app: typer.Typer) -> None.

@@ -30,7 +30,10 @@ def scaling_command(
     figure: Annotated[Path | None, typer.Option("--figure", help="PNG: log-log plot.")] = None,
     as_json: JsonOption = False,
 ) -> None:
-    """Mean hitting times against |X| (exact i.i.d. and sampled sources), fitted exponents."""
+    """Mean hitting times against |X|: exact for uniform random digits, sampled per source.
+
+    Fitted exponents with confidence intervals, per family of worlds.
+    """
     from uniplan.study.scaling import scaling_study
 
     names = [] if sources == "none" else [s.strip() for s in sources.split(",") if s.strip()]

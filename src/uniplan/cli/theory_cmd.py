@@ -85,7 +85,10 @@ def sync_command(
     ] = None,
     as_json: JsonOption = False,
 ) -> None:
-    """A synchronizing word w (|X . w| = 1), verified; with --goal, a conformant plan."""
+    """A synchronizing word w (every state ends in one state); with --goal, a conformant plan.
+
+    The word is verified on the world before it is printed.
+    """
     from uniplan.analysis.conformant import conformant_plan
     from uniplan.analysis.sync import synchronizing_word
     from uniplan.problem import goal_mask_of
