@@ -92,7 +92,7 @@ def test_spatial_env_renders_the_slice_through_the_robot():
     import numpy as np
     import pytest
 
-    import uniplan.bridges.gym_spatial  # noqa: F401  (registers uniplan/Spatial-v0)
+    import uniplan.bridges.gym_spatial  # registers uniplan/Spatial-v0
     from uniplan.errors import InputError
     from uniplan.spatial import SpatialWorld
 
