@@ -189,7 +189,11 @@ def _timing_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
 
 def _intro(studies: list[StudyResult], quick: bool, wall_seconds: float | None) -> str:
     """Version, date, mode, compute and wall time, machine; INCOMPLETE if trials lack."""
-    mode = "quick (reduced trials and budgets)" if quick else "full (the paper's protocol)"
+    mode = (
+        "quick (fewer trials per condition; each study below states its trials and budget)"
+        if quick
+        else "full (the paper's protocol)"
+    )
     total = sum(st.timing["seconds"] for st in studies)
     when = _dt.datetime.now(_dt.UTC).strftime("%Y-%m-%d %H:%M UTC")
     machine = f"{platform.machine()}, {platform.python_implementation()} "
