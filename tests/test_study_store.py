@@ -84,3 +84,31 @@ def test_csv_and_parquet_exports(tmp_path):
         table = pq.read_table(store.export_parquet(tmp_path / "t.parquet"))
         assert table.column("steps").to_pylist() == [None, 9]
         assert b"uniplan_spec" in table.schema.metadata
+
+
+def test_feedback_studies_keep_the_digit_position_where_trials_arrived(tmp_path):
+    """A bump plan reads digits that are no steps: its clusters are its hit positions."""
+    import numpy as np
+
+    from uniplan import engine
+    from uniplan.plans import make_plan
+    from uniplan.study import parse_spec, run_study
+    from uniplan.study.stats import condition_stats
+    from uniplan.study.tasks import problem_for
+
+    spec = parse_spec(
+        'name = "fb"\ntrials = 60\nspacing = 7\nmax_steps = 100_000\nsources = ["pi"]\n'
+        'plans = ["bump-skip"]\n[[worlds]]\nname = "maze"\nspec = "maze:4x4:seed=2"\n'
+        'start = "top-left"\ngoal = "bottom-right"\n'
+    )
+    run_study(spec, tmp_path / "fb.sqlite", progress=False)
+    cond = spec.conditions[0]
+    offsets = [spec.offset_of(i) for i in range(1, spec.trials + 1)]
+    direct = engine.trials(problem_for(cond.world), make_plan("bump-skip", "pi"), offsets=offsets)
+    expected = np.asarray(direct.hit_positions)
+    assert not np.array_equal(expected, direct.offsets + direct.steps)  # digits != steps
+    with ResultStore(tmp_path / "fb.sqlite", spec) as store:
+        rows = store.rows(cond.index)
+        assert [r.hit_position for r in rows] == expected.tolist()
+        (stats,) = condition_stats(store)
+    assert stats.n_clusters == np.unique(expected).size < spec.trials  # merged walks

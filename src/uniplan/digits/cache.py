@@ -111,10 +111,14 @@ class CacheFile:
     offset: int = 0  # of the payload in the file
     fd: int | None = None  # a descriptor of the same file, for verification reads
 
-    def __del__(self) -> None:
+    def __del__(self, _close=os.close) -> None:
+        # ``_close`` is bound at definition: at interpreter exit the module globals
+        # (os, contextlib) may already be None when this runs
         if self.fd is not None:
-            with contextlib.suppress(OSError):
-                os.close(self.fd)
+            try:
+                _close(self.fd)
+            except OSError:
+                pass
             self.fd = None
 
     @property

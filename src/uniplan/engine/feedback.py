@@ -24,7 +24,6 @@ from uniplan.engine import _feedback_kernels as fk
 from uniplan.engine._common import CHUNK, DigitWindow, SourceReader, check_problem, world_name
 from uniplan.engine.results import Outcome, RunResult, TrialSet
 from uniplan.engine.rich_trials import TrialsInterrupted, numba_threads
-from uniplan.engine.stats import TrialSummary, summarize
 from uniplan.errors import DigitSourceError, InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 from uniplan.plans.feedback import FEEDBACK_KINDS, FeedbackPlan, opposite_actions
@@ -46,10 +45,10 @@ class FeedbackTrialSet(TrialSet):
     which they reached X_G (``extra["hit_positions"]``): a feedback trial's hit position
     is not ``offset + steps``."""
 
-    def summary(self) -> TrialSummary:
-        """Statistics of the steps of the trials that reached X_G (clustered bootstrap)."""
-        hits = np.asarray(self.extra.get("hit_positions", self.offsets + self.steps))
-        return summarize(self.steps, self.reached, hits=hits)
+    @property
+    def hit_positions(self) -> np.ndarray:
+        """Per trial, the digit position at which it reached X_G (-1 where it did not)."""
+        return np.asarray(self.extra.get("hit_positions", self.offsets + self.steps))
 
 
 class _Compiled:

@@ -143,10 +143,16 @@ class TrialSet(FigureRepr):
         spent = np.where(self.reached, self.steps, self.max_steps)
         return int(spent.sum())
 
+    @property
+    def hit_positions(self) -> np.ndarray:
+        """Per trial, the digit position at which it reached X_G: ``offset + steps`` for a
+        blind plan (one digit per step); trials sharing one have merged into one walk."""
+        return self.offsets + self.steps
+
     def summary(self) -> TrialSummary:
         """Statistics of the steps over the trials that reached X_G (:func:`summarize`),
-        with the confidence interval clustered by hit position ``offset + steps``."""
-        return summarize(self.steps, self.reached, hits=self.offsets + self.steps)
+        with the confidence interval clustered by :attr:`hit_positions`."""
+        return summarize(self.steps, self.reached, hits=self.hit_positions)
 
     def records(self) -> list[dict[str, Any]]:
         """One dict per trial: offset, steps (None if not reached), reached, visited."""

@@ -126,7 +126,7 @@ def _record(base, stats, rows, law) -> ExactRecord:
     if not all(r.reached for r in rows) or len(rows) < 2:
         return ExactRecord(*base, stats, law, note="censored or too few: not tested")
     steps = np.array([r.steps for r in rows], dtype=np.float64)
-    hits = np.array([r.offset + r.steps for r in rows])
+    hits = np.array([r.hit_position for r in rows])
     c = compare_to_exact(steps, hits, ht, cdf=False if dist.exhausted else dist.cdf)
     return ExactRecord(*base, stats, law, comparison=c)
 

@@ -184,7 +184,7 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
             continue
         steps = np.array([r.steps if r.reached else spec.max_steps for r in rows], float)
         # a trial's cluster: its hit digit position (unreached trials: each its own)
-        hits = np.array([r.offset + r.steps if r.reached else -r.trial for r in rows])
+        hits = np.array([r.hit_position if r.reached else -r.trial for r in rows])
         sd = float(steps.std(ddof=1)) if steps.size > 1 else math.nan
         boot = bootstrap_means(steps, hits, n_boot=STUDY_RESAMPLES, seed=STUDY_SEED)
         lo, hi = (float(q) for q in np.quantile(boot, [_ALPHA, 1.0 - _ALPHA]))

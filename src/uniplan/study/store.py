@@ -36,7 +36,12 @@ CREATE TABLE IF NOT EXISTS batches (
     id INTEGER PRIMARY KEY, condition INTEGER NOT NULL, first_trial INTEGER NOT NULL,
     n INTEGER NOT NULL, steps_executed INTEGER NOT NULL, seconds REAL NOT NULL,
     finished REAL NOT NULL, executor TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS hits (
+    condition INTEGER NOT NULL, trial INTEGER NOT NULL, hit INTEGER NOT NULL,
+    PRIMARY KEY (condition, trial)) WITHOUT ROWID;
 """
+# ``hits`` holds the digit position at which a trial reached X_G only where it is not
+# offset + steps (feedback plans read digits that are no steps); blind plans add nothing.
 
 _COLUMNS = ("world", "source", "plan", "trial", "offset", "steps", "reached", "visited")
 
@@ -47,7 +52,11 @@ class StoreMismatchError(InputError):
 
 @dataclass(frozen=True)
 class TrialRow:
-    """One finished trial: ``steps`` is None when the goal was not reached in budget."""
+    """One finished trial: ``steps`` is None when the goal was not reached in budget.
+
+    ``hit``: the digit position at which the trial reached X_G when it is not
+    ``offset + steps`` (a feedback plan's), else None; see :attr:`hit_position`.
+    """
 
     condition: int
     trial: int
@@ -55,6 +64,15 @@ class TrialRow:
     steps: int | None
     reached: bool
     visited: int
+    hit: int | None = None
+
+    @property
+    def hit_position(self) -> int | None:
+        """The digit position at which the trial reached X_G (None if it did not): trials
+        with the same one have merged into one walk (the bootstrap's cluster key)."""
+        if not self.reached:
+            return None
+        return self.hit if self.hit is not None else self.offset + self.steps
 
 
 class ResultStore:
@@ -191,6 +209,12 @@ class ResultStore:
             inserted = db.total_changes - before
             if inserted < len(values):
                 self._check_same(db, values)
+            moved = [
+                (r.condition, r.trial, r.hit_position)
+                for r in rows
+                if r.reached and r.hit_position != r.offset + r.steps
+            ]
+            db.executemany("INSERT OR IGNORE INTO hits VALUES (?, ?, ?)", moved)
             db.execute(
                 "INSERT INTO batches (condition, first_trial, n, steps_executed, seconds, "
                 "finished, executor) VALUES (?, ?, ?, ?, ?, ?, ?)",
@@ -232,13 +256,16 @@ class ResultStore:
 
     def rows(self, condition: int | None = None) -> list[TrialRow]:
         """Rows sorted by (condition, trial): the canonical order of every export."""
-        sql = "SELECT condition, trial, offset, steps, reached, visited FROM trials"
+        sql = (
+            "SELECT t.condition, t.trial, t.offset, t.steps, t.reached, t.visited, h.hit "
+            "FROM trials t LEFT JOIN hits h ON h.condition = t.condition AND h.trial = t.trial"
+        )
         args: tuple = ()
         if condition is not None:
-            sql += " WHERE condition=?"
+            sql += " WHERE t.condition=?"
             args = (condition,)
-        cur = self._db.execute(sql + " ORDER BY condition, trial", args)
-        return [TrialRow(c, t, o, s, bool(r), v) for c, t, o, s, r, v in cur]
+        cur = self._db.execute(sql + " ORDER BY t.condition, t.trial", args)
+        return [TrialRow(c, t, o, s, bool(r), v, h) for c, t, o, s, r, v, h in cur]
 
     def timing(self) -> dict[str, float]:
         """Compute seconds and steps executed, summed over all stored batches."""

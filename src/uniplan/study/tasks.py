@@ -116,8 +116,8 @@ def _rows(task: Task, result: Any, exact: bool = True) -> tuple[TrialRow, ...]:
         raise RuntimeError(f"engine returned offsets {offsets[:3]}..., expected the task's")
     trial_of = dict(zip(task.offsets, task.trials, strict=True))
     rows = []
-    for off, steps, reached, visited in zip(
-        offsets, result.steps, result.reached, result.visited, strict=True
+    for off, steps, reached, visited, hit in zip(
+        offsets, result.steps, result.reached, result.visited, result.hit_positions, strict=True
     ):
         trial = trial_of[off]
         rows.append(
@@ -128,6 +128,7 @@ def _rows(task: Task, result: Any, exact: bool = True) -> tuple[TrialRow, ...]:
                 steps=int(steps) if bool(reached) else None,
                 reached=bool(reached),
                 visited=int(visited),
+                hit=int(hit) if bool(reached) else None,
             )
         )
     return tuple(rows)
