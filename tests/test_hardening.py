@@ -340,6 +340,8 @@ def test_d11_two_processes_share_one_store(tmp_path):
         assert p.returncode == 0, err
         assert "Traceback" not in err, err
         assert json.loads(out)["n_done"] == 120
+    # every trial was added to the store once, whoever computed it
+    assert sum(json.loads(out)["n_added"] for out, _ in outs) == 120
     from uniplan.study.store import ResultStore
 
     with ResultStore.open_existing(db) as store:

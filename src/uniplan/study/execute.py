@@ -40,7 +40,11 @@ class RunOutcome(enum.Enum):
 
 @dataclass(frozen=True)
 class StudyRun:
-    """What one ``run_study`` call did."""
+    """What one ``run_study`` call did.
+
+    ``n_new`` trials were computed by this call; ``n_added`` of them were new to the store
+    (fewer when another process working on the same store stored some first).
+    """
 
     name: str
     db: str
@@ -51,15 +55,19 @@ class StudyRun:
     seconds: float
     steps_executed: int
     executor: str
+    n_added: int | None = None
 
     def summary(self) -> str:
         """One line: outcome, trials stored of the total, trials computed now, speed and the db."""
         rate = self.steps_executed / self.seconds if self.seconds > 0 else 0.0
         state = "complete" if self.outcome is RunOutcome.COMPLETE else "interrupted"
+        shared = ""
+        if self.n_added is not None and self.n_added < self.n_new:
+            shared = f", {self.n_new - self.n_added} of them stored first by another process"
         return (
             f"study {self.name}: {state}, {self.n_done} of {self.n_total} trials stored "
-            f"({self.n_new} computed now in {self.seconds:.1f} s, {rate / 1e6:.1f} M steps/s) "
-            f"in {self.db}"
+            f"({self.n_new} computed now in {self.seconds:.1f} s, {rate / 1e6:.1f} M steps/s"
+            f"{shared}) in {self.db}"
         )
 
     def to_json(self) -> dict[str, Any]:
@@ -120,6 +128,7 @@ def run_study(
         n_total=n_total,
         n_done=n_done,
         n_new=sink.new,
+        n_added=sink.added,
         seconds=time.perf_counter() - t0,
         steps_executed=sink.steps,
         executor=executor,
@@ -132,11 +141,11 @@ class _Sink:
     def __init__(self, store: ResultStore, max_steps: int, executor: str, bar, on_task) -> None:
         self.store, self.max_steps, self.executor = store, max_steps, executor
         self.bar, self.on_task = bar, on_task
-        self.new = 0
+        self.new = self.added = 0
         self.steps = 0
 
     def __call__(self, result: TaskResult) -> None:
-        self.store.add_batch(result.rows, result.seconds, self.executor)
+        self.added += self.store.add_batch(result.rows, result.seconds, self.executor)
         steps = sum(r.steps if r.reached else self.max_steps for r in result.rows)
         self.new += len(result.rows)
         self.steps += steps
