@@ -15,7 +15,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-from uniplan.errors import InputError
+from uniplan.errors import InputError, SpecError
 from uniplan.limits import MAX_POSITION
 
 __all__ = [
@@ -200,3 +200,59 @@ def path_os_error(path: str | os.PathLike) -> str | None:
     except (OSError, ValueError) as exc:
         return getattr(exc, "strerror", None) or str(exc)
     return None
+
+
+# ------------------------------------------------------------------ generator spec fields
+def spec_items(spec: str, prefix: str) -> list[tuple[str, str]]:
+    """The ``key=value`` fields of a generator spec ``prefix:key=value:...``, in order.
+
+    Raises
+    ------
+    SpecError
+        When the spec does not start with ``prefix:`` or a field has no ``=``.
+    """
+    parts = spec.split(":")
+    if parts[0] != prefix:
+        raise SpecError(f"spec {spec!r}: expected it to start with '{prefix}:'")
+    items = []
+    for part in parts[1:]:
+        key, sep, value = part.partition("=")
+        if not sep:
+            raise SpecError(f"spec {spec!r}: expected key=value, got {part!r}")
+        items.append((key, value))
+    return items
+
+
+def spec_int(
+    value: str, key: str, spec: str, low: int = 0, high: int | None = MAX_POSITION
+) -> int:
+    """An integer field of a generator spec in [low, high], else a SpecError naming it
+    (``high=None``: no upper bound here, the generator checks its own limit)."""
+    try:
+        out = int(value)
+    except ValueError:
+        raise SpecError(f"spec {spec!r}, key {key!r}: expected an integer, got {value!r}") from None
+    if out < low or (high is not None and out > high):
+        bounds = f" >= {low:,}" if out < low else _bounds_text(low, high)
+        raise SpecError(f"spec {spec!r}, key {key!r}: expected an integer{bounds}, got {out}")
+    return out
+
+
+def spec_real(value: str, key: str, spec: str) -> float:
+    """A real field of a generator spec, else a SpecError naming it."""
+    try:
+        return float(value)
+    except ValueError:
+        raise SpecError(f"spec {spec!r}, key {key!r}: expected a real, got {value!r}") from None
+
+
+def spec_point(value: str, key: str, spec: str, d: int = 2) -> tuple[float, ...]:
+    """A point ``x,y[,...]`` of ``d`` reals in a generator spec, else a SpecError."""
+    try:
+        point = tuple(float(p) for p in value.split(","))
+    except ValueError:
+        point = ()
+    if len(point) != d:
+        form = ",".join("xyzw"[k] if k < 4 else f"x{k + 1}" for k in range(d))
+        raise SpecError(f"spec {spec!r}, key {key!r}: expected '{form}', got {value!r}")
+    return point

@@ -22,6 +22,7 @@ import math
 import tomllib
 from pathlib import Path
 
+from uniplan import checks as _checks
 from uniplan.errors import InputError, MapFormatError, SpecError
 from uniplan.planar.numbers import MAX_COORDINATE
 from uniplan.planar.world import PlanarWorld, random_discs
@@ -145,53 +146,30 @@ def write_planar_file(world: PlanarWorld, path) -> None:
     path.write_text(text, encoding="utf-8")
 
 
-def _spec_point(text: str, key: str, spec: str) -> tuple[float, float]:
-    try:
-        x, y = (float(p) for p in text.split(","))
-    except ValueError:
-        raise SpecError(f"spec {spec!r}, key {key!r}: expected 'x,y', got {text!r}") from None
-    return x, y
-
-
-def _spec_float(text: str, key: str, spec: str) -> float:
-    try:
-        return float(text)
-    except ValueError:
-        raise SpecError(f"spec {spec!r}, key {key!r}: expected a real, got {text!r}") from None
-
-
 def parse_discs_spec(spec: str) -> dict:
     """Parse ``discs:n=..:r=a..b:seed=..[:size=WxH]...`` into keyword arguments."""
-    parts = spec.split(":")
-    if parts[0] != "discs":
-        raise SpecError(f"spec {spec!r}: expected it to start with 'discs:'")
     opts: dict = {}
-    for part in parts[1:]:
-        key, sep, value = part.partition("=")
-        if not sep:
-            raise SpecError(f"spec {spec!r}: expected key=value, got {part!r}")
-        try:
-            if key == "n":
-                opts["n"] = int(value)
-            elif key == "seed":
-                opts["seed"] = int(value)
-            elif key == "r":
-                lo, _, hi = value.partition("..")
-                opts["r_range"] = (float(lo), float(hi or lo))
-            elif key == "size":
-                w, _, h = value.lower().partition("x")
-                opts["bounds"] = (0.0, 0.0, float(w), float(h or w))
-            elif key in ("start", "goal"):
-                opts[key] = _spec_point(value, key, spec)
-            elif key in ("goal_radius", "clearance"):
-                opts[key] = _spec_float(value, key, spec)
-            else:
-                raise SpecError(
-                    f"spec {spec!r}: unknown key {key!r} "
-                    "(expected n, r, seed, size, start, goal, goal_radius, clearance)"
-                )
-        except ValueError:
-            raise SpecError(f"spec {spec!r}, key {key!r}: malformed value {value!r}") from None
+    for key, value in _checks.spec_items(spec, "discs"):
+        if key in ("n", "seed"):
+            # n: no 64-bit bound here, the generator names its own limit
+            opts[key] = _checks.spec_int(value, key, spec, high=None if key == "n" else 2**63 - 1)
+        elif key == "r":
+            lo, _, hi = value.partition("..")
+            opts["r_range"] = (_checks.spec_real(lo, key, spec),
+                               _checks.spec_real(hi or lo, key, spec))  # fmt: skip
+        elif key == "size":
+            w, _, h = value.lower().partition("x")
+            w_real = _checks.spec_real(w, key, spec)
+            opts["bounds"] = (0.0, 0.0, w_real, _checks.spec_real(h, key, spec) if h else w_real)
+        elif key in ("start", "goal"):
+            opts[key] = _checks.spec_point(value, key, spec)
+        elif key in ("goal_radius", "clearance"):
+            opts[key] = _checks.spec_real(value, key, spec)
+        else:
+            raise SpecError(
+                f"spec {spec!r}: unknown key {key!r} "
+                "(expected n, r, seed, size, start, goal, goal_radius, clearance)"
+            )
     if "n" not in opts:
         raise SpecError(f"spec {spec!r}: missing key 'n' (e.g. discs:n=20:seed=1)")
     return opts
@@ -208,8 +186,6 @@ def load_planar_world(spec_or_path) -> PlanarWorld:
     path = Path(text)
     if path.suffix.lower() not in (".json", ".toml"):
         raise SpecError(f"planar world {text!r}: expected a discs:... spec or a .json/.toml file")
-    from uniplan import checks as _checks
-
     if not _checks.path_is_file(path):
         reason = _checks.path_os_error(path)
         raise InputError(

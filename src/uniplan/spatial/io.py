@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from uniplan import checks as _checks
 from uniplan.errors import InputError, MapFormatError, SpecError
 from uniplan.planar.numbers import check_length
 from uniplan.spatial.voxels import VoxelGrid
@@ -259,44 +260,21 @@ def random_balls(
     )
 
 
-def _spec_int(value: str, key: str, spec: str) -> int:
-    try:
-        out = int(value)
-    except ValueError:
-        raise SpecError(f"spec {spec!r}, key {key!r}: expected an integer, got {value!r}") from None
-    if out < 0 or out > 2**63 - 1:
-        raise SpecError(
-            f"spec {spec!r}, key {key!r}: expected an integer in [0, 2^63), got {value!r}"
-        )
-    return out
-
-
-def _spec_float(value: str, key: str, spec: str) -> float:
-    try:
-        return float(value)
-    except ValueError:
-        raise SpecError(f"spec {spec!r}, key {key!r}: expected a real, got {value!r}") from None
-
-
 def parse_balls_spec(spec: str) -> dict:
     """Parse ``balls:d=..:n=..[:r=a..b][:seed=..][:size=AxBxC]...`` into keyword arguments."""
-    parts = spec.split(":")
-    if parts[0] != "balls":
-        raise SpecError(f"spec {spec!r}: expected it to start with 'balls:'")
     opts: dict = {}
-    for part in parts[1:]:
-        key, sep, value = part.partition("=")
-        if not sep:
-            raise SpecError(f"spec {spec!r}: expected key=value, got {part!r}")
+    for key, value in _checks.spec_items(spec, "balls"):
         if key in ("d", "n", "seed"):
-            opts[key] = _spec_int(value, key, spec)
+            # n: no 64-bit bound here, the generator names its own limit
+            opts[key] = _checks.spec_int(value, key, spec, high=None if key == "n" else 2**63 - 1)
         elif key == "r":
             lo, _, hi = value.partition("..")
-            opts["r_range"] = (_spec_float(lo, key, spec), _spec_float(hi or lo, key, spec))
+            opts["r_range"] = (_checks.spec_real(lo, key, spec),
+                               _checks.spec_real(hi or lo, key, spec))  # fmt: skip
         elif key == "size":
-            opts["size"] = tuple(_spec_float(v, key, spec) for v in value.lower().split("x"))
+            opts["size"] = tuple(_checks.spec_real(v, key, spec) for v in value.lower().split("x"))
         elif key in ("goal_radius", "clearance"):
-            opts[key] = _spec_float(value, key, spec)
+            opts[key] = _checks.spec_real(value, key, spec)
         else:
             raise SpecError(
                 f"spec {spec!r}: unknown key {key!r} "
