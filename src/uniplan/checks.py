@@ -246,6 +246,12 @@ def spec_real(value: str, key: str, spec: str) -> float:
         raise SpecError(f"spec {spec!r}, key {key!r}: expected a real, got {value!r}") from None
 
 
+def spec_range(value: str, key: str, spec: str) -> tuple[float, float]:
+    """A range ``a..b`` (or one real ``a``: ``a..a``) in a generator spec."""
+    lo, _, hi = value.partition("..")
+    return spec_real(lo, key, spec), spec_real(hi or lo, key, spec)
+
+
 def spec_point(value: str, key: str, spec: str, d: int = 2) -> tuple[float, ...]:
     """A point ``x,y[,...]`` of ``d`` reals in a generator spec, else a SpecError."""
     try:

@@ -154,9 +154,7 @@ def parse_discs_spec(spec: str) -> dict:
             # n: no 64-bit bound here, the generator names its own limit
             opts[key] = _checks.spec_int(value, key, spec, high=None if key == "n" else 2**63 - 1)
         elif key == "r":
-            lo, _, hi = value.partition("..")
-            opts["r_range"] = (_checks.spec_real(lo, key, spec),
-                               _checks.spec_real(hi or lo, key, spec))  # fmt: skip
+            opts["r_range"] = _checks.spec_range(value, key, spec)
         elif key == "size":
             w, _, h = value.lower().partition("x")
             w_real = _checks.spec_real(w, key, spec)

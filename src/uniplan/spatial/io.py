@@ -268,9 +268,7 @@ def parse_balls_spec(spec: str) -> dict:
             # n: no 64-bit bound here, the generator names its own limit
             opts[key] = _checks.spec_int(value, key, spec, high=None if key == "n" else 2**63 - 1)
         elif key == "r":
-            lo, _, hi = value.partition("..")
-            opts["r_range"] = (_checks.spec_real(lo, key, spec),
-                               _checks.spec_real(hi or lo, key, spec))  # fmt: skip
+            opts["r_range"] = _checks.spec_range(value, key, spec)
         elif key == "size":
             opts["size"] = tuple(_checks.spec_real(v, key, spec) for v in value.lower().split("x"))
         elif key in ("goal_radius", "clearance"):
