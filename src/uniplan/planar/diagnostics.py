@@ -131,13 +131,19 @@ def sufficient_depth(
     Returns ``{"depth": m or None, "table": [{"m", "connected", "meets_goal",
     "reaches_goal", "components"} per m, for each start]}``.
     """
-    table = []
+    return depth_table(lambda x_i, m: x_grid(world, x_i, m, s0), starts, goal, radius, m_max)
+
+
+def depth_table(grid_of, starts, goal, radius: float, m_max: int) -> dict:
+    """:func:`sufficient_depth` for any kind of X_grid: ``grid_of(x_I, m)`` builds one
+    (with ``connected``, ``n_components``, ``meets_goal`` and ``start_reaches_goal``)."""
+    table: list[dict] = []
     ok_from = None
     contiguous = True
     for m in range(m_max, -1, -1):
         rows = []
         for x_i in starts:
-            g = x_grid(world, x_i, m, s0)
+            g = grid_of(x_i, m)
             rows.append(
                 {
                     "start": list(x_i),
@@ -153,6 +159,30 @@ def sufficient_depth(
         if contiguous:
             ok_from = m
     return {"depth": ok_from, "m_max": m_max, "table": table}
+
+
+def reachability_checks(problem, plan, report: dict, grid_of) -> dict:
+    """``{"connectivity": report, "warnings": [...]}`` of :meth:`PlanarProblem.diagnose`,
+    for any kind of X_grid: ``report`` from a flood fill (:func:`connectivity_report`),
+    ``grid_of(x_I, m, s0)`` builds X_grid for the fixed step plan's lattice check."""
+    warnings = []
+    if not report["reachable"]:
+        warnings.append(
+            "the goal ball looks unreachable from the start (flood fill of the grid with "
+            f"spacing {report['spacing']:.3g}); the run may never end"
+        )
+    if getattr(plan, "kind", None) == "fixed":
+        s = plan.unit_step(problem.world)
+        try:
+            grid = grid_of(problem.start, 0, s)
+        except InputError:  # finer than the point limit: too fine to check cheaply
+            grid = None
+        if grid is not None and not grid.start_reaches_goal(problem.goal, problem.goal_radius):
+            warnings.append(
+                f"with the fixed step {s:.3g} the lattice through the start never meets "
+                "the goal ball; the run cannot succeed"
+            )
+    return {"connectivity": report, "warnings": warnings}
 
 
 def connectivity_report(problem, m: int | None = None) -> dict:

@@ -86,27 +86,12 @@ class PlanarProblem(FigureRepr):
         warns, never refuses); a fixed step plan explores only the lattice through x_I
         at its step, which is checked too.
         """
-        from uniplan.planar.diagnostics import connectivity_report, x_grid
+        from uniplan.planar.diagnostics import connectivity_report, reachability_checks, x_grid
 
-        report = connectivity_report(self)
-        warnings = []
-        if not report["reachable"]:
-            warnings.append(
-                "the goal ball looks unreachable from the start (flood fill of the grid with "
-                f"spacing {report['spacing']:.3g}); the run may never end"
-            )
-        if getattr(plan, "kind", None) == "fixed":
-            s = plan.unit_step(self.world)
-            try:
-                grid = x_grid(self.world, self.start, 0, s0=s)
-            except InputError:  # finer than 2^24 grid points: too fine to check cheaply
-                grid = None
-            if grid is not None and not grid.start_reaches_goal(self.goal, self.goal_radius):
-                warnings.append(
-                    f"with the fixed step {s:.3g} the lattice through the start never meets "
-                    "the goal ball; the run cannot succeed"
-                )
-        return {"connectivity": report, "warnings": warnings}
+        def grid_of(x_i, m, s0):
+            return x_grid(self.world, x_i, m, s0=s0)
+
+        return reachability_checks(self, plan, connectivity_report(self), grid_of)
 
     def to_json(self) -> dict:
         """The world's name, x_I, x_G, r and the collision mode as a JSON-ready dict."""

@@ -17,6 +17,7 @@ import numpy as np
 
 from uniplan.checks import check_int
 from uniplan.errors import InputError
+from uniplan.planar.diagnostics import depth_table, reachability_checks
 from uniplan.spatial.geometry import compile_world, free_mask
 from uniplan.spatial.world import SpatialWorld
 
@@ -97,28 +98,7 @@ def sufficient_depth(world, starts, goal, radius, m_max: int = 6, s0=None) -> di
     Returns ``{"depth": m or None, "m_max": m_max, "table": [...]}`` (one row per m and
     start: "m", "connected", "meets_goal", "reaches_goal", "components").
     """
-    table: list[dict] = []
-    ok_from = None
-    contiguous = True
-    for m in range(m_max, -1, -1):
-        rows = []
-        for x_i in starts:
-            g = x_grid(world, x_i, m, s0)
-            rows.append(
-                {
-                    "start": list(x_i),
-                    "m": m,
-                    "connected": g.connected,
-                    "meets_goal": g.meets_goal(goal, radius),
-                    "reaches_goal": g.start_reaches_goal(goal, radius),
-                    "components": g.n_components,
-                }
-            )
-        table = rows + table
-        contiguous = contiguous and all(r["connected"] and r["meets_goal"] for r in rows)
-        if contiguous:
-            ok_from = m
-    return {"depth": ok_from, "m_max": m_max, "table": table}
+    return depth_table(lambda x_i, m: x_grid(world, x_i, m, s0), starts, goal, radius, m_max)
 
 
 def connectivity_report(problem, m: int | None = None) -> dict:
@@ -143,22 +123,8 @@ def connectivity_report(problem, m: int | None = None) -> dict:
 
 def diagnose(problem, plan=None) -> dict:
     """The planar checks in d dimensions: the reachability warning and the fixed lattice."""
-    report = connectivity_report(problem)
-    warnings = []
-    if not report["reachable"]:
-        warnings.append(
-            "the goal ball looks unreachable from the start (flood fill of the grid with "
-            f"spacing {report['spacing']:.3g}); the run may never end"
-        )
-    if getattr(plan, "kind", None) == "fixed":
-        s = plan.unit_step(problem.world)
-        try:
-            grid = x_grid(problem.world, problem.start, 0, s0=s)
-        except InputError:
-            grid = None
-        if grid is not None and not grid.start_reaches_goal(problem.goal, problem.goal_radius):
-            warnings.append(
-                f"with the fixed step {s:.3g} the lattice through the start never meets "
-                "the goal ball; the run cannot succeed"
-            )
-    return {"connectivity": report, "warnings": warnings}
+
+    def grid_of(x_i, m, s0):
+        return x_grid(problem.world, x_i, m, s0=s0)
+
+    return reachability_checks(problem, plan, connectivity_report(problem), grid_of)
