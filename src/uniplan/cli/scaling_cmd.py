@@ -59,30 +59,51 @@ def passage_command(
         "0.2,0.1,0.05,0.02,0.01,0.005,0.002"
     ),
     plans: Annotated[str, typer.Option("--plans", help="Plan descriptions, ';'-separated.")] = (
-        "scale-free:w=1;scale-free:w=2;dynamic;fixed:s=0.01"
+        "scale-free:w=1;scale-free:w=0.5;dynamic;fixed:s=0.01;fixed:s=0.002"
     ),
-    source: Annotated[str, typer.Option("--source", help="Digit source.")] = "pi",
-    trials: Annotated[int, typer.Option("--trials", help="Trials per plan and width.")] = 20,
+    sources: Annotated[
+        str, typer.Option("--sources", "--source", help="Digit sources, e.g. pi,e,random.")
+    ] = "pi",
+    trials: Annotated[int, typer.Option("--trials", help="Trials per plan, source, width.")] = 20,
     max_steps: Annotated[int, typer.Option("--max-steps", help="Budget per trial.")] = 2_000_000,
+    figure: Annotated[Path | None, typer.Option("--figure", help="PNG: steps vs eps.")] = None,
+    no_progress: Annotated[bool, typer.Option("--no-progress", help="Hide the bar.")] = False,
     as_json: JsonOption = False,
 ) -> None:
     """Planar narrow passage: mean steps against gap width eps, exponent per plan."""
+    from uniplan.cli._progress import ProgressBar
+    from uniplan.errors import InputError
     from uniplan.study.passage import passage_study
 
-    widths = [float(p) for p in eps.split(",") if p.strip()]
+    try:
+        widths = [float(p) for p in eps.split(",") if p.strip()]
+    except ValueError:
+        raise InputError(f"--eps {eps!r}: expected numbers separated by commas") from None
     names = [p.strip() for p in plans.split(";") if p.strip()]
-    result = passage_study(widths, names, source, trials, max_steps)
+    srcs = [s.strip() for s in sources.split(",") if s.strip()]
+    check_output(figure, "--figure", figure=True)
+    with ProgressBar(None, "cells", enabled=not no_progress) as bar:
+        result = passage_study(widths, names, srcs, trials, max_steps, progress=bar)
     out = result.to_json()
+    if figure is not None:
+        from uniplan.figures.scaling import passage_png
+
+        out["figure"] = str(passage_png(result, figure))
     if as_json:
         print_json(out)
         return
-    for name, fit in result.fits.items():
+    console = stdout_console()
+    for name, fits in result.fits.items():
+        fit = fits["pooled"]
         text = (
-            "censored (some trials hit the budget)"
+            "no fit (censored: some trials hit the budget)"
             if fit is None
             else (f"exponent {fit.exponent:.3f} [{fit.low:.3f}, {fit.high:.3f}]")
         )
-        stdout_console().print(f"{name}: {text}", markup=False)
+        console.print(f"{name}: {text}", markup=False)
+    verdict = out["verdict"]
+    console.print(f"dynamic degrades faster: {verdict['answer']} ({verdict['reason']})",
+                  markup=False)  # fmt: skip
 
 
 def register(app: typer.Typer) -> None:

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["scaling_png"]
+__all__ = ["passage_png", "scaling_png"]
 
 
 def scaling_png(result, path: str | Path) -> Path:
@@ -36,6 +36,39 @@ def scaling_png(result, path: str | Path) -> Path:
     ax.set_xlabel("|X| (states reachable from the start)")
     ax.set_ylabel("mean steps to the goal")
     ax.set_title(f"scaling: family {result.family}")
+    ax.legend(fontsize=7)
+    path = Path(path)
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+    return path
+
+
+def passage_png(result, path: str | Path) -> Path:
+    """Pooled mean steps against eps on log-log axes, one curve per plan.
+
+    Filled markers: every trial (all sources) reached the goal; open markers: some
+    trials hit the budget, so the point is a lower bound; skipped widths are not drawn.
+    The dotted line is the budget.
+    """
+    eps = np.asarray(result.eps, float)
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for i, plan in enumerate(result.plans):
+        means = np.asarray(result.pooled(plan), float)
+        done = np.array([all(result.cells[plan][s][j].complete for s in result.sources)
+                         for j in range(eps.size)])  # fmt: skip
+        fit = result.fits[plan]["pooled"]
+        label = plan + (" (no fit: censored)" if fit is None else
+                        f" (a = {fit.exponent:.2f} [{fit.low:.2f}, {fit.high:.2f}])")  # fmt: skip
+        color = f"C{i}"
+        ax.loglog(eps, means, "-", color=color, alpha=0.7, label=label)
+        ax.loglog(eps[done], means[done], "o", color=color)
+        ax.loglog(eps[~done], means[~done], "o", color=color, mfc="none")
+    ax.axhline(result.max_steps, color="k", ls=":", lw=1, label=f"budget {result.max_steps:.0e}")
+    ax.invert_xaxis()
+    ax.set_xlabel("passage width eps")
+    ax.set_ylabel("mean steps to the goal (open: lower bound)")
+    sources = ", ".join(result.sources)
+    ax.set_title(f"narrow passage: {result.n_trials} trials per source ({sources})", fontsize=9)
     ax.legend(fontsize=7)
     path = Path(path)
     fig.savefig(path, dpi=110, bbox_inches="tight")
