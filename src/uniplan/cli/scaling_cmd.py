@@ -27,30 +27,66 @@ def scaling_command(
     ),
     sources: Annotated[str, typer.Option("--sources", help="Digit sources (or 'none').")] = "pi",
     trials: Annotated[int, typer.Option("--trials", help="Trials per source and size.")] = 20,
+    cover: Annotated[
+        bool, typer.Option("--cover", help="Also cover times and their bounds.")
+    ] = False,
     figure: Annotated[Path | None, typer.Option("--figure", help="PNG: log-log plot.")] = None,
+    spec: Annotated[
+        Path | None, typer.Option("--spec", help="Scaling spec (TOML/JSON, kind = 'scaling').")
+    ] = None,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="With --spec: folder for JSON, tables, figures.")
+    ] = None,
+    no_progress: Annotated[bool, typer.Option("--no-progress", help="Hide the bar.")] = False,
     as_json: JsonOption = False,
 ) -> None:
-    """Mean hitting times against |X| (exact i.i.d. and sampled sources), fitted exponents."""
+    """Mean hitting (and cover) times against |X|: exact i.i.d., sampled sources, exponents."""
+    if spec is not None:
+        run_scaling_spec(spec, out, not no_progress, as_json)
+        return
+    from uniplan.cli._progress import ProgressBar
     from uniplan.study.scaling import scaling_study
 
     names = [] if sources == "none" else [s.strip() for s in sources.split(",") if s.strip()]
     check_output(figure, "--figure", figure=True)
-    result = scaling_study(family, _ints(sizes, "--sizes"), names, trials)
-    out = result.to_json()
+    with ProgressBar(None, "sizes", enabled=not no_progress) as bar:
+        result = scaling_study(family, _ints(sizes, "--sizes"), names, trials, cover=cover,
+                               progress=bar)  # fmt: skip
+    out_json = result.to_json()
     if figure is not None:
         from uniplan.figures.scaling import scaling_png
 
-        out["figure"] = str(scaling_png(result, figure))
+        out_json["figure"] = str(scaling_png(result, figure))
     if as_json:
-        print_json(out)
+        print_json(out_json)
         return
     console = stdout_console()
-    for name, fit in result.fits.items():
-        console.print(
-            f"{name}: exponent {fit.exponent:.3f} [{fit.low:.3f}, {fit.high:.3f}]", markup=False
-        )
+    fits = [(f"hit {k}", f) for k, f in result.fits.items()]
+    fits += [(f"cover {k}", f) for k, f in result.cover_fits.items()]
+    for name, fit in fits:
+        text = "no fit (censored)" if fit is None else (
+            f"exponent {fit.exponent:.3f} [{fit.low:.3f}, {fit.high:.3f}]")  # fmt: skip
+        console.print(f"{name}: {text}", markup=False)
     if figure is not None:
-        console.print(f"figure: {out['figure']}", markup=False)
+        console.print(f"figure: {out_json['figure']}", markup=False)
+
+
+def run_scaling_spec(path: Path, out: Path | None, progress: bool, as_json: bool) -> None:
+    """Run a scaling spec file into ``out`` (default ./NAME-scaling); shared with study run."""
+    from uniplan.cli._common import check_folder
+    from uniplan.cli._progress import ProgressBar
+    from uniplan.study.scaling_spec import load_scaling_spec, write_scaling_run
+
+    spec = load_scaling_spec(path)
+    folder = out or Path(f"{spec.name}-scaling")
+    check_folder(folder, "--out")
+    with ProgressBar(None, "sizes", enabled=progress) as bar:
+        data = write_scaling_run(spec, folder, bar)
+    if as_json:
+        print_json(data)
+        return
+    text = f"scaling study {spec.name}: {data['tables']}, {len(data['figures'])} figures"
+    stdout_console().print(f"{text} in {folder}/", markup=False)
 
 
 @handle_errors

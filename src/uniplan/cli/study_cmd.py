@@ -64,11 +64,21 @@ def run_cmd(
         typer.Option("--quick", help="Use the spec's \\[quick] table (default: 50 trials)."),
     ] = False,
     no_progress: NoProgress = False,
+    out: Annotated[
+        Path | None, typer.Option("--out", help="Scaling specs: output folder (./NAME-scaling).")
+    ] = None,
     as_json: JsonOption = False,
 ) -> None:
-    """Run (or resume) a study; every finished batch of trials is committed at once."""
+    """Run (or resume) a study; every finished batch of trials is committed at once.
+    A scaling spec (kind = "scaling") runs as ``uniplan scaling --spec`` does."""
     from uniplan.study import RunOutcome, load_spec, run_study
+    from uniplan.study.scaling_spec import spec_kind
 
+    if spec_kind(spec_path) == "scaling":
+        _run_scaling(spec_path, db, scheduler, workers, quick, out, no_progress, as_json)
+        return
+    if out is not None:
+        raise InputError("--out: applies to scaling specs only (studies write --db)")
     if scheduler is not None and workers != 1:
         raise InputError("--workers: applies without --scheduler only (the cluster has its own)")
     spec = load_spec(spec_path)
@@ -85,12 +95,34 @@ def run_cmd(
         stderr_console().print(run.summary())
 
 
+def _run_scaling(spec_path, db, scheduler, workers, quick, out, no_progress, as_json) -> None:
+    from uniplan.cli.scaling_cmd import run_scaling_spec
+
+    given = [name for name, v in (("--db", db), ("--scheduler", scheduler), ("--quick", quick),
+                                  ("--workers", workers != 1)) if v]  # fmt: skip
+    if given:
+        raise InputError(f"{given[0]}: does not apply to a scaling spec (one local process)")
+    run_scaling_spec(spec_path, out, not no_progress, as_json)
+
+
 @study_app.command("validate")
 @handle_errors
 def validate_cmd(spec_path: SpecArg, as_json: JsonOption = False) -> None:
     """Check a spec (keys, types, world files, source names) without running anything."""
     from uniplan.study import load_spec
+    from uniplan.study.scaling_spec import load_scaling_spec, spec_kind
 
+    if spec_kind(spec_path) == "scaling":
+        scaling = load_scaling_spec(spec_path)
+        fams = [{"family": f.family, "sizes": list(f.sizes), "trials": f.trials}
+                for f in scaling.families]  # fmt: skip
+        if as_json:
+            print_json({"kind": "scaling", "name": scaling.name, "families": fams,
+                        "sources": list(scaling.sources), "cover": scaling.cover})  # fmt: skip
+        else:
+            print(f"{spec_path}: valid scaling spec {scaling.name!r}: "
+                  + "; ".join(f"{f['family']} sizes {f['sizes']}" for f in fams))  # fmt: skip
+        return
     spec = load_spec(spec_path)
     conditions = [c.key for c in spec.conditions]
     if as_json:

@@ -73,8 +73,8 @@ def first_fine_stage(description: str, eps: float) -> int | None:
     2^(k(k+3)/2) stages (phi first reaches k at segment k(k+3)/2): quasi-polynomial in
     1/eps, not a power law.
     """
-    from uniplan.plans import parse_plan
     from uniplan.planar.schedules import segment_table
+    from uniplan.plans import parse_plan
 
     kind, params = parse_plan(description)
     if kind != "scale-free":
@@ -102,8 +102,8 @@ class PassageCell:
     def to_json(self) -> dict[str, Any]:
         """``{"run", "reached", "mean", "median"}`` (mean/median None when skipped)."""
         ok = self.n_run > 0
-        return {"run": self.n_run, "reached": self.n_reached,
-                "mean": self.mean if ok else None, "median": self.median if ok else None}  # fmt: skip
+        mean, median = (self.mean, self.median) if ok else (None, None)
+        return {"run": self.n_run, "reached": self.n_reached, "mean": mean, "median": median}
 
 
 @dataclass(frozen=True)
@@ -124,7 +124,9 @@ class PassageResult:
         for j in range(len(self.eps)):
             cs = [self.cells[plan][s][j] for s in self.sources]
             ok = all(c.n_run for c in cs)
-            out.append(sum(c.mean * c.n_run for c in cs) / sum(c.n_run for c in cs) if ok else np.nan)
+            out.append(
+                sum(c.mean * c.n_run for c in cs) / sum(c.n_run for c in cs) if ok else np.nan
+            )
         return tuple(out)
 
     def complete(self, plan: str) -> bool:
@@ -158,7 +160,9 @@ def _cell(problem, plan, n_trials, spacing, max_steps, threads) -> PassageCell:
 
     ts = trials(problem, plan, n=n_trials, spacing=spacing, max_steps=max_steps, threads=threads)
     steps = np.where(ts.reached, ts.steps, max_steps).astype(float)
-    return PassageCell(n_trials, int(ts.reached.sum()), float(steps.mean()), float(np.median(steps)))
+    return PassageCell(
+        n_trials, int(ts.reached.sum()), float(steps.mean()), float(np.median(steps))
+    )
 
 
 def passage_study(

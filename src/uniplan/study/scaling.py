@@ -10,6 +10,14 @@ log T = c + a log |X| by least squares; the exponent a gets a 95% confidence int
 from the t distribution of the slope (n_sizes - 2 degrees of freedom). The fit treats
 the sampled means as exact, so their CIs understate the sampling error of small
 trial counts: honest for the exact series, indicative for the sampled ones.
+
+Cover times (``cover=True``): per size and source, the mean cover time of ``n_trials``
+trials (:func:`uniplan.analysis.cover.cover_times`: steps until every state reachable
+from x_I is visited), and the bounds of :func:`uniplan.analysis.cover.cover_bounds` on
+the i.i.d. walk's expected cover time (Matthews' from the exact pairwise hitting times
+up to ``matthews_max_states`` states, Aleliunas et al.'s d N (N - 1) at every size).
+A source with a trial that does not cover within ``cover_max_steps`` has no mean at
+that size and no cover fit (censored, not extrapolated).
 """
 
 from __future__ import annotations
@@ -22,7 +30,7 @@ import numpy as np
 
 from uniplan.errors import InputError
 
-__all__ = ["FAMILIES", "Fit", "ScalingResult", "fit_power_law", "scaling_study"]
+__all__ = ["FAMILIES", "Fit", "ScalingResult", "fit_power_law", "fit_series", "scaling_study"]
 
 FAMILIES: dict[str, Callable[[int], str]] = {
     "box2": lambda n: f"grid:{n}x{n}",
@@ -63,6 +71,14 @@ def fit_power_law(sizes: Sequence[float], values: Sequence[float]) -> Fit:
     )
 
 
+def fit_series(sizes: Sequence[float], values: Sequence[float | None]) -> Fit | None:
+    """:func:`fit_power_law` of a series with every value present and positive, else None."""
+    vals = np.asarray([np.nan if v is None else v for v in values], float)
+    if vals.size < 3 or not (np.isfinite(vals).all() and (vals > 0).all()):
+        return None
+    return fit_power_law(sizes, vals)
+
+
 @dataclass(frozen=True)
 class ScalingResult:
     """Per size: |X|, the exact mean, and each source's sampled mean; fits per series."""
@@ -74,6 +90,14 @@ class ScalingResult:
     sampled: dict[str, tuple[float, ...]] = field(default_factory=dict)
     fits: dict[str, Fit] = field(default_factory=dict)
     n_trials: int = 0
+    cover: dict[str, tuple[float, ...]] = field(default_factory=dict)
+    bounds: tuple[Any, ...] = ()
+    cover_fits: dict[str, Fit | None] = field(default_factory=dict)
+    cover_max_steps: int = 0
+
+    def bound_series(self, name: str) -> tuple[float | None, ...]:
+        """One field of the cover bounds per size (``matthews_upper``, ``aleliunas``, ...)."""
+        return tuple(getattr(b, name) for b in self.bounds)
 
     def to_json(self) -> dict[str, Any]:
         """JSON of ``uniplan scaling``."""
@@ -85,6 +109,12 @@ class ScalingResult:
             "sampled_mean": {k: list(v) for k, v in self.sampled.items()},
             "n_trials": self.n_trials,
             "fits": {k: f.to_json() for k, f in self.fits.items()},
+            "cover_mean": {k: list(v) for k, v in self.cover.items()},
+            "cover_bounds": [b.to_json() for b in self.bounds],
+            "cover_fits": {
+                k: None if f is None else f.to_json() for k, f in self.cover_fits.items()
+            },
+            "cover_max_steps": self.cover_max_steps,
         }
 
 
@@ -103,9 +133,12 @@ def scaling_study(
     n_trials: int = 20,
     *,
     spacing: int = 100_000,
+    cover: bool = False,
+    cover_max_steps: int = 10**8,
+    matthews_max_states: int = 4096,
     progress: Callable[[int, int], None] | None = None,
 ) -> ScalingResult:
-    """Exact and sampled mean hitting times over a family of worlds, with fitted exponents.
+    """Exact and sampled mean hitting (and cover) times over a family of worlds, with fits.
 
     Parameters
     ----------
@@ -116,11 +149,14 @@ def scaling_study(
         Digit sources sampled with ``n_trials`` trials each (empty: exact only).
     n_trials, spacing : int
         Trials per source and size, and their digit-offset spacing.
+    cover : bool
+        Also measure cover times and compute the cover-time bounds.
+    cover_max_steps, matthews_max_states : int
+        Budget per cover trial; largest |X| for the Matthews bounds.
     progress : callable, optional
         ``progress(done, len(sizes))``.
     """
-    from uniplan.analysis.hitting import hitting_times
-    from uniplan.engine import trials
+    from uniplan.checks import check_int
 
     if family not in FAMILIES:
         raise InputError(f"family: expected one of {', '.join(FAMILIES)}, got {family!r}")
@@ -129,27 +165,48 @@ def scaling_study(
         raise InputError(f"sizes: expected at least 3 sizes >= 2, got {sizes}")
     if isinstance(n_trials, bool) or not isinstance(n_trials, int) or n_trials < 1:
         raise InputError(f"trials: expected an integer >= 1, got {n_trials!r}")
-    states, exact = [], []
-    sampled: dict[str, list[float]] = {s: [] for s in sources}
+    cover_max_steps = check_int(cover_max_steps, "cover_max_steps", low=1)
+    rows = []
     for i, n in enumerate(sizes):
-        problem = _problem(family, n)
-        states.append(problem.n_reachable)
-        exact.append(hitting_times(problem).expected_steps)
-        for src in sources:
-            ts = trials(problem, src, n=n_trials, spacing=spacing)
-            sampled[src].append(float(ts.steps[ts.reached].mean()) if ts.reached.all() else np.nan)
+        rows.append(_size_row(_problem(family, n), sources, n_trials, spacing, cover,
+                              cover_max_steps, matthews_max_states))  # fmt: skip
         if progress is not None:
             progress(i + 1, len(sizes))
+    return _result(family, sizes, sources, n_trials, rows, cover, cover_max_steps)
+
+
+def _size_row(problem, sources, n_trials, spacing, cover, cover_max_steps, max_states) -> dict:
+    """Exact mean, per-source means (hitting, cover) and cover bounds of one world."""
+    from uniplan.analysis.cover import cover_bounds, cover_times
+    from uniplan.analysis.hitting import hitting_times
+    from uniplan.engine import trials
+
+    row: dict[str, Any] = {"n": problem.n_reachable, "exact": hitting_times(problem).expected_steps}
+    row["hit"], row["cover"] = {}, {}
+    for src in sources:
+        ts = trials(problem, src, n=n_trials, spacing=spacing)
+        row["hit"][src] = float(ts.steps[ts.reached].mean()) if ts.reached.all() else np.nan
+        if cover:
+            row["cover"][src] = cover_times(problem, src, n_trials, spacing, cover_max_steps).mean
+    row["bounds"] = cover_bounds(problem, max_states) if cover else None
+    return row
+
+
+def _result(family, sizes, sources, n_trials, rows, cover, cover_max_steps) -> ScalingResult:
+    states = [r["n"] for r in rows]
+    exact = [r["exact"] for r in rows]
+    sampled = {s: tuple(r["hit"][s] for r in rows) for s in sources}
     fits = {"exact": fit_power_law(states, exact)}
-    for src, means in sampled.items():
-        if np.isfinite(means).all():
-            fits[src] = fit_power_law(states, means)
+    fits.update({s: f for s, m in sampled.items() if (f := fit_series(states, m)) is not None})
+    covers = {s: tuple(r["cover"][s] for r in rows) for s in sources} if cover else {}
+    bounds = tuple(r["bounds"] for r in rows) if cover else ()
+    cover_fits = {s: fit_series(states, m) for s, m in covers.items()}
+    if cover:
+        for name in ("matthews_lower", "matthews_upper"):
+            ok = [(n, getattr(b, name)) for n, b in zip(states, bounds, strict=True)
+                  if getattr(b, name) is not None]  # fmt: skip
+            cover_fits[name] = fit_series(*zip(*ok, strict=True)) if len(ok) >= 3 else None
     return ScalingResult(
-        family,
-        tuple(sizes),
-        tuple(states),
-        tuple(exact),
-        {k: tuple(v) for k, v in sampled.items()},
-        fits,
-        n_trials,
-    )
+        family, tuple(sizes), tuple(states), tuple(exact), sampled, fits, n_trials,
+        covers, bounds, cover_fits, cover_max_steps if cover else 0,
+    )  # fmt: skip
