@@ -11,6 +11,7 @@ theme:
 exclude_docs: |
   api/_generate.py
   __pycache__/
+  figures/scaling/*.md
 hooks:
   - docs/api/_generate.py
 nav:

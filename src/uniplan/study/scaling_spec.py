@@ -187,17 +187,22 @@ def markdown_table(results: list[ScalingResult]) -> str:
     """The table of fitted exponents (hitting and cover) of a scaling run, in Markdown."""
     lines = ["| family | \\|X\\| | series | exponent a | 95% CI |", "|---|---|---|---|---|"]
     for r in results:
-        span = f"{r.n_states[0]:,} - {r.n_states[-1]:,}"
-        rows = [(f"hit: {k}", f) for k, f in r.fits.items()]
-        rows += [(f"cover: {k}", f) for k, f in r.cover_fits.items()]
-        for label, fit in rows:
+        rows = [(f"hit: {k}", f, r.n_states) for k, f in r.fits.items()]
+        for k, f in r.cover_fits.items():
+            ns = r.n_states
+            if k.startswith("matthews"):  # computed on the smaller worlds only
+                ns = [n for n, v in zip(ns, r.bound_series(k), strict=True) if v is not None]
+            rows.append((f"cover: {k}", f, ns))
+        for label, fit, ns in rows:
+            head = (
+                f"| {r.family} | {ns[0]:,} - {ns[-1]:,} | {label} |"
+                if ns
+                else f"| {r.family} | - | {label} |"
+            )
             if fit is None:
-                lines.append(
-                    f"| {r.family} | {span} | {label} | no fit (censored or < 3 sizes) | |"
-                )
+                lines.append(f"{head} no fit (censored or < 3 sizes) | |")
             else:
-                lines.append(f"| {r.family} | {span} | {label} | {fit.exponent:.3f} | "
-                             f"[{fit.low:.3f}, {fit.high:.3f}] |")  # fmt: skip
+                lines.append(f"{head} {fit.exponent:.3f} | [{fit.low:.3f}, {fit.high:.3f}] |")
     return "\n".join(lines) + "\n"
 
 
