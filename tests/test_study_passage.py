@@ -99,3 +99,14 @@ def test_first_fine_stage_follows_the_schedule():
     assert first_fine_stage("scale-free:w=1", 0.02) == 2**19
     assert first_fine_stage("dynamic", 0.02) is None
     assert first_fine_stage("scale-free:w=0.5", 0.002) < first_fine_stage("scale-free:w=1", 0.002)
+
+
+def test_cli_bad_eps_and_figure(tmp_path):
+    res = CliRunner().invoke(app, ["passage", "--eps", "0.2,x", "--json"])
+    assert res.exit_code == 2 and "--eps" in res.stdout and "Traceback" not in res.output
+    fig = tmp_path / "p.png"
+    args = ["passage", "--eps", "0.2,0.1,0.05", "--plans", "dynamic", "--sources", "pi,e",
+            "--trials", "2", "--figure", str(fig), "--json"]  # fmt: skip
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["sources"] == ["pi", "e"] and fig.read_bytes()[:4] == b"\x89PNG"

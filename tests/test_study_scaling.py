@@ -49,3 +49,17 @@ def test_cli_json_and_figure(tmp_path):
     data = json.loads(result.stdout)
     assert data["n_states"] == [9, 16, 25] and "exact" in data["fits"]
     assert fig.read_bytes()[:4] == b"\x89PNG"
+
+
+def test_cover_series_bounds_and_cli(tmp_path):
+    result = scaling_study("box2", [3, 4, 5], ["pi"], n_trials=3, cover=True)
+    assert len(result.cover["pi"]) == 3 and result.cover_fits["pi"] is not None
+    for mean, b in zip(result.cover["pi"], result.bounds, strict=True):
+        assert b.matthews_lower <= b.matthews_upper and mean > 0 and b.aleliunas > mean
+    censored = scaling_study("box2", [3, 4, 5], ["pi"], n_trials=2, cover=True, cover_max_steps=5)
+    assert np.isnan(censored.cover["pi"]).all() and censored.cover_fits["pi"] is None
+    args = ["scaling", "--sizes", "3,4,5", "--sources", "e", "--trials", "2", "--cover", "--json"]
+    res = CliRunner().invoke(app, args)
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert set(data["cover_mean"]) == {"e"} and len(data["cover_bounds"]) == 3

@@ -91,3 +91,10 @@ def test_cli_bad_spec_exit_2(tmp_path):
     assert res.exit_code == 2 and "key 'trials'" in res.stderr and "Traceback" not in res.output
     res = CliRunner().invoke(app, ["study", "run", str(path.with_name("s.toml")), "--db", "x"])
     assert res.exit_code == 2
+
+
+def test_study_run_out_only_for_scaling_specs(tmp_path):
+    path = tmp_path / "t.toml"
+    path.write_text('name = "t"\nsources = ["pi"]\n[[worlds]]\nspec = "grid:3x3"\n')
+    res = CliRunner().invoke(app, ["study", "run", str(path), "--out", str(tmp_path / "o")])
+    assert res.exit_code == 2 and "--out" in res.stderr
