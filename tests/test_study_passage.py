@@ -51,6 +51,7 @@ def test_several_sources_pooled_and_censoring_gives_no_fit():
     assert result.sources == ("pi", "e")
     pi, e = result.cells["dynamic"]["pi"][0], result.cells["dynamic"]["e"][0]
     assert result.pooled("dynamic")[0] == pytest.approx((pi.mean + e.mean) / 2)
+    assert 1 <= pi.n_walks <= pi.n_reached == 3
     # a step of 0.3 cannot enter a gap of width <= 0.2 at y ~ 0.54 from y = 0.5
     cells = result.cells["fixed:s=0.3"]["pi"]
     assert cells[0].n_run == 3 and cells[0].n_reached == 0

@@ -87,12 +87,16 @@ def first_fine_stage(description: str, eps: float) -> int | None:
 
 @dataclass(frozen=True)
 class PassageCell:
-    """One plan x source x width: trials run, reached, mean (budget-counted), median."""
+    """One plan x source x width: trials run, reached, mean (budget-counted), median, and
+    ``n_walks``: distinct digit positions at which the reached trials hit the goal.
+    Trials that meet on one point at one digit position continue as one walk
+    (coalescing), so ``n_walks`` bounds the number of independent reached trials."""
 
     n_run: int
     n_reached: int
     mean: float
     median: float
+    n_walks: int | None = None
 
     @property
     def complete(self) -> bool:
@@ -103,7 +107,8 @@ class PassageCell:
         """``{"run", "reached", "mean", "median"}`` (mean/median None when skipped)."""
         ok = self.n_run > 0
         mean, median = (self.mean, self.median) if ok else (None, None)
-        return {"run": self.n_run, "reached": self.n_reached, "mean": mean, "median": median}
+        return {"run": self.n_run, "reached": self.n_reached, "mean": mean, "median": median,
+                "walks": self.n_walks}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -160,9 +165,12 @@ def _cell(problem, plan, n_trials, spacing, max_steps, threads) -> PassageCell:
 
     ts = trials(problem, plan, n=n_trials, spacing=spacing, max_steps=max_steps, threads=threads)
     steps = np.where(ts.reached, ts.steps, max_steps).astype(float)
+    per_step = int(getattr(plan, "digits_per_step", 1))
+    hits = np.asarray(ts.offsets)[ts.reached] + per_step * np.asarray(ts.steps)[ts.reached]
     return PassageCell(
-        n_trials, int(ts.reached.sum()), float(steps.mean()), float(np.median(steps))
-    )
+        n_trials, int(ts.reached.sum()), float(steps.mean()), float(np.median(steps)),
+        int(np.unique(hits).size),
+    )  # fmt: skip
 
 
 def passage_study(
