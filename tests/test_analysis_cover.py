@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from naive_cover import cover_time, exact_cover_time, pairwise_hitting
+from naive_theory import grid_world
 from uniplan.analysis import _cover_kernels as kern
 from uniplan.analysis.cover import _pairwise_hitting, _walk_matrix, cover_bounds, cover_times
 from uniplan.errors import InputError
@@ -54,10 +55,25 @@ def test_cover_times_of_a_plan_match_the_reference():
 
 
 def test_unreachable_states_are_not_required():
-    world = load_world("grid:5x1")
-    table = world.table
-    assert cover_times(Problem(world, (0, 0), (4, 0)), "e", n=1).steps[0] > 0
-    assert table.shape[0] == 5
+    world = grid_world("...#..\n.#.#..\n...#..")  # the right part is never reachable
+    problem = Problem(world, (0, 0), (2, 2))
+    assert problem.n_reachable == 8 < world.n_states
+    ct = cover_times(problem, "e", n=3, spacing=777, max_steps=50_000)
+    assert ct.covered.all() and ct.n_states == 8
+    for off, steps in zip(ct.offsets, ct.steps, strict=True):
+        actions = make_plan("rich", "e").with_offset(int(off)).actions(0, 50_000, 4)
+        assert steps == cover_time(world.table, problem.start_state, actions)
+    b = cover_bounds(problem)
+    assert b.n_states == 8 and b.aleliunas == 4 * 8 * 7
+    assert b.matthews_lower <= exact_cover_time_of(world.table, problem) <= b.matthews_upper
+
+
+def exact_cover_time_of(table, problem):
+    """The exact expected cover time on the reachable part (re-indexed for the reference)."""
+    states = np.flatnonzero(problem.reachable_mask)
+    index = {int(s): i for i, s in enumerate(states)}
+    sub = np.array([[index[int(y)] for y in table[s]] for s in states])
+    return exact_cover_time(sub, index[problem.start_state])
 
 
 def test_pairwise_hitting_from_fundamental_matrix_matches_solves():
