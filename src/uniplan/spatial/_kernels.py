@@ -220,6 +220,26 @@ def segment_free(geo, x0, x1):
     return _segment_free(geo, x0, x1, lo, hi, scratch)
 
 
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _sign(a):
+    return np.int64(-1) if a == 0 else (np.int64(1) if a == 1 or a % 2 == 0 else np.int64(-1))
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _in_goal(fp, fs, x):
+    s = 0.0
+    for k in range(x.shape[0]):
+        dx = x[k] - fp[1, k]
+        s += dx * dx
+    return s < fs[1]
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _point_of(fp, fs, pos, x):
+    for k in range(pos.shape[0]):
+        x[k] = fp[0, k] + pos[k] * fs[0]
+
+
 # -- distinct-position set (open addressing on lattice rows) ----------------------------
 @njit(cache=True, nogil=True)
 def new_visit_set(capacity, d):

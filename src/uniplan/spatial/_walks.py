@@ -20,26 +20,21 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from uniplan.spatial._kernels import _insert, _point_free, _segment_free, grow
+from uniplan.spatial._kernels import (
+    _in_goal,
+    _insert,
+    _point_free,
+    _point_of,
+    _segment_free,
+    _sign,
+    grow,
+)
+from uniplan.spatial._lazy import attach, cell_point, lazy_steps
 
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
 TABLE_MAX_POINTS = 1 << 22
 TABLE_MAX_DIMENSION = 14  # uint16 cells: free, goal and one edge bit per axis
 _FREE, _GOAL = 1, 2
-
-
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _sign(a):
-    return np.int64(-1) if a == 0 else (np.int64(1) if a == 1 or a % 2 == 0 else np.int64(-1))
-
-
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _in_goal(fp, fs, x):
-    s = 0.0
-    for k in range(x.shape[0]):
-        dx = x[k] - fp[1, k]
-        s += dx * dx
-    return s < fs[1]
 
 
 @njit(cache=True, nogil=True)
@@ -53,12 +48,6 @@ def _scratch(d):
         np.zeros((3, d), dtype=np.int64),
         np.empty(d, dtype=np.int64),
     )
-
-
-@njit(cache=True, nogil=True, _nrt=False)
-def _point_of(fp, fs, pos, x):
-    for k in range(pos.shape[0]):
-        x[k] = fp[0, k] + pos[k] * fs[0]
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -109,6 +98,27 @@ def _direct_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, tra
         if reached or t >= t1:
             return t, reached, keys, count
         keys = grow(keys)
+
+
+@njit(cache=True, nogil=True)
+def _lazy_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, lt):
+    """Walk stages t0..t1-1 of one segment through level e's lazily filled table."""
+    d = pos.shape[0]
+    geom = lt[1]
+    idx = attach(lt, pos, ip[0], e)
+    delta = np.empty(2 * d, dtype=np.int64)
+    for a in range(2 * d):
+        delta[a] = _sign(a) * geom[e, 2, a >> 1]
+    t, reached = t0, False
+    while True:
+        t, idx, reached, count = lazy_steps(
+            geo, fp, fs, ip, digits, t, t1, idx, delta, step, e, keys, count, traj, work, lt
+        )
+        if reached or t >= t1:
+            break
+        keys = grow(keys)
+    cell_point(lt, e, idx, step, pos)
+    return t, reached, keys, count
 
 
 @njit(cache=True, nogil=True)
@@ -257,11 +267,13 @@ def _table_points(geo, fs, d, step):
 
 
 @njit(cache=True, nogil=True)
-def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj):
+def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
     """Advance a one-digit-per-step plan (scale-free or fixed) over a digit chunk.
 
     Stage n (1-based) uses the step 2^(M - e) lattice units, e = seg_exp[k] for the last
-    segment k with seg_first[k] <= n, and the direction of its digit. Returns ``keys``.
+    segment k with seg_first[k] <= n, and the direction of its digit. Endpoint model:
+    levels e that have a lazy table (:mod:`uniplan.spatial._lazy`) walk through it; the
+    segment model tabulates long segments up front. Returns ``keys``.
     """
     d = pos.shape[0]
     work = _scratch(d)
@@ -282,7 +294,11 @@ def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys,
         span = min(min(last, max_steps) - n, digits.shape[0] - t)
         step = np.int64(1) << (depth_max - e)
         pts = _table_points(geo, fs, d, step)
-        if use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span:
+        if use_tables and ip[2] == 0 and e < lt[1].shape[0]:
+            t1, hit, keys, count = _lazy_span(
+                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, lt
+            )
+        elif use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span:
             t1, hit, keys, count = _table_span(
                 geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work
             )

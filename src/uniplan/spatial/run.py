@@ -26,7 +26,7 @@ from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 from uniplan.planar import DynamicStepPlan, PlanarPlan, run_planar
 from uniplan.planar.run import trials_at as planar_trials_at
-from uniplan.spatial import _dynamic, _walks
+from uniplan.spatial import _dynamic, _lazy, _walks
 from uniplan.spatial._kernels import insert, new_visit_set
 from uniplan.spatial.problem import SpatialProblem
 from uniplan.spatial.results import SpatialRunResult
@@ -86,9 +86,14 @@ class _Setup:
             self.seg_first, self.seg_exp = plan.schedule(max_steps)
         self.geo = problem.compiled
         self.start_in_goal = problem.in_goal(problem.start)
+        lazy = tables and mode == 0 and not self.dynamic and self.d <= _walks.TABLE_MAX_DIMENSION
+        self.levels = _lazy.table_levels(
+            self.geo.box, problem.start, self.s0, self.depth if lazy else -1,
+            _walks.TABLE_MAX_POINTS,
+        )  # fmt: skip
 
 
-def _advance(setup, ip, digits, state, pos, keys, traj):
+def _advance(setup, ip, digits, state, pos, keys, traj, lt):
     if setup.dynamic:
         return _dynamic.walk_dynamic(
             setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj
@@ -105,6 +110,7 @@ def _advance(setup, ip, digits, state, pos, keys, traj):
         pos,
         keys,
         traj,
+        lt,
     )
 
 
@@ -152,6 +158,7 @@ def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
         state[5] = _walks.REACHED
     chunk = _FIRST_CHUNK
     base = 2 * d
+    lt = _lazy.new_table(setup.levels)
     while state[5] == _walks.RUNNING:
         n_steps = int(min(chunk, max_steps - state[2]))
         digits = np.ascontiguousarray(
@@ -160,7 +167,7 @@ def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
         )
         traj = np.empty((n_steps if record or distinct else 0, d + 1), dtype=np.int64)
         before = int(state[2])
-        keys = _advance(setup, ip, digits, state, pos, keys, traj)
+        keys = _advance(setup, ip, digits, state, pos, keys, traj, lt)
         taken = traj[: int(state[2]) - before]
         if record:
             chunks.append(taken)
@@ -225,7 +232,9 @@ def run_spatial(
     count_visited : bool
         Count distinct positions.
     tables : bool
-        Tabulate long segments of a schedule plan on their coset lattice (same results).
+        Walk schedule plans through tables of their coset lattices (same results):
+        filled lazily and kept across segments in the endpoint model, filled up front
+        for long segments in the segment model.
     engine : {"auto", "planar", "spatial"}
         In d = 2 "auto" runs the planar engine; "spatial" forces the d-dimensional
         kernels (they give the same results; used by the tests).
