@@ -258,3 +258,19 @@ def test_distinct_points_unpackable_coordinates_use_the_exact_fallback():
     pts = np.array([[1, 0], [(1 << 49) + 1, 3], [1, 0], [-(1 << 49) + 1, 5]], dtype=np.int64)
     acc.add(pts)
     assert acc.count == 4  # (0, 0) and three distinct points
+
+
+def test_visited_set_spreads_multiples_of_large_powers_of_two():
+    """Coarse lattice points (multiples of 2^40) must not pile into a few slots."""
+    from uniplan.planar import _kernels
+
+    keys, count = _kernels.new_visit_set(1024), 0
+    points = [(a << 40, b << 40) for a in range(-32, 32) for b in range(-32, 32)]
+    for i, j in points:
+        keys, count = _kernels.visit(keys, count, i, j)
+    assert count == len(points)
+    mask = keys.shape[0] - 1
+    home = [_kernels._slot(_kernels.new_visit_set(keys.shape[0]), i, j) for i, j in points]
+    where = [_kernels._slot(keys, i, j) for i, j in points]
+    probes = [(w - h) & mask for w, h in zip(where, home, strict=True)]
+    assert np.mean(probes) < 4

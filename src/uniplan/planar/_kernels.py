@@ -184,10 +184,12 @@ def new_visit_set(capacity):
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _slot(keys, i, j):
     mask = keys.shape[0] - 1
-    h = (np.uint64(i) * np.uint64(0x9E3779B97F4A7C15)) ^ (
-        np.uint64(j) * np.uint64(0xC2B2AE3D27D4EB4F)
-    )
-    s = np.int64((h ^ (h >> np.uint64(29))) & np.uint64(mask))
+    # splitmix64's finalizer: lattice points are often multiples of a large power of
+    # two, whose low bits a multiplicative hash leaves zero (all in a few slots)
+    h = (np.uint64(i) * np.uint64(0x9E3779B97F4A7C15)) ^ np.uint64(j)
+    h = (h ^ (h >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+    h = (h ^ (h >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+    s = np.int64((h ^ (h >> np.uint64(31))) & np.uint64(mask))
     while keys[s, 0] != _EMPTY and (keys[s, 0] != i or keys[s, 1] != j):
         s = (s + 1) & mask
     return s
