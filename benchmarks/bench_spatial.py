@@ -5,6 +5,9 @@ world of ``bench_planar.py``. Plans: scale-free (w = 1), dynamic, fixed (s0/32);
 ball is put off the lattice with a tiny radius so every run spends its whole budget;
 pre-drawn digits, so digit generation is not timed; best of 3; one thread. The reference
 is a fixed-step walk in pure Python on the exact lattice testing ``SpatialWorld.is_free``.
+Every rate is printed twice: by the wall clock and by this process's CPU time (on a
+shared machine the CPU time is the steadier figure; both drift with load). The last
+lines give dynamic / scale-free in each world (the issue's goal: >= 0.5).
 
 Run:  /work/venv/bin/python benchmarks/bench_spatial.py [--steps 20000000]
 """
@@ -13,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import time
 
 import numpy as np
@@ -56,13 +60,15 @@ def python_walk(world, start, digits, s) -> int:
     return sum(p)
 
 
-def rate(fn, steps: int, repeat: int = 3) -> float:
-    best = math.inf
+def rate(fn, steps: int, repeat: int = 3) -> tuple[float, float]:
+    """(steps per wall second, steps per CPU second), best of ``repeat``."""
+    wall = cpu = math.inf
     for _ in range(repeat):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         fn()
-        best = min(best, time.perf_counter() - t)
-    return steps / best
+        wall = min(wall, time.perf_counter() - t)
+        cpu = min(cpu, time.process_time() - c)
+    return steps / wall, steps / cpu
 
 
 def rates(problem, steps: int, source) -> dict:
@@ -95,6 +101,8 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=20_000_000)
     parser.add_argument("--ref-steps", type=int, default=100_000)
     args = parser.parse_args()
+    ratios = {}
+    print(f"load average at start: {os.getloadavg()}")
     for label, spec in WORLDS.items():
         world = load_spatial_world(spec)
         d = world.d
@@ -108,10 +116,18 @@ def main() -> None:
 
         ref = rate(ref_walk, args.ref_steps, 1)
         eng = rates(problem, args.steps, source)
-        print(f"\n{label} ({spec})")
-        print(f"  reference pure Python          {ref / 1e6:9.3f} M steps/s")
-        for key, value in eng.items():
-            print(f"  engine {key:<22} {value / 1e6:9.1f} M steps/s   x{value / ref:,.0f} python")
+        print(f"\n{label} ({spec}), M steps/s: wall clock | CPU time")
+        print(f"  reference pure Python          {ref[0] / 1e6:9.4f} | {ref[1] / 1e6:9.4f}")
+        for key, (wall, cpu) in eng.items():
+            print(
+                f"  engine {key:<22} {wall / 1e6:9.1f} | {cpu / 1e6:9.1f}"
+                f"   x{wall / ref[0]:,.0f} | x{cpu / ref[1]:,.0f} python"
+            )
+        ratios[label] = [eng["dynamic"][k] / eng["scale-free"][k] for k in (0, 1)]
+    print("\ndynamic / scale-free (goal >= 0.5): wall | CPU")
+    for label, (wall, cpu) in ratios.items():
+        print(f"  {label:<20} {wall:.2f} | {cpu:.2f}")
+    print(f"load average at end: {os.getloadavg()}")
 
 
 if __name__ == "__main__":

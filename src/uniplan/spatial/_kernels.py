@@ -222,7 +222,8 @@ def segment_free(geo, x0, x1):
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _sign(a):
-    return np.int64(-1) if a == 0 else (np.int64(1) if a == 1 or a % 2 == 0 else np.int64(-1))
+    """+1 or -1: digit 0 -> -x, 1 -> +x, 2k -> +e_k, 2k + 1 -> -e_k (branch free)."""
+    return np.int64(1) - 2 * ((np.int64(a) & 1) ^ np.int64(a < 2))
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
