@@ -10,6 +10,11 @@ import numpy as np
 from numba import njit
 
 from uniplan.planar._kernels import _grow, _insert
+
+# _insert (and its _slot hash) is inlined here: numba's cache of this file is not
+# invalidated when _kernels.py changes, so a change of the visited-set hash must change
+# this file too (last: the splitmix64 finalizer of 2026-12-17), or stale code would
+# insert with the old hash into sets that _grow rehashes with the new one.
 from uniplan.planar._walks import _DX, _DY, BUDGET, DEPTH, REACHED, RUNNING, _in_goal, _try_move
 
 

@@ -29,6 +29,11 @@ from numba import njit
 
 from uniplan.planar._kernels import _grow, _insert, _point_free, _segment_free, _visit
 
+# _insert (and its _slot hash) is inlined here: numba's cache of this file is not
+# invalidated when _kernels.py changes, so a change of the visited-set hash must change
+# this file too (last: the splitmix64 finalizer of 2026-12-17), or stale code would
+# insert with the old hash into sets that _grow rehashes with the new one.
+
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
 _DX = np.array([-1, 1, 0, 0], dtype=np.int64)
 _DY = np.array([0, 0, 1, -1], dtype=np.int64)
