@@ -2,8 +2,9 @@
 
 ``direct``: SuperLU (scipy.sparse.linalg.splu), one factorization for both moments,
 each solve followed by one step of iterative refinement.
-``amg``: algebraic multigrid (pyamg smoothed aggregation) as the preconditioner of
-conjugate gradients when I - Q is symmetric, of scipy's GMRES otherwise. ``iterative``:
+``amg``: algebraic multigrid (smoothed aggregation on pyamg's kernels, see
+:mod:`uniplan.analysis._amg`) as the preconditioner of conjugate gradients when I - Q
+is symmetric positive definite (uniform digits on a grid), of scipy's GMRES otherwise. ``iterative``:
 scipy's GMRES preconditioned by an incomplete LU factorization (spilu), for when
 pyamg is not installed. Every method reports the relative residual
 max|b - (I - Q) x| / max|b| of the worst right-hand side it solved.
@@ -18,6 +19,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
+from uniplan.analysis import _amg
 from uniplan.errors import InputError
 
 #: ``auto`` factorizes directly up to this many transient states.
@@ -27,10 +29,12 @@ ITER_RTOL = 1e-10
 REFINE_RTOL = 1e-6
 #: Refinement stops at a residual of this many roundings of |A| |x| + |b|.
 FLOOR_ULPS = 64
+#: PCG stops at a recursive residual of this many roundings (the true one is larger).
+PCG_FLOOR_ULPS = 4
 METHODS = ("auto", "direct", "amg", "iterative")
 
-Solve = Callable[[np.ndarray], np.ndarray]
-Inner = Callable[[np.ndarray, float], np.ndarray]
+Solve = Callable[..., np.ndarray]
+Inner = Callable[[np.ndarray, float, "np.ndarray | None"], np.ndarray]
 
 
 def has_pyamg() -> bool:
@@ -52,60 +56,47 @@ def resolve_method(method: str, m: int) -> str:
 
 
 def make_solver(a: sp.csr_matrix, method: str, symmetric: bool, maxiter: int) -> Solve:
-    """A function b -> x with a x ~ b for the concrete ``method``.
+    """A function (b, x0=None) -> x with a x ~ b for the concrete ``method``.
 
     Every solve is followed by iterative refinement (x += solve(b - a x)) until the
     residual reaches the rounding floor ``FLOOR_ULPS * eps * (|a| |x| + |b|)`` (at
     most three rounds): an absolute tolerance an iterative solver cannot be asked for
-    directly, since it depends on the solution's size.
+    directly, since it depends on the solution's size. ``x0`` is a starting guess
+    for the iterative methods (ignored by ``direct``).
     """
     if method == "direct":
         lu = sla.splu(a.tocsc())
-        inner = lambda b, rtol: lu.solve(b)  # noqa: E731
+        inner = lambda b, rtol, x0: lu.solve(b)  # noqa: E731
     elif method == "amg":
         inner = _amg_solver(a, symmetric, maxiter)
     else:
         inner = _ilu_solver(a, maxiter)
     norm_a = float(abs(a).sum(axis=1).max())
 
-    def solve(b: np.ndarray) -> np.ndarray:
-        x = inner(b, ITER_RTOL)
+    def solve(b: np.ndarray, x0: np.ndarray | None = None) -> np.ndarray:
+        x = inner(b, ITER_RTOL, x0)
         for _ in range(3):
             r = b - a @ x
             floor = FLOOR_ULPS * np.finfo(float).eps * (norm_a * np.abs(x).max() + np.abs(b).max())
             if np.abs(r).max() <= floor:
                 break
-            x = x + inner(r, REFINE_RTOL)
+            x = x + inner(r, REFINE_RTOL, None)
         return x
 
     return solve
 
 
 def _amg_solver(a: sp.csr_matrix, symmetric: bool, maxiter: int) -> Inner:
-    import pyamg
-
+    pre = _amg.Hierarchy(a)
     if symmetric:
-        ml = pyamg.smoothed_aggregation_solver(a, symmetry="symmetric")
-
-        def solve(b: np.ndarray, rtol: float) -> np.ndarray:
-            return ml.solve(b, tol=rtol, accel="cg", maxiter=maxiter)
-
-        return solve
-    ml = pyamg.smoothed_aggregation_solver(a, symmetry="nonsymmetric")
-    return _gmres(a, ml.aspreconditioner(), maxiter)
-
-
-def _gmres(a: sp.csr_matrix, pre, maxiter: int) -> Inner:
-    def solve(b: np.ndarray, rtol: float) -> np.ndarray:
-        x, _ = sla.gmres(a, b, rtol=rtol, atol=0.0, M=pre, restart=50, maxiter=maxiter)
-        return x
-
-    return solve
+        # PCG's recursive residual drifts below the true one: stop well under the floor
+        return lambda b, rtol, x0: _amg.pcg(a, b, pre, x0, rtol, PCG_FLOOR_ULPS, maxiter)
+    return lambda b, rtol, x0: _amg.gmres(a, b, pre, x0, rtol, maxiter)
 
 
 def _ilu_solver(a: sp.csr_matrix, maxiter: int) -> Inner:
     ilu = sla.spilu(a.tocsc(), drop_tol=1e-5, fill_factor=20)
-    return _gmres(a, sla.LinearOperator(a.shape, ilu.solve), maxiter)
+    return lambda b, rtol, x0: _amg.gmres(a, b, ilu.solve, x0, rtol, maxiter)
 
 
 def residual(a: sp.csr_matrix, x: np.ndarray, b: np.ndarray) -> float:
