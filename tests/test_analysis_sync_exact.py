@@ -5,9 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from naive_theory import is_synchronizing, shortest_sync_length
+import naive_sync
+from naive_theory import is_synchronizing, random_grid, shortest_sync_length
+from uniplan.analysis import _sync_kernels
 from uniplan.analysis.sync import _subset_word, synchronizing_word
-from uniplan.analysis.sync_exact import shortest_sync_word
+from uniplan.analysis.sync_exact import pack, shortest_sync_word
 from uniplan.loading import load_world
 
 
@@ -59,3 +61,91 @@ def test_open_box_of_225_states_is_pushed_into_a_corner():
     exact = synchronizing_word(world, "exact")
     assert exact.verified and exact.length == 28  # 14 moves left/right + 14 up/down
     assert exact.length <= synchronizing_word(world, "greedy").length
+
+
+# --- the bitset kernels against tests/naive_sync.py ---------------------------------
+
+
+def _random_rows(rng, count, n, p=0.4):
+    return rng.random((count, n)) < p
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_image_and_preimage_kernels_match_the_reference(seed):
+    rng = np.random.default_rng(seed)
+    n, k = int(rng.integers(1, 140)), int(rng.integers(1, 5))
+    table = rng.integers(0, n, size=(n, k)).astype(np.int64)
+    rows = _random_rows(rng, int(rng.integers(1, 9)), n)
+    packed = pack(rows)
+    sets = naive_sync.to_sets(packed, n)
+    assert sets == [frozenset(np.flatnonzero(r).tolist()) for r in rows]
+    assert naive_sync.to_sets(_sync_kernels.images(table, packed), n) == naive_sync.images(
+        table, sets
+    )
+    got = naive_sync.to_sets(_sync_kernels.preimages(table, packed), n)
+    assert got == naive_sync.preimages(table, sets)
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_containment_kernel_matches_the_reference(seed):
+    rng = np.random.default_rng(50 + seed)
+    n = int(rng.integers(1, 200))
+    small = _random_rows(rng, int(rng.integers(1, 90)), n, 0.1)
+    big = _random_rows(rng, int(rng.integers(1, 150)), n, 0.8)
+    ps, pb = pack(small), pack(big)
+    fs, bs = naive_sync.to_sets(ps, n), naive_sync.to_sets(pb, n)
+    pairs = naive_sync.contained_pairs(fs, bs)
+    i, j = _sync_kernels.containment(ps, pb, 0, False)
+    assert ((i, j) in pairs) if pairs else (i, j) == (-1, -1)
+    assert _sync_kernels.containment(ps, pb, 1, False).tolist() == [
+        int(any((a, b) in pairs for b in range(len(bs)))) for a in range(len(fs))
+    ]
+    assert _sync_kernels.containment(ps, pb, 2, False).tolist() == [
+        int(any((a, b) in pairs for a in range(len(fs)))) for b in range(len(bs))
+    ]
+    rows = np.unique(np.concatenate([ps, pb]), axis=0)  # one level of distinct sets
+    sets = naive_sync.to_sets(rows, n)
+    inside = [int(any(s < t for t in sets)) for s in sets]
+    assert _sync_kernels.containment(rows, rows, 1, True).tolist() == inside
+
+
+# --- whole searches: obstacle grids, pruning on and off --------------------------------
+
+
+@pytest.mark.parametrize(("w", "h", "seed"), [(6, 5, 0), (7, 5, 2), (6, 6, 1)])
+def test_small_obstacle_grids_match_the_plain_bfs(w, h, seed):
+    table = random_grid(w, h, 0.2, seed).table.astype(np.int64)
+    assert 20 <= table.shape[0] <= 35
+    want = naive_sync.shortest_sync_length(table)
+    for prune in (True, False):
+        word = shortest_sync_word(table, prune=prune)
+        assert word is not None and word.size == want and is_synchronizing(table, word)
+
+
+@pytest.mark.parametrize(("w", "h", "seed"), [(7, 6, 3), (8, 6, 4), (7, 7, 5), (9, 7, 7)])
+def test_obstacle_grids_of_35_to_60_states_match_the_old_search(w, h, seed):
+    table = random_grid(w, h, 0.2, seed).table.astype(np.int64)
+    assert 35 <= table.shape[0] <= 60
+    old = naive_sync.old_shortest_sync_word(table)
+    word = shortest_sync_word(table)
+    assert word is not None and word.size == old.size and is_synchronizing(table, word)
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_pruning_keeps_the_length_on_random_automata(seed):
+    rng = np.random.default_rng(300 + seed)
+    n, k = int(rng.integers(20, 70)), int(rng.integers(2, 4))
+    table = rng.integers(0, n, size=(n, k)).astype(np.uint32)
+    a, b = shortest_sync_word(table, prune=True), shortest_sync_word(table, prune=False)
+    assert (a is None) == (b is None)
+    if a is not None:
+        assert a.size == b.size and is_synchronizing(table, a) and is_synchronizing(table, b)
+
+
+def test_random_binary_automata_of_150_and_200_states():
+    for n, want in ((150, 30), (200, None)):
+        table = np.random.default_rng(n).integers(0, n, size=(n, 2)).astype(np.uint32)
+        word = shortest_sync_word(table)
+        assert word is not None and is_synchronizing(table, word)
+        if want is not None:
+            assert word.size == want  # measured by the previous (float32) search too

@@ -4,9 +4,9 @@
 each solve followed by one step of iterative refinement.
 ``amg``: algebraic multigrid (smoothed aggregation on pyamg's kernels, see
 :mod:`uniplan.analysis._amg`) as the preconditioner of conjugate gradients when I - Q
-is symmetric positive definite (uniform digits on a grid), of scipy's GMRES otherwise. ``iterative``:
-scipy's GMRES preconditioned by an incomplete LU factorization (spilu), for when
-pyamg is not installed. Every method reports the relative residual
+is symmetric positive definite (uniform digits on a grid), of scipy's GMRES otherwise.
+``iterative``: scipy's GMRES preconditioned by an incomplete LU factorization
+(spilu), for when pyamg is not installed. Every method reports the relative residual
 max|b - (I - Q) x| / max|b| of the worst right-hand side it solved.
 """
 

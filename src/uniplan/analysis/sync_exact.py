@@ -8,9 +8,17 @@ i, into a forward set at depth exactly i and a backward set at depth exactly L -
 (an earlier occurrence of either would give a shorter word), so once every pair of
 depths (i, j) has been checked without a match, L > i + j, and after adding a level
 only the pair (new level, other side's last level) needs checking. The side with the
-smaller frontier is expanded each round. Subsets are rows of a boolean matrix;
-duplicates are removed through their packed bytes; containment f <= B is tested as
-|f & B| = |f| by a matrix product, in blocks.
+fewer sets in its last level is expanded each round.
+
+Subsets are bitset rows (uint64 words, :mod:`uniplan.analysis._sync_kernels`); a
+containment query "some f of F inside some B of a level" ANDs, per f, the columns of
+the level's transposed index 64 sets at a time, rarest state first, so most blocks die
+after two or three words. Dominance pruning (KKS): a preimage inside another preimage
+of the same or an earlier depth can be dropped (every image inside it is inside the
+other, with a word no longer), so the backward side keeps maximal sets only (measured:
+an 81-state obstacle grid in 9 s instead of > 100 s); the forward side could keep
+minimal images, but on grids and random automata that prunes < 10% and costs more
+than it saves, so it is off.
 """
 
 from __future__ import annotations
@@ -19,17 +27,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from uniplan.analysis import _sync_kernels as _kernels
 from uniplan.errors import InputError
 
 #: Distinct subsets kept by one side before the search gives up.
 MAX_SETS = 2_000_000
 #: States beyond which the search is refused at once (its levels grow like 2^n).
 MAX_STATES = 256
-#: Containment work (rows x rows x states) after which the search gives up, so that it
-#: always ends (about minutes on this project's 2-core machine).
-MAX_WORK = 2 * 10**12
-#: Rows x columns of one containment block (float32 products).
-_BLOCK = 1 << 24
+#: Containment tests (forward rows x backward rows of the levels paired) after which
+#: the search gives up, so that it always ends (about minutes on this 2-core machine).
+MAX_WORK = 2 * 10**11
+#: Dominance pruning looks for witnesses in this many previous levels of its side (and
+#: in the new level itself): on an 81-state obstacle grid 8.9 s with 1, 14.6 s with all.
+PRUNE_LEVELS = 1
 
 
 class SearchBudgetError(InputError):
@@ -38,9 +48,11 @@ class SearchBudgetError(InputError):
 
 @dataclass
 class _Side:
-    """One direction's BFS: levels of subsets with parent links and actions."""
+    """One direction's BFS: levels of subsets (bitset rows) with parent links and actions."""
 
-    levels: list[np.ndarray] = field(default_factory=list)  # bool (count, n) per depth
+    prune: bool  # drop sets dominated by a kept one (minimal forward, maximal backward)
+    superset: bool  # forward: a set is dominated by any kept subset of it
+    levels: list[np.ndarray] = field(default_factory=list)  # uint64 (count, w) per depth
     parents: list[np.ndarray] = field(default_factory=list)
     actions: list[np.ndarray] = field(default_factory=list)
     seen: set[bytes] = field(default_factory=set)
@@ -48,16 +60,19 @@ class _Side:
     exhausted: bool = False
 
     def add(self, sets: np.ndarray, parents: np.ndarray, actions: np.ndarray) -> bool:
-        """Append the sets not seen before as the next level; False (and exhausted)
-        when none is new: this side has no deeper level, ever."""
-        keys = np.packbits(sets, axis=1)
+        """Append the sets not seen before (and not dominated) as the next level; False
+        (and exhausted) when none is new: this side has no deeper level, ever."""
+        _, first = np.unique(sets, axis=0, return_index=True)
+        first.sort()  # keep the BFS order (and so the first word found) deterministic
         keep = []
-        for i, key in enumerate(keys):
-            kb = key.tobytes()
+        for i in first:
+            kb = sets[i].tobytes()
             if kb not in self.seen:
                 self.seen.add(kb)
                 keep.append(i)
         idx = np.asarray(keep, dtype=np.int64)
+        if idx.size and self.prune:
+            idx = idx[~_dominated(sets[idx], self._kept(), self.superset)]
         if idx.size == 0:
             self.exhausted = True
             return False
@@ -67,10 +82,17 @@ class _Side:
                 f"exact subset search: more than {MAX_SETS} subsets on one side; "
                 "use --method greedy or chase"
             )
-        self.levels.append(sets[idx])
+        self.levels.append(np.ascontiguousarray(sets[idx]))
         self.parents.append(parents[idx])
         self.actions.append(actions[idx])
         return True
+
+    def _kept(self) -> np.ndarray:
+        """The witnesses of dominance: the last ``PRUNE_LEVELS`` levels (any kept sets
+        are valid witnesses; older levels cost more than they prune)."""
+        if not self.levels:
+            return np.zeros((0, 1), dtype=np.uint64)
+        return np.concatenate(self.levels[-PRUNE_LEVELS:])
 
     @property
     def depth(self) -> int:
@@ -85,43 +107,41 @@ class _Side:
         return out[::-1]
 
 
-def _images(table: np.ndarray, sets: np.ndarray) -> tuple[np.ndarray, ...]:
-    count, n = sets.shape
-    k = table.shape[1]
-    rows, cols = np.nonzero(sets)
-    out = np.zeros((count * k, n), dtype=bool)
-    for a in range(k):
-        out[a * count + rows, table[cols, a]] = True
-    parents = np.tile(np.arange(count), k)
-    return out, parents, np.repeat(np.arange(k), count)
+def _dominated(new: np.ndarray, kept: np.ndarray, superset: bool) -> np.ndarray:
+    """Rows of ``new`` (distinct) with a subset (``superset``) or a superset among
+    ``kept`` or the other rows of ``new``."""
+    if superset:
+        out = _kernels.containment(kept, new, 2, False) if kept.shape[0] else 0
+        out = out | _kernels.containment(new, new, 2, True)
+    else:
+        out = _kernels.containment(new, kept, 1, False) if kept.shape[0] else 0
+        out = out | _kernels.containment(new, new, 1, True)
+    return out.astype(bool)
 
 
-def _preimages(table: np.ndarray, sets: np.ndarray) -> tuple[np.ndarray, ...]:
+def pack(rows: np.ndarray) -> np.ndarray:
+    """bool (count, n) -> uint64 (count, ceil(n / 64)) bitset rows (state x = bit x)."""
+    count, n = rows.shape
+    w = max(1, -(-n // 64))
+    padded = np.zeros((count, w * 64), dtype=bool)
+    padded[:, :n] = rows
+    packed = np.packbits(padded, axis=1, bitorder="little")
+    return np.ascontiguousarray(packed).view("<u8").astype(np.uint64).reshape(count, w)
+
+
+def _expand(table: np.ndarray, sets: np.ndarray, forward: bool) -> tuple[np.ndarray, ...]:
     count = sets.shape[0]
     k = table.shape[1]
-    out = np.concatenate([sets[:, table[:, a]] for a in range(k)])
+    out = (_kernels.images if forward else _kernels.preimages)(table, sets)
     parents = np.tile(np.arange(count), k)
     actions = np.repeat(np.arange(k), count)
-    keep = out.any(axis=1)  # an empty preimage contains no image
-    return out[keep], parents[keep], actions[keep]
+    if not forward:  # an empty preimage contains no image
+        keep = out.any(axis=1)
+        out, parents, actions = out[keep], parents[keep], actions[keep]
+    return out, parents, actions
 
 
-def _contained(small: np.ndarray, big: np.ndarray) -> tuple[int, int] | None:
-    """Some (i, j) with small[i] <= big[j], or None."""
-    if small.shape[0] == 0 or big.shape[0] == 0:
-        return None
-    sizes = small.sum(axis=1)
-    bigf = big.astype(np.float32)
-    step = max(1, _BLOCK // max(1, big.shape[0]))
-    for s in range(0, small.shape[0], step):
-        block = small[s : s + step].astype(np.float32) @ bigf.T
-        hit = np.argwhere(block >= sizes[s : s + step, None] - 0.5)
-        if hit.size:
-            return s + int(hit[0, 0]), int(hit[0, 1])
-    return None
-
-
-def shortest_sync_word(table: np.ndarray) -> np.ndarray | None:
+def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | None:
     """A shortest synchronizing word of ``table`` (uint8), None when there is none.
 
     Raises
@@ -136,31 +156,27 @@ def shortest_sync_word(table: np.ndarray) -> np.ndarray | None:
             f"exact subset search: {n} states, more than {MAX_STATES}; use --method greedy or chase"
         )
     table = np.ascontiguousarray(table, dtype=np.int64)
-    fwd, bwd = _Side(), _Side()
+    fwd, bwd = _Side(prune=False, superset=True), _Side(prune=prune, superset=False)
     work = 0
     none = np.zeros(1, dtype=np.int64)
-    fwd.add(np.ones((1, n), dtype=bool), none, none)
-    bwd.add(np.eye(n, dtype=bool), np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64))
+    fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
+    zeros = np.zeros(n, dtype=np.int64)
+    bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
     if n == 1:
         return np.empty(0, dtype=np.uint8)
     while not (fwd.exhausted and bwd.exhausted):
-        # cost of a forward level ~ its members, of a backward level ~ its rows x n
-        grow_fwd = fwd.levels[-1].sum() <= bwd.levels[-1].shape[0] * n
-        if fwd.exhausted or (bwd.exhausted is False and not grow_fwd):
-            side, expand = bwd, _preimages
-        else:
-            side, expand = fwd, _images
-        if not side.add(*expand(table, side.levels[-1])):
+        grow_fwd = fwd.levels[-1].shape[0] <= bwd.levels[-1].shape[0]
+        side = bwd if fwd.exhausted or (not bwd.exhausted and not grow_fwd) else fwd
+        if not side.add(*_expand(table, side.levels[-1], side is fwd)):
             continue  # that side is complete; the other goes on (pairs stay exhaustive)
-        work += fwd.levels[-1].shape[0] * bwd.levels[-1].shape[0] * n
+        work += fwd.levels[-1].shape[0] * bwd.levels[-1].shape[0]
         if work > MAX_WORK:
             raise SearchBudgetError(
                 f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
                 "use --method greedy or chase"
             )
-        match = _contained(fwd.levels[-1], bwd.levels[-1])
-        if match is not None:
-            i, j = match
+        i, j = _kernels.containment(fwd.levels[-1], bwd.levels[-1], 0, False)
+        if i >= 0:
             word = fwd.trace(i) + bwd.trace(j)[::-1]
             return np.asarray(word, dtype=np.uint8)
     return None

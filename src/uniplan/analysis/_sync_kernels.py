@@ -1,0 +1,129 @@
+"""Private numba kernels of :mod:`uniplan.analysis.sync_exact` (no validation).
+
+A subset S of the n states is a row of ``w = ceil(n / 64)`` uint64 words, state x being
+bit ``x & 63`` of word ``x >> 6``; a level is a C-contiguous (count, w) array. ``table``
+is the (n, k) int64 transition table f. Every kernel has a slow reference in
+``tests/naive_sync.py`` and a test comparing the two.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def images(table, sets):
+    """Row ``a * count + i`` of the result is S_i . a = {f(x, a) : x in S_i}."""
+    count, w = sets.shape
+    n, k = table.shape
+    out = np.zeros((count * k, w), dtype=np.uint64)
+    one = np.uint64(1)
+    for i in range(count):
+        for x in range(n):
+            if (sets[i, x >> 6] >> np.uint64(x & 63)) & one:
+                for a in range(k):
+                    y = table[x, a]
+                    out[a * count + i, y >> 6] |= one << np.uint64(y & 63)
+    return out
+
+
+@njit(cache=True)
+def preimages(table, sets):
+    """Row ``a * count + i`` of the result is S_i . a^-1 = {x : f(x, a) in S_i}."""
+    count, w = sets.shape
+    n, k = table.shape
+    out = np.zeros((count * k, w), dtype=np.uint64)
+    one = np.uint64(1)
+    for i in range(count):
+        for a in range(k):
+            row = a * count + i
+            for x in range(n):
+                y = table[x, a]
+                if (sets[i, y >> 6] >> np.uint64(y & 63)) & one:
+                    out[row, x >> 6] |= one << np.uint64(x & 63)
+    return out
+
+
+@njit(cache=True)
+def columns(sets, n):
+    """The transposed index of a level: bit r of ``cols[x, r >> 6]`` is set when row r
+    of ``sets`` contains state x, so the rows containing all of a set F are the AND of
+    F's columns, 64 rows a word."""
+    count = sets.shape[0]
+    cols = np.zeros((n, max(1, (count + 63) >> 6)), dtype=np.uint64)
+    one = np.uint64(1)
+    for r in range(count):
+        for x in range(n):
+            if (sets[r, x >> 6] >> np.uint64(x & 63)) & one:
+                cols[x, r >> 6] |= one << np.uint64(r & 63)
+    return cols
+
+
+@njit(cache=True)
+def _members(sets, i, n, order, buf):
+    """The states of row i, rarest first (``order`` lists all states by rarity)."""
+    m = 0
+    one = np.uint64(1)
+    for t in range(n):
+        x = order[t]
+        if (sets[i, x >> 6] >> np.uint64(x & 63)) & one:
+            buf[m] = x
+            m += 1
+    return m
+
+
+@njit(cache=True)
+def containment(small, big, want, same):
+    """Subset queries small[i] <= big[j] through the column index of ``big``.
+
+    ``want`` 0: the first pair (i, j) as ``[i, j]`` ([-1, -1] if none); 1: per row of
+    ``small``, whether it is contained in some row of ``big``; 2: per row of ``big``,
+    whether it contains some row of ``small``. ``same``: small and big are one array of
+    distinct rows and a row is never its own witness.
+    """
+    n = small.shape[1] * 64
+    nbig = big.shape[0]
+    cols = columns(big, n)
+    count = np.zeros(n, dtype=np.int64)
+    for x in range(n):
+        for c in range(cols.shape[1]):
+            v = cols[x, c]
+            while v:
+                v &= v - np.uint64(1)
+                count[x] += 1
+    order = np.argsort(count)
+    buf = np.empty(n, dtype=np.int64)
+    size = nbig if want == 2 else small.shape[0]
+    if want == 0:
+        size = 2
+    out = np.zeros(size, dtype=np.int64)
+    if want == 0:
+        out[:] = -1
+    last = np.uint64(0xFFFFFFFFFFFFFFFF)
+    if nbig & 63:
+        last = (np.uint64(1) << np.uint64(nbig & 63)) - np.uint64(1)
+    nblk = cols.shape[1]
+    for i in range(small.shape[0]):
+        m = _members(small, i, n, order, buf)
+        for blk in range(nblk):
+            acc = last if blk == nblk - 1 else np.uint64(0xFFFFFFFFFFFFFFFF)
+            if same and blk == i >> 6:
+                acc &= ~(np.uint64(1) << np.uint64(i & 63))
+            for t in range(m):
+                acc &= cols[buf[t], blk]
+                if acc == 0:
+                    break
+            if acc == 0:
+                continue
+            if want == 1:
+                out[i] = 1
+                break
+            for r in range(64):
+                if (acc >> np.uint64(r)) & np.uint64(1):
+                    if want == 0:
+                        out[0] = i
+                        out[1] = blk * 64 + r
+                        return out
+                    out[blk * 64 + r] = 1
+    return out
