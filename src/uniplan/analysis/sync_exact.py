@@ -144,6 +144,14 @@ def _expand(table: np.ndarray, sets: np.ndarray, forward: bool) -> tuple[np.ndar
 def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | None:
     """A shortest synchronizing word of ``table`` (uint8), None when there is none.
 
+    Parameters
+    ----------
+    table : numpy.ndarray
+        The (n, k) transition table f.
+    prune : bool
+        Keep only maximal preimages on the backward side (same length either way;
+        off only to measure it).
+
     Raises
     ------
     SearchBudgetError
