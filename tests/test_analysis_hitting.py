@@ -124,6 +124,43 @@ def test_iterative_solvers_agree_with_direct(method, probs):
     assert other.residual < 1e-9
 
 
+@pytest.mark.parametrize("method", ["amg", "iterative"])
+def test_drifting_digits_converge_within_the_iteration_cap(method):
+    """Non-uniform digits on a 120x120 world (E ~ 4.5e7): the GMRES paths used to run
+    25,000 inner iterations per solve (scipy counts restart cycles) and took > 200 s."""
+    pytest.importorskip("pyamg") if method == "amg" else None
+    problem = Problem(load_world("random:120x120:density=0.25:seed=4"), (0, 0), (119, 119))
+    probs = [0.26, 0.24, 0.24, 0.26]
+    direct = hitting_times(problem, probs, method="direct")
+    other = hitting_times(problem, probs, method=method)
+    assert other.expected_steps == pytest.approx(direct.expected_steps, rel=1e-8)
+    assert other.residual <= 1e-6
+
+
+def test_an_unconverged_iterative_solve_is_an_error_not_a_number():
+    from uniplan.analysis._solvers import SolverError
+
+    pytest.importorskip("pyamg")
+    problem = Problem(load_world("random:60x60:density=0.25:seed=2"), (0, 0), (59, 59))
+    drift = [0.4, 0.1, 0.1, 0.4]  # up and left, the goal bottom right: E far beyond 1e16
+    with pytest.raises(SolverError, match=r"the amg solver did not converge .* --method direct"):
+        hitting_times(problem, drift, method="amg", maxiter=1)
+    # the direct solve used to return E = -2.7e16 with a residual of 15, silently
+    with pytest.raises(SolverError, match=r"too ill-conditioned for float64"):
+        hitting_times(problem, drift, method="direct")
+    # the incomplete factorization is exactly singular here: one line, no RuntimeError
+    with pytest.raises(SolverError, match=r"singular"):
+        hitting_times(problem, [0.45, 0.05, 0.05, 0.45], method="iterative")
+
+
+def test_auto_factorizes_non_symmetric_chains_directly_beyond_the_symmetric_limit():
+    from uniplan.analysis import _solvers
+
+    big = _solvers.DIRECT_MAX + 1
+    assert _solvers.resolve_method("auto", big, symmetric=False) == "direct"
+    assert _solvers.resolve_method("auto", big, symmetric=True) in ("amg", "iterative")
+
+
 @pytest.mark.slow
 def test_monte_carlo_of_random_digits_agrees():
     from uniplan.engine import trials

@@ -64,3 +64,12 @@ def test_expect_probs_and_human_output():
 )
 def test_expect_bad_input(extra, match):
     _error(["--world", "grid:4x4", "--start", "0,0", "--goal", "3,3", *extra], match)
+
+
+def test_expect_refuses_a_system_float64_cannot_solve():
+    args = ["expect", "--world", "random:60x60:density=0.25:seed=2",
+            "--probs", "0.4,0.1,0.1,0.4", "--json"]  # fmt: skip
+    result = runner.invoke(app, args)
+    assert result.exit_code == 2
+    out = json.loads(result.stdout)
+    assert set(out) == {"error"} and "too ill-conditioned for float64" in out["error"]

@@ -223,9 +223,7 @@ def spec_items(spec: str, prefix: str) -> list[tuple[str, str]]:
     return items
 
 
-def spec_int(
-    value: str, key: str, spec: str, low: int = 0, high: int | None = MAX_POSITION
-) -> int:
+def spec_int(value: str, key: str, spec: str, low: int = 0, high: int | None = MAX_POSITION) -> int:
     """An integer field of a generator spec in [low, high], else a SpecError naming it
     (``high=None``: no upper bound here, the generator checks its own limit)."""
     try:

@@ -142,7 +142,9 @@ def gmres(
     rtol: float,
     maxiter: int,
 ) -> np.ndarray:
-    """scipy's restarted GMRES(50) with a right-hand-side-relative tolerance."""
+    """scipy's restarted GMRES(50) with a right-hand-side-relative tolerance, at most
+    ``maxiter`` inner iterations (scipy's own ``maxiter`` counts restart cycles)."""
     pre = sla.LinearOperator(a.shape, precond)
-    x, _ = sla.gmres(a, b, x0=x0, rtol=rtol, atol=0.0, M=pre, restart=50, maxiter=maxiter)
+    cycles = max(1, -(-maxiter // 50))
+    x, _ = sla.gmres(a, b, x0=x0, rtol=rtol, atol=0.0, M=pre, restart=50, maxiter=cycles)
     return x

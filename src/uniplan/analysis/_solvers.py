@@ -20,10 +20,16 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as sla
 
 from uniplan.analysis import _amg
-from uniplan.errors import InputError
+from uniplan.errors import InputError, UniplanError
 
-#: ``auto`` factorizes directly up to this many transient states.
+#: ``auto`` factorizes directly up to this many transient states; for a chain that is not
+#: symmetric (non-uniform digits) up to ``DIRECT_MAX_NONSYMMETRIC``, since the multigrid
+#: preconditioner is built for the symmetric case and GMRES may then stall (a drifting
+#: 120x120 world did not converge in 200 s; SuperLU solves 10^6 states in ~27 s).
 DIRECT_MAX = 200_000
+DIRECT_MAX_NONSYMMETRIC = 1_000_000
+#: Largest relative residual accepted from an iterative method (else SolverError).
+ACCEPT_RESIDUAL = 1e-6
 #: Relative residual of an iterative solve before refinement, and of a refinement solve.
 ITER_RTOL = 1e-10
 REFINE_RTOL = 1e-6
@@ -42,12 +48,16 @@ def has_pyamg() -> bool:
     return importlib.util.find_spec("pyamg") is not None
 
 
-def resolve_method(method: str, m: int) -> str:
-    """The concrete method for ``m`` transient states."""
+class SolverError(UniplanError):
+    """An iterative solver stopped at its iteration cap without reaching its tolerance."""
+
+
+def resolve_method(method: str, m: int, symmetric: bool = True) -> str:
+    """The concrete method for ``m`` transient states (of a symmetric chain or not)."""
     if method not in METHODS:
         raise InputError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
     if method == "auto":
-        if m <= DIRECT_MAX:
+        if m <= (DIRECT_MAX if symmetric else DIRECT_MAX_NONSYMMETRIC):
             return "direct"
         return "amg" if has_pyamg() else "iterative"
     if method == "amg" and not has_pyamg():
@@ -65,7 +75,7 @@ def make_solver(a: sp.csr_matrix, method: str, symmetric: bool, maxiter: int) ->
     for the iterative methods (ignored by ``direct``).
     """
     if method == "direct":
-        lu = sla.splu(a.tocsc())
+        lu = _factorize(sla.splu, a.tocsc())
         inner = lambda b, rtol, x0: lu.solve(b)  # noqa: E731
     elif method == "amg":
         inner = _amg_solver(a, symmetric, maxiter)
@@ -95,7 +105,7 @@ def _amg_solver(a: sp.csr_matrix, symmetric: bool, maxiter: int) -> Inner:
 
 
 def _ilu_solver(a: sp.csr_matrix, maxiter: int) -> Inner:
-    ilu = sla.spilu(a.tocsc(), drop_tol=1e-5, fill_factor=20)
+    ilu = _factorize(sla.spilu, a.tocsc(), drop_tol=1e-5, fill_factor=20)
     return lambda b, rtol, x0: _amg.gmres(a, b, ilu.solve, x0, rtol, maxiter)
 
 
@@ -103,3 +113,32 @@ def residual(a: sp.csr_matrix, x: np.ndarray, b: np.ndarray) -> float:
     """max|b - a x| / max|b|."""
     scale = float(np.abs(b).max()) if b.size else 1.0
     return float(np.abs(b - a @ x).max()) / (scale or 1.0) if b.size else 0.0
+
+
+def check_converged(method: str, res: float, maxiter: int, h: np.ndarray) -> None:
+    """Raise :class:`SolverError` when the solve is no exact baseline: a relative residual
+    above :data:`ACCEPT_RESIDUAL`, or a negative expectation (rounding on a system too
+    ill-conditioned for float64: E[tau] near 1e16 steps or beyond)."""
+    if res <= ACCEPT_RESIDUAL and (h.size == 0 or float(h.min()) >= 0.0):
+        return
+    if method == "direct":
+        raise SolverError(
+            "exact hitting times: the linear system is too ill-conditioned for float64 "
+            f"(relative residual {res:.1e} after a direct solve): E[tau] is too large to "
+            "compute in floating point"
+        )
+    raise SolverError(
+        f"exact hitting times: the {method} solver did not converge (relative residual "
+        f"{res:.1e} after {maxiter} iterations per solve); try --method direct"
+    )
+
+
+def _factorize(factor, a: sp.csc_matrix, **options):
+    """``factor(a)`` (splu or spilu) with a singular factor reported as a SolverError."""
+    try:
+        return factor(a, **options)
+    except RuntimeError as exc:  # "Factor is exactly singular"
+        raise SolverError(
+            f"exact hitting times: the factorization failed ({exc}): the system is singular "
+            "in floating point (E[tau] too large to compute)"
+        ) from None

@@ -177,10 +177,11 @@ def hitting_times(
     probs : sequence of float, optional
         p_0..p_(k-1), one per action, >= 0, summing to 1 within 1e-9; uniform by default.
     method : {"auto", "direct", "amg", "iterative"}
-        ``auto``: SuperLU up to ``DIRECT_MAX`` transient states, else AMG-preconditioned
+        ``auto``: SuperLU up to ``DIRECT_MAX`` transient states (``DIRECT_MAX_NONSYMMETRIC``
+        when the chain is not symmetric, i.e. non-uniform digits), else AMG-preconditioned
         CG/GMRES (pyamg), else ILU-preconditioned GMRES.
     maxiter : int
-        Iteration cap of the iterative solvers.
+        Iteration cap of the iterative solvers (per solve).
     progress : callable, optional
         ``progress(done, 3)`` after the chain, the first and the second solve.
 
@@ -194,6 +195,10 @@ def hitting_times(
         When a state reachable from x_I cannot reach X_G (named in the message).
     InputError
         Bad probabilities or method.
+    SolverError
+        An iterative method left a relative residual above 1e-6 (``method="direct"`` is
+        the way out), or the system is too ill-conditioned for float64 (E[tau] near 1e16
+        steps or beyond): the answer would be no exact baseline.
     """
     world = problem.world
     p = check_probs(probs, int(world.n_actions))
@@ -202,7 +207,7 @@ def hitting_times(
         raise _infinite(problem, chain)
     _tick(progress, 1)
     m = chain.transient.size
-    concrete = _solvers.resolve_method(method, m)
+    concrete = _solvers.resolve_method(method, m, chain.symmetric)
     h = m2 = np.zeros(0)
     res = 0.0
     if m:
@@ -214,6 +219,7 @@ def hitting_times(
         rhs = 2.0 * h - 1.0
         m2 = solve(rhs, _guess(h, rhs))
         res = max(_solvers.residual(a, h, ones), _solvers.residual(a, m2, rhs))
+        _solvers.check_converged(concrete, res, maxiter, h)
     _tick(progress, 3)
     return _result(problem, chain, p, concrete, res, h, m2)
 
