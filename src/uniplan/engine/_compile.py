@@ -71,22 +71,24 @@ def compile_problem(problem: Any, action_map: ActionMap) -> CompiledProblem:
         raise InputError(f"goal mask: expected shape ({n_states},), got {goal.shape}")
     # compiled numbering: 0 parking, 1..n non-goal then goal (stable order inside each)
     old_of_new = np.concatenate(([-1], np.flatnonzero(~goal), np.flatnonzero(goal)))
-    new_of_old = np.empty(n_states, dtype=np.int64)
-    new_of_old[old_of_new[1:]] = np.arange(1, n_states + 1)
     base = action_map.base
     sh = max(1, int(base - 1).bit_length())
     n_rows = n_states + 1
     dtype = np.uint16 if (n_rows << sh) <= 0xFFFF else np.uint32
     if (n_rows << sh) > 0xFFFFFFFF:
         raise InputError(f"world: too many states for the engine ({n_states})")
-    grid = np.zeros((n_rows, 1 << sh), dtype=np.int64)
-    nxt = new_of_old[table[:, action_map.lut]]  # f(x, c(d)) for every digit d
-    grid[1:, :base] = nxt[old_of_new[1:]]
+    # every array in the table's own dtype (no int64 copies: a 3.3-million-state
+    # lattice used to peak at ~1 GiB here); (n_rows - 1) << sh fits it, checked above
+    new_of_old = np.empty(n_states, dtype=dtype)
+    new_of_old[old_of_new[1:]] = np.arange(1, n_rows, dtype=dtype)
+    grid = np.empty((n_rows, 1 << sh), dtype=dtype)
+    # f(x, c(d)) for every digit d, rows in compiled order
+    grid[1:, :base] = new_of_old[table[np.ix_(old_of_new[1:], action_map.lut)]]
     # unused columns (never read: digits < base) stay on the state itself
-    own = np.arange(n_rows)
-    grid[:, base:] = own[:, None]
+    grid[:, base:] = np.arange(n_rows, dtype=dtype)[:, None]
     grid[0, :] = 0
-    flat = (grid << sh).astype(dtype).ravel()
+    grid <<= dtype(sh)
+    flat = grid.ravel()
     flat.setflags(write=False)
     n_goal = int(goal.sum())
     return CompiledProblem(
