@@ -20,7 +20,14 @@ from typing import Any
 
 import numpy as np
 
-__all__ = ["QUANTILES", "TrialSummary", "bootstrap_ci", "bootstrap_means", "summarize"]
+__all__ = [
+    "QUANTILES",
+    "TrialSummary",
+    "bootstrap_ci",
+    "bootstrap_means",
+    "percentile_interval",
+    "summarize",
+]
 
 QUANTILES = (0.05, 0.25, 0.5, 0.75, 0.95)
 BOOTSTRAP_RESAMPLES = 10_000
@@ -139,7 +146,11 @@ def bootstrap_ci(
     values = np.asarray(values, dtype=np.float64)
     if values.size == 0:
         return float("nan"), float("nan")
-    means = bootstrap_means(values, clusters, n_boot, seed)
+    return percentile_interval(bootstrap_means(values, clusters, n_boot, seed), level)
+
+
+def percentile_interval(means: np.ndarray, level: float = 0.95) -> tuple[float, float]:
+    """The central ``level`` percentile interval of bootstrap resample ``means``."""
     alpha = (1.0 - level) / 2.0
     low, high = np.quantile(means, [alpha, 1.0 - alpha])
     return float(low), float(high)

@@ -4,7 +4,7 @@ For every condition whose plan is a Markov chain under i.i.d. digits (a discrete
 read by the rich plan: :func:`uniplan.analysis.hitting.iid_law_probabilities`), the
 exact law of i.i.d. uniform digits on the same problem (:mod:`uniplan.analysis.hitting`)
 beside the sampled steps: exact E[tau], whether it lies in the sampled mean's
-cluster-bootstrap 95% CI, a KS test of one trial per hit position against the exact
+cluster-bootstrap 95% CI, a KS test of all trials at Kish's n_eff against the exact
 CDF, and a TOST equivalence test on the ratio of means with the smallest margin the
 data support (:mod:`uniplan.study.baseline`). The same law draws the exact curve of the
 studies' ECDF figures (:func:`study_law`) and gives the claims table its rows "...
@@ -166,12 +166,10 @@ def exact_stats(rec: ExactRecord):
     ht, dist = rec.law
     mean = float(ht.expected_steps)
     median = math.nan if dist.exhausted else float(dist.quantiles([0.5])[0])
-    boot = None if rec.stats is None or rec.stats.boot is None else np.full(rec.stats.boot.size,
-                                                                            mean)  # fmt: skip
     return dataclasses.replace(
         rec.stats, source="exact i.i.d. law", n_reached=rec.stats.n, mean=mean, ci_low=mean,
         ci_high=mean, median=median, n_effective=math.inf,
-        cv=float(ht.std_steps) / mean if mean > 0 else math.nan, boot=boot,
+        cv=float(ht.std_steps) / mean if mean > 0 else math.nan, boot=None,
     )  # fmt: skip
 
 

@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from uniplan.engine.stats import bootstrap_ci, bootstrap_means
+from uniplan.engine.stats import bootstrap_ci, bootstrap_means, percentile_interval
 from uniplan.study.paper import CLAIM_TOLERANCE
 from uniplan.study.store import ResultStore
 
@@ -54,8 +54,6 @@ Z_LEVEL, Z_POWER = 1.959964, 0.841621
 """Normal quantiles of the power rule: two-sided 95% intervals, 80% power."""
 
 TOO_FEW = "inconclusive (too few independent trials)"
-
-_ALPHA = (1.0 - 0.95) / 2.0  # the 95% interval, as engine.stats.bootstrap_ci computes it
 
 RATIO_SEED = 1
 """Seed of the shuffle pairing A's and B's resamples in :func:`compare`."""
@@ -187,7 +185,7 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
         hits = np.array([r.hit_position if r.reached else -r.trial for r in rows])
         sd = float(steps.std(ddof=1)) if steps.size > 1 else math.nan
         boot = bootstrap_means(steps, hits, n_boot=STUDY_RESAMPLES, seed=STUDY_SEED)
-        lo, hi = (float(q) for q in np.quantile(boot, [_ALPHA, 1.0 - _ALPHA]))
+        lo, hi = percentile_interval(boot)
         out.append(
             ConditionStats(
                 study=spec.name,
@@ -215,13 +213,16 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
 
 def compare(a: ConditionStats, b: ConditionStats) -> Comparison:
     """A against B: (mean_A - mean_B) / mean_B in percent, median ratio, CI overlap and
-    the 90% interval of mean_A / mean_B over independent cluster-bootstrap resamples."""
+    the 90% interval of mean_A / mean_B over independent cluster-bootstrap resamples (B
+    exact, ``n_effective`` infinite: over A's resamples divided by B's mean)."""
     overlap = not (a.ci_low > b.ci_high or b.ci_low > a.ci_high)
     lo90 = hi90 = math.nan
-    if a.boot is not None and b.boot is not None and a.boot.size == b.boot.size > 0:
+    if a.boot is not None and math.isinf(b.n_effective):  # B is exact: no resampling error
+        lo90, hi90 = percentile_interval(a.boot / b.mean, 0.90)
+    elif a.boot is not None and b.boot is not None and a.boot.size == b.boot.size > 0:
         # both resample with the same seed: shuffle B's so the pairs are independent
         shuffled = b.boot[np.random.default_rng(RATIO_SEED).permutation(b.boot.size)]
-        lo90, hi90 = (float(q) for q in np.quantile(a.boot / shuffled, [0.05, 0.95]))
+        lo90, hi90 = percentile_interval(a.boot / shuffled, 0.90)
     return Comparison(
         a=a,
         b=b,
