@@ -230,3 +230,15 @@ def test_exact_coalescing_is_refused():
     problem = random_balls(3, 5, seed=1).make_problem()
     with pytest.raises(InputError, match="coalesce"):
         spatial.spatial_trials(problem, ScaleFreePlan("pi"), n=2, coalesce="merge")
+
+
+def test_walk_kernels_share_the_outcome_codes_results_read():
+    from uniplan.engine.results import Outcome
+    from uniplan.planar import _walks as planar_walks
+    from uniplan.planar.results import _OUTCOME_CODES
+    from uniplan.spatial import _walks as spatial_walks
+
+    for walks in (planar_walks, spatial_walks):
+        assert _OUTCOME_CODES == {walks.REACHED: Outcome.REACHED,
+                                  walks.BUDGET: Outcome.BUDGET_EXHAUSTED,
+                                  walks.DEPTH: Outcome.DEPTH_LIMIT}  # fmt: skip

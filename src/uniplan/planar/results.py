@@ -15,6 +15,10 @@ PlanarOutcome = Outcome
 (``DEPTH_LIMIT``: the plan asked for a step finer than s0 * 2^-M)."""
 
 
+#: The walk kernels' outcome codes (planar and d-dimensional kernels share them).
+_OUTCOME_CODES = {1: Outcome.REACHED, 2: Outcome.BUDGET_EXHAUSTED, 3: Outcome.DEPTH_LIMIT}
+
+
 @dataclass(frozen=True)
 class PlanarRunResult(RunCore):
     """One execution of a planar plan until the goal detector fired or the budget ran out.
@@ -42,6 +46,45 @@ class PlanarRunResult(RunCore):
                 f"{self.plan}: reached the goal in {self.steps:,} steps ({self.visited:,} visited)"
             )
         return f"{self.plan}: not reached after {self.steps_taken:,} steps ({self.outcome.value})"
+
+    @classmethod
+    def from_state(cls, plan, state, pos, origin, h: float, s0: float, depth: int,
+                   counted: bool, chunks, max_steps: int, record: bool, **extra):  # fmt: skip
+        """The result of a continuous walk from its kernel state (any dimension d).
+
+        ``state`` is the walks' int64 state (steps n at 2, outcome code at 5: 1 reached,
+        2 budget, 3 depth limit; distinct positions at 6), ``pos`` the final lattice
+        position p and ``origin`` x_I (d floats): points are x_I + p * h. ``chunks``: the
+        recorded trajectory rows (p, step exponent) when ``record``. ``extra``: the
+        fields of a subclass.
+        """
+        outcome = _OUTCOME_CODES[int(state[5])]
+        reached = outcome is Outcome.REACHED
+        d = len(origin)
+        final = tuple(float(origin[k] + pos[k] * h) for k in range(d))
+        positions = lattice = sizes = None
+        if record:
+            body = np.concatenate(chunks) if chunks else np.empty((0, d + 1), dtype=np.int64)
+            lattice = np.vstack([np.zeros((1, d), dtype=np.int64), body[:, :d]])
+            positions = np.asarray(origin, dtype=np.float64) + lattice * h
+            sizes = np.ldexp(s0, -body[:, d])
+        return cls(
+            steps=int(state[2]) if reached else None,
+            reached=reached,
+            visited=int(state[6]) if counted else -1,
+            offset=plan.offset,
+            max_steps=max_steps,
+            outcome=outcome,
+            plan=plan.kind,
+            steps_taken=int(state[2]),
+            final_position=final,
+            depth=depth,
+            unit=s0,
+            positions=positions,
+            lattice=lattice,
+            step_sizes=sizes,
+            **extra,
+        )
 
     def to_json(self) -> dict:
         """The scalar fields as a JSON-ready dict (no arrays; depth and unit as ``lattice_*``)."""

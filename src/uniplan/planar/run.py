@@ -31,7 +31,7 @@ from uniplan.planar import _walks as K
 from uniplan.planar._distinct import DistinctPoints
 from uniplan.planar.plans import DynamicStepPlan, PlanarPlan
 from uniplan.planar.problem import PlanarProblem
-from uniplan.planar.results import PlanarOutcome, PlanarRunResult
+from uniplan.planar.results import PlanarRunResult
 from uniplan.plans.rich import resolve_source
 
 if TYPE_CHECKING:
@@ -43,11 +43,6 @@ _FIRST_CHUNK = 1 << 12
 _MAX_CHUNK = 1 << 22
 _COUNTING_CHUNK = 1 << 18  # steps per chunk when positions are recorded for counting
 _LATTICE_BITS = 50
-_OUTCOMES = {
-    K.REACHED: PlanarOutcome.REACHED,
-    K.BUDGET: PlanarOutcome.BUDGET_EXHAUSTED,
-    K.DEPTH: PlanarOutcome.DEPTH_LIMIT,
-}
 
 
 def lattice_depth(world, s0: float) -> int:
@@ -142,32 +137,10 @@ def _execute(setup: _Setup, plan: PlanarPlan, source, max_steps: int, record: bo
 
 
 def _result(setup: _Setup, plan: PlanarPlan, state, chunks, max_steps, record):
-    outcome = _OUTCOMES[int(state[5])]
-    reached = outcome is PlanarOutcome.REACHED
-    x_i, y_i, h = setup.fp[0], setup.fp[1], setup.h
-    final = (float(x_i + state[0] * h), float(y_i + state[1] * h))
-    positions = lattice = sizes = None
-    if record:
-        body = np.concatenate(chunks) if chunks else np.empty((0, 3), dtype=np.int64)
-        lattice = np.vstack([np.zeros((1, 2), dtype=np.int64), body[:, :2]])
-        positions = np.column_stack([x_i + lattice[:, 0] * h, y_i + lattice[:, 1] * h])
-        sizes = np.ldexp(setup.s0, -body[:, 2])
-    return PlanarRunResult(
-        steps=int(state[2]) if reached else None,
-        reached=reached,
-        visited=int(state[6]) if setup.ip[4] else -1,
-        offset=plan.offset,
-        max_steps=max_steps,
-        outcome=outcome,
-        plan=plan.kind,
-        steps_taken=int(state[2]),
-        final_position=final,
-        depth=setup.depth,
-        unit=setup.s0,
-        positions=positions,
-        lattice=lattice,
-        step_sizes=sizes,
-    )
+    return PlanarRunResult.from_state(
+        plan, state, state[:2], setup.fp[:2], setup.h, setup.s0, setup.depth,
+        bool(setup.ip[4]), chunks, max_steps, record,
+    )  # fmt: skip
 
 
 def run_planar(

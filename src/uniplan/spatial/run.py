@@ -21,7 +21,6 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from uniplan.checks import check_max_steps
-from uniplan.engine.results import Outcome
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 from uniplan.planar import DynamicStepPlan, PlanarPlan, run_planar
@@ -37,11 +36,6 @@ _FIRST_CHUNK = 1 << 12
 _MAX_CHUNK = 1 << 22
 _COUNTING_CHUNK = 1 << 18
 _LATTICE_BITS = 50
-_OUTCOMES = {
-    _walks.REACHED: Outcome.REACHED,
-    _walks.BUDGET: Outcome.BUDGET_EXHAUSTED,
-    _walks.DEPTH: Outcome.DEPTH_LIMIT,
-}
 
 
 def lattice_depth(world, s0: float) -> int:
@@ -180,33 +174,10 @@ def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
 
 
 def _result(setup: _Setup, plan, state, pos, chunks, max_steps, record) -> SpatialRunResult:
-    outcome = _OUTCOMES[int(state[5])]
-    reached = outcome is Outcome.REACHED
-    origin, h, d = setup.fp[0], setup.h, setup.d
-    final = tuple(float(origin[k] + pos[k] * h) for k in range(d))
-    positions = lattice = sizes = None
-    if record:
-        body = np.concatenate(chunks) if chunks else np.empty((0, d + 1), dtype=np.int64)
-        lattice = np.vstack([np.zeros((1, d), dtype=np.int64), body[:, :d]])
-        positions = origin + lattice * h
-        sizes = np.ldexp(setup.s0, -body[:, d])
-    return SpatialRunResult(
-        steps=int(state[2]) if reached else None,
-        reached=reached,
-        visited=int(state[6]) if setup.ip[4] else -1,
-        offset=plan.offset,
-        max_steps=max_steps,
-        outcome=outcome,
-        plan=plan.kind,
-        steps_taken=int(state[2]),
-        final_position=final,
-        depth=setup.depth,
-        unit=setup.s0,
-        dimension=d,
-        positions=positions,
-        lattice=lattice,
-        step_sizes=sizes,
-    )
+    return SpatialRunResult.from_state(
+        plan, state, pos, setup.fp[0], setup.h, setup.s0, setup.depth, bool(setup.ip[4]),
+        chunks, max_steps, record, dimension=setup.d,
+    )  # fmt: skip
 
 
 def run_spatial(
