@@ -27,9 +27,9 @@ from uniplan.planar.problem import PlanarProblem
 from uniplan.planar.results import PlanarRunResult
 from uniplan.planar.run import (
     DEFAULT_MAX_STEPS,
+    LockedSource,
     _check_budget,
     _cpu_count,
-    _LockedSource,
     _result,
     _Setup,
     _trial_set,
@@ -137,7 +137,7 @@ def trials_feedback(
     if offsets.ndim != 1 or offsets.size == 0 or (offsets < 0).any():
         raise InputError("offsets: expected a non-empty list of integers >= 0")
     setup = _Setup(problem, plan, max_steps, False, count_visited, False)
-    source = _LockedSource(resolve_source(plan.source))
+    source = LockedSource(resolve_source(plan.source))
     steps = np.full(offsets.size, -1, dtype=np.int64)
     reached = np.zeros(offsets.size, dtype=bool)
     visited = np.zeros(offsets.size, dtype=np.int64)

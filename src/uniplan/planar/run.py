@@ -177,7 +177,7 @@ def run_planar(
     return _result(setup, plan, state, chunks, max_steps, record_trajectory)
 
 
-class _LockedSource:
+class LockedSource:
     """Serialise digit reads: digit sources are not promised to be thread-safe."""
 
     def __init__(self, source) -> None:
@@ -240,7 +240,7 @@ def trials_at(
     """
     explicit = spacing is None
     setup = _Setup(problem, plan, max_steps, False, count_visited, tables)
-    source = _LockedSource(resolve_source(plan.source))
+    source = LockedSource(resolve_source(plan.source))
     steps = np.full(offsets.size, -1, dtype=np.int64)
     reached = np.zeros(offsets.size, dtype=bool)
     visited = np.zeros(offsets.size, dtype=np.int64)

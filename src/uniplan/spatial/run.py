@@ -14,7 +14,6 @@ on a pool of threads (the kernels release the GIL) and do not depend on its size
 from __future__ import annotations
 
 import math
-import threading
 from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 
@@ -24,6 +23,7 @@ from uniplan.checks import check_max_steps
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 from uniplan.planar import DynamicStepPlan, PlanarPlan, run_planar
+from uniplan.planar.run import LockedSource
 from uniplan.planar.run import trials_at as planar_trials_at
 from uniplan.spatial import _dynamic, _lazy, _walks
 from uniplan.spatial._kernels import insert, new_visit_set
@@ -248,19 +248,6 @@ def resolve_source(source):
     return source
 
 
-class _LockedSource:
-    """Serialise digit reads: digit sources are not promised to be thread-safe."""
-
-    def __init__(self, source) -> None:
-        self._source = source
-        self._lock = threading.Lock()
-        self.name = getattr(source, "name", str(source))
-
-    def digits(self, offset: int, count: int, base: int = 4):
-        with self._lock:
-            return self._source.digits(offset, count, base=base)
-
-
 def spatial_trials(
     problem: SpatialProblem,
     plan: PlanarPlan,
@@ -320,7 +307,7 @@ def trials_at(
         )  # fmt: skip
     explicit = spacing is None
     setup = _Setup(problem, plan, max_steps, False, count_visited, tables)
-    source = _LockedSource(resolve_source(plan.source))
+    source = LockedSource(resolve_source(plan.source))
     steps = np.full(offsets.size, -1, dtype=np.int64)
     reached = np.zeros(offsets.size, dtype=bool)
     visited = np.zeros(offsets.size, dtype=np.int64)
