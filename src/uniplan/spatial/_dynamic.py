@@ -1,4 +1,4 @@
-"""Private numba kernel of the dynamic step plan in d dimensions (convention 9).
+"""Private numba kernels of the dynamic step plan in d dimensions (convention 9).
 
 Iteration k reads two base-2d digits: alpha_(2k) picks the direction and the robot moves
 by 2^(M - depth) lattice units; alpha_(2k+1) = 2d - 1 increments the depth (halves the
@@ -11,6 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from uniplan.spatial._blocks import _resolve
 from uniplan.spatial._kernels import _insert, _point_free, _segment_free, grow
 from uniplan.spatial._walks import (
     BUDGET,
@@ -69,11 +70,96 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
     return t, n, dep, count, outcome
 
 
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
+    """The endpoint-model walk through the block table (:mod:`uniplan.spatial._blocks`);
+    same arguments and results as :func:`_dynamic_steps` without the visited set.
+
+    Inlined with a constant ``record``, so that the walk without a trajectory has no
+    trace of it. Array indices are uint64 (known >= 0): numba then skips its
+    negative-index fix-up.
+    """
+    x, _xc, lo, hi, isc, _ = work
+    tab, tbl, lb, geom = bt
+    d = pos.shape[0]
+    depth_max, max_steps = ip[0], ip[1]
+    sh, j = geom[0, 0], geom[0, 1]
+    halve = 2 * d - 1
+    c = np.int64(0)
+    for k in range(d):
+        c += ((pos[k] >> sh) - geom[1, k]) * geom[2, k]
+    iters = min(digits.shape[0] // 2, max_steps - n)
+    outcome = RUNNING
+    it = 0
+    while it < iters:
+        a = digits[np.uint64(2 * it)]
+        ax = np.uint64(a >> 1)
+        if dep <= j:
+            row = np.uint64((dep << 4) + 2 * np.int64(a))
+            dc = tbl[row]
+            st = tbl[row + np.uint64(1)]
+        else:
+            if dep > depth_max:
+                outcome = DEPTH
+                break
+            st = _sign(a) << (depth_max - dep)
+            dc = (((pos[ax] + st) >> sh) - (pos[ax] >> sh)) * geom[2, ax]
+        npa = pos[ax] + st
+        two = np.uint64(2) * ax
+        inside = ~(((npa - lb[two]) | (lb[two + np.uint64(1)] - npa)) >> 63)  # -1 or 0
+        block = np.uint64(c + (dc & inside))
+        f = np.int64((tab[block >> np.uint64(5)] >> ((block & np.uint64(31)) << np.uint64(1))) & np.uint64(3)) & inside
+        if f >= 2:
+            f = _resolve(geo, fp, fs, pos, ax, npa, x, isc)
+            if f == 2:
+                outcome = REACHED
+                f = 1
+        m = -f
+        pos[ax] += st & m
+        c += dc & m
+        if record:
+            for k in range(d):
+                traj[it, k] = pos[k]
+            traj[it, d] = dep
+        dep = max(dep + 2 * np.int64(digits[np.uint64(2 * it + 1)] == halve) - 1, 0)
+        it += 1
+        if outcome == REACHED:
+            break
+    n += it
+    if outcome == RUNNING and n >= max_steps:
+        outcome = BUDGET
+    return 2 * it, n, dep, outcome
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _block_walk(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt):
+    return _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, False)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _block_walk_recorded(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt):
+    return _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, True)
+
+
 @njit(cache=True, nogil=True)
-def walk_dynamic(geo, fp, fs, ip, digits, state, pos, keys, traj):
-    """Advance the dynamic step plan over a chunk of digit pairs; returns ``keys``."""
+def walk_dynamic(geo, fp, fs, ip, digits, state, pos, keys, traj, bt):
+    """Advance the dynamic step plan over a chunk of digit pairs; returns ``keys``.
+
+    With a block table ``bt`` (non-empty), the endpoint model and no visited set in the
+    kernel (``ip[4]`` = 0), the walk goes through the table; otherwise by direct tests.
+    """
     work = _scratch(pos.shape[0])
     n, dep, count = state[2], state[3], state[6]
+    if bt[0].shape[0] > 0 and ip[2] == 0 and ip[4] == 0:
+        if ip[3]:
+            t, n, dep, outcome = _block_walk_recorded(
+                geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt
+            )
+        else:
+            t, n, dep, outcome = _block_walk(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt)
+        state[2], state[3], state[5] = n, dep, outcome
+        state[7] += t
+        return keys
     t = 0
     while True:
         t, n, dep, count, outcome = _dynamic_steps(

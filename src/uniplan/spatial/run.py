@@ -25,7 +25,7 @@ from uniplan.limits import DEFAULT_MAX_STEPS
 from uniplan.planar import DynamicStepPlan, PlanarPlan, run_planar
 from uniplan.planar.run import LockedSource
 from uniplan.planar.run import trials_at as planar_trials_at
-from uniplan.spatial import _dynamic, _lazy, _walks
+from uniplan.spatial import _blocks, _dynamic, _lazy, _walks
 from uniplan.spatial._kernels import insert, new_visit_set
 from uniplan.spatial.problem import SpatialProblem
 from uniplan.spatial.results import SpatialRunResult
@@ -85,12 +85,32 @@ class _Setup:
             self.geo.box, problem.start, self.s0, self.depth if lazy else -1,
             _walks.TABLE_MAX_POINTS,
         )  # fmt: skip
+        self.blocks = None
+        if self.dynamic and tables and mode == 0:
+            most = min(_blocks.MAX_BLOCKS, max(1 << 12, _blocks.BLOCKS_PER_STEP * max_steps))
+            key = ("blocks", self.s0, self.depth, most)
+            if key not in problem._cache:  # classified once per problem and step size
+                problem._cache[key] = self._block_table(most)
+            self.blocks = problem._cache[key]
+        if self.blocks is None:  # direct tests
+            empty = np.zeros(0, dtype=np.int64)
+            self.blocks = (empty.astype(np.uint64), empty, empty, np.zeros((4, self.d), np.int64))
+
+    def _block_table(self, most: int):
+        """``bt`` of the dynamic plan's block table (None: no layout fits, direct tests)."""
+        lb = _blocks.lattice_bounds(self.fp, self.fs, self.geo.box)
+        geom = _blocks.block_geometry(lb, self.depth, most)
+        if geom is None:
+            return None
+        margin = _blocks.table_margin(self.geo, self.fp)
+        tab = _blocks.classify_blocks(self.geo, self.fp, self.fs, geom, margin)
+        return tab, _blocks.step_table(geom, self.depth, self.d), lb, geom
 
 
 def _advance(setup, ip, digits, state, pos, keys, traj, lt):
     if setup.dynamic:
         return _dynamic.walk_dynamic(
-            setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj
+            setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, lt
         )
     return _walks.walk_schedule(
         setup.geo,
@@ -152,7 +172,7 @@ def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
         state[5] = _walks.REACHED
     chunk = _FIRST_CHUNK
     base = 2 * d
-    lt = _lazy.new_table(setup.levels)
+    lt = setup.blocks if setup.dynamic else _lazy.new_table(setup.levels)
     while state[5] == _walks.RUNNING:
         n_steps = int(min(chunk, max_steps - state[2]))
         digits = np.ascontiguousarray(

@@ -1,0 +1,291 @@
+"""Private numba kernels: the dynamic step plan through a table of lattice blocks.
+
+The lattice points p of the box are grouped into blocks of S = 2^sh lattice units per
+axis (block b_k = p_k >> sh). Before a run, every block is classified as BLOCKED (it
+lies robustly inside one ball or box), FREE (no ball, box, blocked voxel, full
+broadphase cell or goal ball meets the block grown by a margin far above the rounding
+of any point test) or MIXED, each obstacle marking the blocks around it. A move into a
+FREE or BLOCKED block is then decided by one table lookup, a move into a MIXED block by
+exactly the direct point test (:func:`uniplan.spatial._kernels._point_free`), so the
+results are those of the direct path bit for bit (tested). Whether a point is strictly
+inside the box is decided exactly by integer bounds lb (the first and last p_k whose
+float coordinate x_I,k + p_k h lies strictly inside), found by bisection on the very
+expression of the point tests.
+
+Why: in the dynamic plan the step size changes every iteration, so the coset tables of
+the schedule plans do not apply; and a branch on "the move is free" mispredicts half of
+the time (a direct step cost about 40 ns). Here the hot loop has no data-dependent
+branch: its outcome f in {0, 1} masks the position update; only MIXED blocks and steps
+finer than a block take a branch.
+
+Table: 2 bits per block in uint64 words, read only by the walks (one table serves all
+trials of a setup). ``bt`` = (tab, tbl, lb, geom): tbl int64[16 (j + 1)] holds, for
+depth e <= j and digit a, the block index change and the lattice step (interleaved); lb
+int64[2d] the bounds (lo_k, hi_k); geom int64[4, d] = (sh, j, 0, ...), first block per
+axis, flat strides, blocks per axis. Blocks are s0 / 2^j wide, so a step of depth
+e <= j moves by exactly 2^(j - e) blocks; finer steps compute the change from p.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from uniplan.spatial._kernels import _box_meets, _in_goal, _point_free, _sign, _voxels_meet
+
+BLOCKED, FREE, MIXED = 0, 1, 2
+#: Blocks of the largest table (2 bits each: 1 MiB).
+MAX_BLOCKS = 1 << 22
+#: Blocks per step of budget: short runs get a small table (its classification is
+#: paid once per setup).
+BLOCKS_PER_STEP = 8
+_HIGH = np.int64(1) << 60
+
+
+@njit(cache=True, nogil=True)
+def lattice_bounds(fp, fs, box):
+    """int64[2d]: per axis the first and last p with box_lo < x_I + p h < box_hi."""
+    d = box.shape[1]
+    out = np.empty(2 * d, dtype=np.int64)
+    h = fs[0]
+    for k in range(d):
+        a, b = -_HIGH, _HIGH
+        while b - a > 1:
+            m = a + (b - a) // 2
+            if fp[0, k] + m * h > box[0, k]:
+                b = m
+            else:
+                a = m
+        out[2 * k] = b
+        a, b = -_HIGH, _HIGH
+        while b - a > 1:
+            m = a + (b - a) // 2
+            if fp[0, k] + m * h < box[1, k]:
+                a = m
+            else:
+                b = m
+        out[2 * k + 1] = a
+    return out
+
+
+def block_geometry(lb: np.ndarray, depth: int, max_blocks: int) -> np.ndarray | None:
+    """``geom`` of the finest blocks (j <= depth levels below s0) that fit max_blocks."""
+    lo, hi = lb[0::2], lb[1::2]
+    d = lo.shape[0]
+    best = None
+    for j in range(0, min(depth, 30) + 1):
+        sh = depth - j
+        first, last = lo >> sh, hi >> sh
+        cells = last - first + 1
+        if math.prod(int(c) for c in cells) > max_blocks:
+            break
+        stride = np.ones(d, dtype=np.int64)
+        for k in range(d - 2, -1, -1):
+            stride[k] = stride[k + 1] * cells[k + 1]
+        shift = np.zeros(d, dtype=np.int64)
+        shift[0], shift[1] = sh, j
+        best = np.stack([shift, first, stride]).astype(np.int64)
+        best_cells = cells
+    if best is None:
+        return None
+    return np.concatenate([best, best_cells[None, :]]).astype(np.int64)
+
+
+def step_table(geom: np.ndarray, depth: int, d: int) -> np.ndarray:
+    """``tbl``: per depth e <= j and digit a, the block index change and lattice step."""
+    j = int(geom[0, 1])
+    tbl = np.zeros(16 * (j + 1), dtype=np.int64)
+    for e in range(j + 1):
+        for a in range(2 * d):
+            sign = -1 if a == 0 else (1 if a == 1 or a % 2 == 0 else -1)
+            tbl[16 * e + 2 * a] = sign * (1 << (j - e)) * int(geom[2, a >> 1])
+            tbl[16 * e + 2 * a + 1] = sign * (1 << (depth - e))
+    return tbl
+
+
+def table_margin(geo, fp) -> float:
+    """Margin of the classification: far above the rounding of any point test (2^-28 of
+    the largest coordinate), far below any block."""
+    return math.ldexp(float(max(np.abs(geo.box).max(), np.abs(fp[0]).max())), -28)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _block_box(fp, fs, geom, i, margin, lo, hi):
+    """Float bounds of absolute block i (int64[d]) grown by the margin."""
+    sh = geom[0, 0]
+    h = fs[0]
+    for k in range(i.shape[0]):
+        lo[k] = fp[0, k] + (i[k] << sh) * h - margin
+        hi[k] = fp[0, k] + (((i[k] + 1) << sh) - 1) * h + margin
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _sphere_class(centres, q, r, lo, hi, margin):
+    """BLOCKED if [lo, hi] lies robustly inside the closed ball of centre row q and
+    radius r, MIXED if it may meet it, else FREE."""
+    near = 0.0
+    far = 0.0
+    for k in range(lo.shape[0]):
+        z = centres[q, k]
+        dz = min(max(z, lo[k]), hi[k]) - z
+        near += dz * dz
+        fz = max(z - lo[k], hi[k] - z)
+        far += fz * fz
+    if r > margin and far <= (r - margin) * (r - margin):
+        return BLOCKED
+    return MIXED if near <= (r + margin) * (r + margin) else FREE
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _box_class(boxes, q, lo, hi):
+    d = lo.shape[0]
+    inside = True
+    for k in range(d):
+        inside = inside and boxes[q, k] <= lo[k] and hi[k] <= boxes[q, d + k]
+    if inside:
+        return BLOCKED
+    return MIXED if _box_meets(boxes, q, lo, hi) else FREE
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _cell_class(geo, c, lo, hi):
+    """MIXED if a point of [lo, hi] can be assigned to broadphase cell c by the point
+    tests' own (monotone) floor formula, else FREE."""
+    grid, dims = geo[1], geo[2]
+    r = c
+    for k in range(lo.shape[0]):
+        i = r // dims[1, k]
+        r = r % dims[1, k]
+        a = min(max(np.int64(np.floor((lo[k] - grid[0, k]) * grid[1, k])), 0), dims[0, k] - 1)
+        b = min(max(np.int64(np.floor((hi[k] - grid[0, k]) * grid[1, k])), 0), dims[0, k] - 1)
+        if i < a or i > b:
+            return FREE
+    return MIXED
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _item_class(geo, fp, fs, kind, q, lo, hi, margin, isc):
+    """Class of [lo, hi] against item q of kind 0 ball, 1 box, 2 full cell, 3 the voxels,
+    4 the goal ball (which only makes a block MIXED)."""
+    d = lo.shape[0]
+    if kind == 0:
+        return _sphere_class(geo[6], q, geo[6][q, d], lo, hi, margin)
+    if kind == 1:
+        return _box_class(geo[7], q, lo, hi)
+    if kind == 2:
+        return _cell_class(geo, q, lo, hi)
+    if kind == 3:
+        meets = _voxels_meet(geo[8], geo[9], geo[10], lo, hi, isc[0], isc[1], isc[2])
+        return MIXED if meets else FREE
+    v = _sphere_class(fp, 1, math.sqrt(fs[1]), lo, hi, margin)
+    return FREE if v == FREE else MIXED
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _mark(geo, fp, fs, geom, tab, kind, q, a, b, margin, work):
+    """Mark the blocks over the float box [a, b] (a superset of those item q can meet):
+    BLOCKED wins over MIXED, MIXED over FREE."""
+    first, last, cur, lo, hi, isc = work
+    d = a.shape[0]
+    size = np.ldexp(fs[0], geom[0, 0])
+    for k in range(d):
+        first[k] = max(np.int64(np.floor((a[k] - fp[0, k]) / size)) - 1, geom[1, k])
+        last[k] = min(np.int64(np.floor((b[k] - fp[0, k]) / size)) + 1, geom[1, k] + geom[3, k] - 1)
+        if first[k] > last[k]:
+            return
+        cur[k] = first[k]
+    while True:
+        block = 0
+        for k in range(d):
+            block += (cur[k] - geom[1, k]) * geom[2, k]
+        old = _get(tab, block)
+        if old != BLOCKED:
+            _block_box(fp, fs, geom, cur, margin, lo, hi)
+            v = _item_class(geo, fp, fs, kind, q, lo, hi, margin, isc)
+            if v == BLOCKED or (v == MIXED and old == FREE):
+                _set(tab, block, v)
+        k = d - 1
+        while k >= 0:
+            cur[k] += 1
+            if cur[k] <= last[k]:
+                break
+            cur[k] = first[k]
+            k -= 1
+        if k < 0:
+            return
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _get(tab, block):
+    return np.int64((tab[block >> 5] >> np.uint64((block & 31) << 1)) & np.uint64(3))
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _set(tab, block, value):
+    shift = np.uint64((block & 31) << 1)
+    word = tab[block >> 5] & ~(np.uint64(3) << shift)
+    tab[block >> 5] = word | (np.uint64(value) << shift)
+
+
+@njit(cache=True, nogil=True)
+def classify_blocks(geo, fp, fs, geom, margin):
+    """The table of ``geom``: every block FREE, then marked by every ball, box, full
+    broadphase cell and blocked voxel, and by the goal ball."""
+    box, grid, dims, _cs, _ci, cf, balls, boxes, vox, vgeo, vdims = geo
+    d = fp.shape[1]
+    blocks = np.int64(1)
+    for k in range(d):
+        blocks *= geom[3, k]
+    tab = np.full((blocks + 31) // 32, np.uint64(0x5555555555555555), dtype=np.uint64)
+    work = (
+        np.empty(d, np.int64), np.empty(d, np.int64), np.empty(d, np.int64),
+        np.empty(d), np.empty(d), np.zeros((3, d), np.int64),
+    )  # fmt: skip
+    a, b = np.empty(d), np.empty(d)
+    for q in range(balls.shape[0]):
+        for k in range(d):
+            a[k], b[k] = balls[q, k] - balls[q, d], balls[q, k] + balls[q, d]
+        _mark(geo, fp, fs, geom, tab, 0, q, a, b, margin, work)
+    for q in range(boxes.shape[0]):
+        for k in range(d):
+            a[k], b[k] = boxes[q, k], boxes[q, d + k]
+        _mark(geo, fp, fs, geom, tab, 1, q, a, b, margin, work)
+    for c in range(cf.shape[0]):
+        if cf[c]:
+            r = c
+            for k in range(d):
+                i = r // dims[1, k]
+                r = r % dims[1, k]
+                a[k] = grid[0, k] + i / grid[1, k]
+                b[k] = grid[0, k] + (i + 1) / grid[1, k]
+            _mark(geo, fp, fs, geom, tab, 2, c, a, b, margin, work)
+    for v in range(vox.shape[0]):
+        if vox[v]:
+            r = v
+            for k in range(d):
+                i = r // vdims[1, k]
+                r = r % vdims[1, k]
+                a[k] = vgeo[0, k] + i * vgeo[1, k]
+                b[k] = vgeo[0, k] + (i + 1) * vgeo[1, k]
+            _mark(geo, fp, fs, geom, tab, 3, v, a, b, margin, work)
+    rg = math.sqrt(fs[1])
+    for k in range(d):
+        a[k], b[k] = fp[1, k] - rg, fp[1, k] + rg
+    _mark(geo, fp, fs, geom, tab, 4, 0, a, b, margin, work)
+    return tab
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _resolve(geo, fp, fs, pos, ax, npa, x, isc):
+    """The move to npa on axis ax into a MIXED block, by the direct point test: 0
+    blocked, 1 free, 2 free and in the goal."""
+    h = fs[0]
+    for k in range(pos.shape[0]):
+        x[k] = fp[0, k] + pos[k] * h
+    x[ax] = fp[0, ax] + npa * h
+    code = 0
+    if _point_free(geo, x, isc):
+        code = 2 if _in_goal(fp, fs, x) else 1
+    return code
