@@ -125,7 +125,7 @@ def test_block_layout_respects_its_size_and_covers_the_box():
     assert finer[0, 1] > j
 
 
-@pytest.mark.parametrize(("d", "seed", "voxels"), [(2, 6, False), (3, 7, True), (3, 8, False), (4, 9, False)])
+@pytest.mark.parametrize(("d", "seed", "voxels"), [(2, 6, False), (3, 7, True), (3, 8, False), (4, 9, False), (5, 11, False)])
 @pytest.mark.parametrize("budget", [50_000, 3_000_000])
 def test_walk_through_the_table_equals_the_direct_tests(d, seed, voxels, budget):
     world = random_world(d, seed, voxels=voxels)

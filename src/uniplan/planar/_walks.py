@@ -273,15 +273,95 @@ def _dynamic_steps(geo, fp, ip, digits, t, i, j, n, d, keys, count, traj):
     return t, i, j, n, d, count, outcome
 
 
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _block_steps(geo, fp, ip, digits, i, j, n, d, traj, bt, record):
+    """The endpoint-model walk through the block table (:mod:`uniplan.planar._blocks`):
+    the results of :func:`_dynamic_steps` without the visited set. Inlined with a
+    constant ``record``; indices are uint64 (no negative-index fix-up)."""
+    gp, dims, cs, ci, cf, sh, pv = geo
+    tab, tbl, lb, geom = bt
+    depth_max, max_steps = ip[0], ip[1]
+    shift, jmax = geom[0, 0], geom[0, 1]
+    c = ((i >> shift) - geom[1, 0]) * geom[2, 0] + ((j >> shift) - geom[1, 1]) * geom[2, 1]
+    iters = min(digits.shape[0] // 2, max_steps - n)
+    outcome = RUNNING
+    it = 0
+    while it < iters:
+        a = np.int64(digits[np.uint64(2 * it)])
+        ax = a >> 1
+        on_y = -ax  # -1 for a move along y, 0 along x
+        cur = (j & on_y) | (i & ~on_y)
+        if d <= jmax:
+            row = np.uint64(8 * d + 2 * a)
+            dc = tbl[row]
+            st = tbl[row + np.uint64(1)]
+        else:
+            if d > depth_max:
+                outcome = DEPTH
+                break
+            st = (_DX[a] + _DY[a]) << (depth_max - d)
+            dc = (((cur + st) >> shift) - (cur >> shift)) * geom[2, ax]
+        nxt = cur + st
+        two = np.uint64(2 * ax)
+        inside = ~(((nxt - lb[two]) | (lb[two + np.uint64(1)] - nxt)) >> 63)  # -1 or 0
+        block = np.uint64(c + (dc & inside))
+        word = tab[block >> np.uint64(5)] >> ((block & np.uint64(31)) << np.uint64(1))
+        f = np.int64(word & np.uint64(3)) & inside
+        if f >= 2:
+            ni = (i & on_y) | (nxt & ~on_y)
+            nj = (nxt & on_y) | (j & ~on_y)
+            x = fp[0] + ni * fp[2]
+            y = fp[1] + nj * fp[2]
+            f = 0
+            if _point_free(gp, dims, cs, ci, cf, sh, pv, x, y):
+                f = 1
+                if _in_goal(fp, x, y):
+                    outcome = REACHED
+        m = -f & st
+        i += m & ~on_y
+        j += m & on_y
+        c += dc & -f
+        if record:
+            traj[it, 0], traj[it, 1], traj[it, 2] = i, j, d
+        d = max(d + 2 * np.int64(digits[np.uint64(2 * it + 1)] == 3) - 1, 0)
+        it += 1
+        if outcome == REACHED:
+            break
+    n += it
+    if outcome == RUNNING and n >= max_steps:
+        outcome = BUDGET
+    return 2 * it, i, j, n, d, outcome
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _block_walk(geo, fp, ip, digits, i, j, n, d, traj, bt):
+    return _block_steps(geo, fp, ip, digits, i, j, n, d, traj, bt, False)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _block_walk_recorded(geo, fp, ip, digits, i, j, n, d, traj, bt):
+    return _block_steps(geo, fp, ip, digits, i, j, n, d, traj, bt, True)
+
+
 @njit(cache=True, nogil=True)
-def walk_dynamic(geo, fp, ip, digits, state, keys, traj):
+def walk_dynamic(geo, fp, ip, digits, state, keys, traj, bt):
     """Advance the dynamic step plan (convention 7) over a chunk of digit pairs.
 
     Iteration k reads two digits: the first picks the direction and the robot moves by
     2^(M - d) lattice units; the second updates the depth d: 0, 1, 2 decrement it
     (double the step, never above s0: d stays >= 0), 3 increments it (halves the step).
+    With a block table ``bt`` (non-empty), the endpoint model and no visited set in the
+    kernel (``ip[4]`` = 0), the walk goes through the table; otherwise by direct tests.
     """
     i, j, n, d, count = state[0], state[1], state[2], state[3], state[6]
+    if bt[0].shape[0] > 0 and ip[2] == 0 and ip[4] == 0:
+        if ip[3]:
+            t, i, j, n, d, outcome = _block_walk_recorded(geo, fp, ip, digits, i, j, n, d, traj, bt)
+        else:
+            t, i, j, n, d, outcome = _block_walk(geo, fp, ip, digits, i, j, n, d, traj, bt)
+        state[0], state[1], state[2], state[3], state[5] = i, j, n, d, outcome
+        state[7] += t
+        return keys
     t = 0
     while True:
         t, i, j, n, d, count, outcome = _dynamic_steps(

@@ -45,6 +45,7 @@ class PlanarProblem(FigureRepr):
     family = "continuous"
     runner = "uniplan.planar.runner"
     _compiled: list = field(default_factory=list, init=False, repr=False, compare=False)
+    _tables: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.world, PlanarWorld):
@@ -72,6 +73,13 @@ class PlanarProblem(FigureRepr):
         if not self._compiled:
             self._compiled.append(compile_world(self.world))
         return self._compiled[0]
+
+    def kernel_table(self, key, build):
+        """``build()``, made once per ``key`` for this problem (the engine's lookup
+        tables: they depend on the problem and plan parameters, never change results)."""
+        if key not in self._tables:
+            self._tables[key] = build()
+        return self._tables[key]
 
     def in_goal(self, point: Point) -> bool:
         """True if the point is in X_G = B_r(x_G) ∩ int X."""

@@ -26,7 +26,7 @@ import numpy as np
 from uniplan.checks import check_max_steps
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
-from uniplan.planar import _kernels
+from uniplan.planar import _blocks, _kernels, blocks
 from uniplan.planar import _walks as K
 from uniplan.planar._distinct import DistinctPoints
 from uniplan.planar.plans import DynamicStepPlan, PlanarPlan
@@ -87,11 +87,29 @@ class _Setup:
             self.seg_first, self.seg_exp = plan.schedule(max_steps)
         self.geo = problem.compiled
         self.start_in_goal = problem.in_goal(problem.start)
+        self.blocks = None
+        if self.dynamic and tables and mode == 0:
+            most = min(blocks.MAX_BLOCKS, max(1 << 12, blocks.BLOCKS_PER_STEP * max_steps))
+            key = ("blocks", self.s0, self.depth, most)
+            self.blocks = problem.kernel_table(key, lambda: self._block_table(most))
+        if self.blocks is None:  # direct tests
+            empty = np.zeros(0, dtype=np.int64)
+            self.blocks = (empty.astype(np.uint64), empty, empty, np.zeros((4, 2), np.int64))
+
+    def _block_table(self, most: int):
+        """``bt`` of the dynamic plan's block table (None: no layout fits, direct tests)."""
+        lb = _blocks.lattice_bounds(self.fp, self.geo.gp)
+        geom = blocks.block_geometry(lb, self.depth, most)
+        if geom is None:
+            return None
+        margin = _blocks.table_margin(self.geo, self.fp)
+        tab = _blocks.classify_blocks(self.geo, self.fp, geom, margin)
+        return tab, blocks.step_table(geom, self.depth, 2), lb, geom
 
 
 def _advance(setup: _Setup, ip: np.ndarray, digits: np.ndarray, state, keys, traj):
     if setup.dynamic:
-        return K.walk_dynamic(setup.geo, setup.fp, ip, digits, state, keys, traj)
+        return K.walk_dynamic(setup.geo, setup.fp, ip, digits, state, keys, traj, setup.blocks)
     return K.walk_schedule(
         setup.geo, setup.fp, ip, digits, setup.seg_first, setup.seg_exp, state, keys, traj
     )

@@ -19,7 +19,7 @@ branch: its outcome f in {0, 1} masks the position update; only MIXED blocks and
 finer than a block take a branch.
 
 Table: 2 bits per block in uint64 words, read only by the walks (one table serves all
-trials of a setup). ``bt`` = (tab, tbl, lb, geom): tbl int64[16 (j + 1)] holds, for
+trials of a setup). ``bt`` = (tab, tbl, lb, geom): tbl int64[4d (j + 1)] holds, for
 depth e <= j and digit a, the block index change and the lattice step (interleaved); lb
 int64[2d] the bounds (lo_k, hi_k); geom int64[4, d] = (sh, j, 0, ...), first block per
 axis, flat strides, blocks per axis. Blocks are s0 / 2^j wide, so a step of depth
@@ -33,13 +33,10 @@ import math
 import numpy as np
 from numba import njit
 
+from uniplan.planar.blocks import MAX_BLOCKS, BLOCKS_PER_STEP, block_geometry, step_table  # noqa: F401
 from uniplan.spatial._kernels import _box_meets, _in_goal, _point_free, _sign, _voxels_meet
 
 BLOCKED, FREE, MIXED = 0, 1, 2
-#: Blocks of the largest table (2 bits each: 1 MiB).
-MAX_BLOCKS = 1 << 22
-#: Blocks per step of budget: short runs get a small table (its classification is
-#: paid once per setup).
 BLOCKS_PER_STEP = 8
 _HIGH = np.int64(1) << 60
 
@@ -68,41 +65,6 @@ def lattice_bounds(fp, fs, box):
                 b = m
         out[2 * k + 1] = a
     return out
-
-
-def block_geometry(lb: np.ndarray, depth: int, max_blocks: int) -> np.ndarray | None:
-    """``geom`` of the finest blocks (j <= depth levels below s0) that fit max_blocks."""
-    lo, hi = lb[0::2], lb[1::2]
-    d = lo.shape[0]
-    best = None
-    for j in range(0, min(depth, 30) + 1):
-        sh = depth - j
-        first, last = lo >> sh, hi >> sh
-        cells = last - first + 1
-        if math.prod(int(c) for c in cells) > max_blocks:
-            break
-        stride = np.ones(d, dtype=np.int64)
-        for k in range(d - 2, -1, -1):
-            stride[k] = stride[k + 1] * cells[k + 1]
-        shift = np.zeros(d, dtype=np.int64)
-        shift[0], shift[1] = sh, j
-        best = np.stack([shift, first, stride]).astype(np.int64)
-        best_cells = cells
-    if best is None:
-        return None
-    return np.concatenate([best, best_cells[None, :]]).astype(np.int64)
-
-
-def step_table(geom: np.ndarray, depth: int, d: int) -> np.ndarray:
-    """``tbl``: per depth e <= j and digit a, the block index change and lattice step."""
-    j = int(geom[0, 1])
-    tbl = np.zeros(16 * (j + 1), dtype=np.int64)
-    for e in range(j + 1):
-        for a in range(2 * d):
-            sign = -1 if a == 0 else (1 if a == 1 or a % 2 == 0 else -1)
-            tbl[16 * e + 2 * a] = sign * (1 << (j - e)) * int(geom[2, a >> 1])
-            tbl[16 * e + 2 * a + 1] = sign * (1 << (depth - e))
-    return tbl
 
 
 def table_margin(geo, fp) -> float:

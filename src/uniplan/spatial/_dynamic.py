@@ -85,6 +85,7 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
     depth_max, max_steps = ip[0], ip[1]
     sh, j = geom[0, 0], geom[0, 1]
     halve = 2 * d - 1
+    width = 4 * d
     c = np.int64(0)
     for k in range(d):
         c += ((pos[k] >> sh) - geom[1, k]) * geom[2, k]
@@ -95,7 +96,7 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
         a = digits[np.uint64(2 * it)]
         ax = np.uint64(a >> 1)
         if dep <= j:
-            row = np.uint64((dep << 4) + 2 * np.int64(a))
+            row = np.uint64(dep * width + 2 * np.int64(a))
             dc = tbl[row]
             st = tbl[row + np.uint64(1)]
         else:

@@ -77,6 +77,13 @@ class SpatialProblem:
             self._cache["geo"] = compile_world(self.world)
         return self._cache["geo"]
 
+    def kernel_table(self, key, build):
+        """``build()``, made once per ``key`` for this problem (the engine's lookup
+        tables: they depend on the problem and plan parameters, never change results)."""
+        if key not in self._cache:
+            self._cache[key] = build()
+        return self._cache[key]
+
     @property
     def planar(self):
         """The same problem as a :class:`uniplan.planar.PlanarProblem` (d = 2 only)."""

@@ -89,9 +89,7 @@ class _Setup:
         if self.dynamic and tables and mode == 0:
             most = min(_blocks.MAX_BLOCKS, max(1 << 12, _blocks.BLOCKS_PER_STEP * max_steps))
             key = ("blocks", self.s0, self.depth, most)
-            if key not in problem._cache:  # classified once per problem and step size
-                problem._cache[key] = self._block_table(most)
-            self.blocks = problem._cache[key]
+            self.blocks = problem.kernel_table(key, lambda: self._block_table(most))
         if self.blocks is None:  # direct tests
             empty = np.zeros(0, dtype=np.int64)
             self.blocks = (empty.astype(np.uint64), empty, empty, np.zeros((4, self.d), np.int64))

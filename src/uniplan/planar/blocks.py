@@ -1,0 +1,72 @@
+"""Layout of the block tables of the dynamic step plan (both continuous engines).
+
+The lattice points p of the box (x_I + p h strictly inside, p_k in [lo_k, hi_k]) are
+grouped into blocks of 2^sh lattice units per axis, sh = M - j: blocks s0 / 2^j wide, so
+that a move of depth e <= j (2^(M - e) lattice units) changes the block index by exactly
+2^(j - e). Each engine classifies the blocks against its own obstacles (private kernels
+``uniplan.planar._blocks`` and ``uniplan.spatial._blocks``); this module only lays them
+out. Digits map to directions as in convention 9: 0 -> -x, 1 -> +x, 2k -> +e_k,
+2k + 1 -> -e_k (in the plane 2 up, 3 down).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["BLOCKS_PER_STEP", "MAX_BLOCKS", "block_geometry", "step_table"]
+
+#: Blocks of the largest table (2 bits each: 1 MiB).
+MAX_BLOCKS = 1 << 22
+#: Blocks per step of budget: short runs get a small table (its classification is
+#: paid once per problem and step size).
+BLOCKS_PER_STEP = 8
+
+
+def block_geometry(lb: np.ndarray, depth: int, max_blocks: int) -> np.ndarray | None:
+    """The finest layout (j <= M) with at most ``max_blocks`` blocks, or None.
+
+    Parameters
+    ----------
+    lb : numpy.ndarray
+        int64[2d]: lo_1, hi_1, lo_2, hi_2, ... the lattice bounds of the box.
+    depth : int
+        M, the lattice depth (h = s0 2^-M).
+    max_blocks : int
+
+    Returns
+    -------
+    numpy.ndarray or None
+        int64[4, d]: (sh, j, 0, ...), first block per axis, flat strides, blocks per axis.
+    """
+    lo, hi = lb[0::2], lb[1::2]
+    d = lo.shape[0]
+    best = None
+    for j in range(min(depth, 30) + 1):
+        sh = depth - j
+        first, last = lo >> sh, hi >> sh
+        cells = last - first + 1
+        if math.prod(int(c) for c in cells) > max_blocks:
+            break
+        stride = np.ones(d, dtype=np.int64)
+        for k in range(d - 2, -1, -1):
+            stride[k] = stride[k + 1] * cells[k + 1]
+        shift = np.zeros(d, dtype=np.int64)
+        shift[0], shift[1] = sh, j
+        best = np.stack([shift, first, stride, cells]).astype(np.int64)
+    return best
+
+
+def step_table(geom: np.ndarray, depth: int, d: int) -> np.ndarray:
+    """int64[4d (j + 1)]: for depth e <= j and digit a, at 4d e + 2a the change of the
+    flat block index and at 4d e + 2a + 1 the lattice step of the move."""
+    j = int(geom[0, 1])
+    width = 4 * d
+    tbl = np.zeros(width * (j + 1), dtype=np.int64)
+    for e in range(j + 1):
+        for a in range(2 * d):
+            sign = -1 if a == 0 else (1 if a == 1 or a % 2 == 0 else -1)
+            tbl[width * e + 2 * a] = sign * (1 << (j - e)) * int(geom[2, a >> 1])
+            tbl[width * e + 2 * a + 1] = sign * (1 << (depth - e))
+    return tbl
