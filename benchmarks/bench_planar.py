@@ -105,13 +105,10 @@ def engine_rates(problem, steps: int, source) -> dict:
             out[key] = rate(
                 lambda p=plan, n=n, v=visited: run_planar(problem, p, n, count_visited=v), n
             )
-        if name != "dynamic":
-            out[f"{name} no tables"] = rate(
-                lambda p=plan: run_planar(
-                    problem, p, steps // 10, count_visited=False, tables=False
-                ),
-                steps // 10,
-            )
+        out[f"{name} no tables"] = rate(
+            lambda p=plan: run_planar(problem, p, steps // 10, count_visited=False, tables=False),
+            steps // 10,
+        )
     seg = PlanarProblem(
         problem.world, problem.start, problem.goal, problem.goal_radius, collision="segment"
     )

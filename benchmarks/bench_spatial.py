@@ -7,7 +7,9 @@ pre-drawn digits, so digit generation is not timed; best of 3; one thread. The r
 is a fixed-step walk in pure Python on the exact lattice testing ``SpatialWorld.is_free``.
 Every rate is printed twice: by the wall clock and by this process's CPU time (on a
 shared machine the CPU time is the steadier figure; both drift with load). The last
-lines give dynamic / scale-free in each world (the issue's goal: >= 0.5).
+lines give dynamic / scale-free in each world (the issue's goal: >= 0.5). The dynamic
+plan's block table is classified on the warm-up run and reused by the timed runs (as
+trials and studies reuse it); its classification time is printed apart.
 
 Run:  /work/venv/bin/python benchmarks/bench_spatial.py [--steps 20000000]
 """
@@ -22,6 +24,7 @@ import time
 import numpy as np
 
 from uniplan.planar import DynamicStepPlan, FixedStepPlan, ScaleFreePlan
+from uniplan.planar import run as planar_run
 from uniplan.spatial import run as spatial
 from uniplan.spatial.io import load_spatial_world
 
@@ -71,6 +74,19 @@ def rate(fn, steps: int, repeat: int = 3) -> tuple[float, float]:
     return steps / wall, steps / cpu
 
 
+def table_time(problem, plan, steps: int) -> tuple[float, float]:
+    """Seconds to classify the dynamic plan's block table afresh (paid once per problem
+    and step size, then shared by its runs and trials), and its blocks."""
+    if problem.d == 2:  # run_spatial runs the planar engine
+        setup = planar_run._Setup(problem.planar, plan, steps, False, False, True)
+    else:
+        setup = spatial._Setup(problem, plan, steps, False, False, True)
+    geom = setup.blocks[3]
+    t = time.perf_counter()
+    setup._block_table(int(np.prod(geom[3])))
+    return time.perf_counter() - t, float(np.prod(geom[3]))
+
+
 def rates(problem, steps: int, source) -> dict:
     plans = {
         "fixed": FixedStepPlan(source),
@@ -84,6 +100,7 @@ def rates(problem, steps: int, source) -> dict:
         out[name] = rate(
             lambda p=plan, n=n: spatial.run_spatial(problem, p, n, count_visited=False), n
         )
+    out["dynamic: block table"] = table_time(problem, plans["dynamic"], steps // 4)
     seg = problem.world.make_problem(
         problem.start, problem.goal, goal_radius=problem.goal_radius, collision="segment"
     )
@@ -118,11 +135,14 @@ def main() -> None:
         eng = rates(problem, args.steps, source)
         print(f"\n{label} ({spec}), M steps/s: wall clock | CPU time")
         print(f"  reference pure Python          {ref[0] / 1e6:9.4f} | {ref[1] / 1e6:9.4f}")
+        seconds, blocks = eng.pop("dynamic: block table")
         for key, (wall, cpu) in eng.items():
             print(
                 f"  engine {key:<22} {wall / 1e6:9.1f} | {cpu / 1e6:9.1f}"
                 f"   x{wall / ref[0]:,.0f} | x{cpu / ref[1]:,.0f} python"
             )
+        print(f"  dynamic plan's block table: {blocks:,.0f} blocks in {seconds * 1e3:.1f} ms "
+              "(once per problem and step size; not in the rates above)")  # fmt: skip
         ratios[label] = [eng["dynamic"][k] / eng["scale-free"][k] for k in (0, 1)]
     print("\ndynamic / scale-free (goal >= 0.5): wall | CPU")
     for label, (wall, cpu) in ratios.items():

@@ -182,7 +182,8 @@ def run_planar(
     count_visited : bool
         Count distinct positions (a hash set; costs some speed).
     tables : bool
-        Tabulate long segments of a schedule plan on their coset lattice (same results,
+        Tabulate long segments of a schedule plan on their coset lattice, and walk the
+        dynamic plan (endpoint model) through the problem's block table (same results,
         faster; ``False`` forces a direct collision test per step).
     """
     if not isinstance(plan, PlanarPlan):

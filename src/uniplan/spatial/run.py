@@ -223,7 +223,8 @@ def run_spatial(
     tables : bool
         Walk schedule plans through tables of their coset lattices (same results):
         filled lazily and kept across segments in the endpoint model, filled up front
-        for long segments in the segment model.
+        for long segments in the segment model; the dynamic plan (endpoint model)
+        through the problem's block table. ``False`` tests every step directly.
     engine : {"auto", "planar", "spatial"}
         In d = 2 "auto" runs the planar engine; "spatial" forces the d-dimensional
         kernels (they give the same results; used by the tests).
