@@ -238,7 +238,7 @@ def test_s0_too_small_for_lattice():
 
 @pytest.mark.parametrize("scale", [1, 1 << 40], ids=["small", "needs-shift"])
 def test_distinct_points_count_matches_a_set(scale, monkeypatch):
-    from uniplan.planar import _distinct
+    from uniplan.planar import distinct as _distinct
 
     monkeypatch.setattr(_distinct, "_MIN_BATCH", 64)  # many flushes
     rng = np.random.default_rng(3)
@@ -252,12 +252,30 @@ def test_distinct_points_count_matches_a_set(scale, monkeypatch):
 
 
 def test_distinct_points_unpackable_coordinates_use_the_exact_fallback():
-    from uniplan.planar._distinct import DistinctPoints
+    from uniplan.planar.distinct import DistinctPoints
 
     acc = DistinctPoints()
-    pts = np.array([[1, 0], [(1 << 49) + 1, 3], [1, 0], [-(1 << 49) + 1, 5]], dtype=np.int64)
-    acc.add(pts)
+    big = 1 << 49
+    pts = np.array([[1, 0], [big + 1, big + 3], [1, 0], [1 - big, 5 - big]], dtype=np.int64)
+    acc.add(pts)  # 51 + 51 bits of range: no single int64 key
     assert acc.count == 4  # (0, 0) and three distinct points
+
+
+@pytest.mark.parametrize("d", [3, 5])
+def test_distinct_points_in_d_dimensions_match_a_set(d, monkeypatch):
+    from uniplan.planar import distinct
+
+    monkeypatch.setattr(distinct, "_MIN_BATCH", 64)
+    rng = np.random.default_rng(d)
+    acc = distinct.DistinctPoints((0,) * d)
+    expected = {(0,) * d}
+    for scale in (1, 1 << 30, 1 << 45):  # packed, shifted, and past 63 bits in 5-D
+        for _ in range(10):
+            pts = rng.integers(-6, 6, size=(40, d)) * scale
+            pts = np.repeat(pts, rng.integers(1, 3, 40), axis=0)  # blocked moves repeat
+            acc.add(np.c_[pts, rng.integers(0, 9, pts.shape[0])])  # + a depth column
+            expected.update(map(tuple, pts.tolist()))
+        assert acc.count == len(expected)
 
 
 def test_visited_set_spreads_multiples_of_large_powers_of_two():

@@ -28,7 +28,7 @@ from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 from uniplan.planar import _blocks, _kernels, blocks
 from uniplan.planar import _walks as K
-from uniplan.planar._distinct import DistinctPoints
+from uniplan.planar.distinct import DistinctPoints
 from uniplan.planar.plans import DynamicStepPlan, PlanarPlan
 from uniplan.planar.problem import PlanarProblem
 from uniplan.planar.results import PlanarRunResult

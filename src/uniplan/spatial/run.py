@@ -23,6 +23,7 @@ from uniplan.checks import check_max_steps
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 from uniplan.planar import DynamicStepPlan, PlanarPlan, run_planar
+from uniplan.planar.distinct import DistinctPoints
 from uniplan.planar.run import LockedSource
 from uniplan.planar.run import trials_at as planar_trials_at
 from uniplan.spatial import _blocks, _dynamic, _lazy, _walks
@@ -126,32 +127,6 @@ def _advance(setup, ip, digits, state, pos, keys, traj, lt):
     )
 
 
-class _DistinctRows:
-    """Exact count of distinct lattice rows added batch by batch (sorting, no hash set)."""
-
-    def __init__(self, d: int) -> None:
-        self._rows = np.zeros((1, d), dtype=np.int64)
-        self._pending: list[np.ndarray] = []
-        self._n = 0
-
-    def add(self, rows: np.ndarray) -> None:
-        if rows.shape[0]:
-            self._pending.append(np.array(rows, dtype=np.int64))
-            self._n += rows.shape[0]
-            if self._n >= max(1 << 20, self._rows.shape[0]):
-                self._flush()
-
-    def _flush(self) -> None:
-        if self._pending:
-            self._rows = np.unique(np.concatenate([self._rows, *self._pending]), axis=0)
-            self._pending, self._n = [], 0
-
-    @property
-    def count(self) -> int:
-        self._flush()
-        return int(self._rows.shape[0])
-
-
 def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
     """Walk the plan chunk by chunk; returns the run state, position and trajectory chunks."""
     d = setup.d
@@ -162,7 +137,7 @@ def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
     ip = setup.ip
     distinct = None
     if setup.dynamic and setup.ip[4]:
-        distinct = _DistinctRows(d)
+        distinct = DistinctPoints((0,) * d)
         ip = setup.ip.copy()
         ip[3], ip[4] = 1, 0
     chunks: list[np.ndarray] = []
