@@ -18,6 +18,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from uniplan.planar import _distinct_kernels as _k
+
 __all__ = ["DistinctPoints"]
 
 _MIN_BATCH = 1 << 20
@@ -25,24 +27,13 @@ _MIN_BATCH = 1 << 20
 
 def _distinct_rows(points: np.ndarray) -> np.ndarray:
     """The distinct rows of an (n, d) int64 array (any order)."""
-    lo = points.min(axis=0)
-    rel = points - lo
-    bits = int(np.bitwise_or.reduce(rel.ravel()))
-    shift = (bits & -bits).bit_length() - 1 if bits else 0
-    rel >>= shift
-    widths = [int(v).bit_length() for v in rel.max(axis=0)]
-    if sum(widths) > 63:  # not packable into one key: the slower exact path
+    lo, shift, widths = _k.key_layout(points)
+    if int(widths.sum()) > 63:  # not packable into one key: the slower exact path
         return np.unique(points, axis=0)
-    offsets = np.cumsum([0, *widths[:0:-1]])[::-1]  # the last coordinate in the low bits
-    keys = np.zeros(rel.shape[0], dtype=np.int64)
-    for k, off in enumerate(offsets):
-        keys |= rel[:, k] << int(off)
-    keys = np.sort(keys)  # a vectorised sort: faster than np.unique
-    keys = keys[np.concatenate(([True], keys[1:] != keys[:-1]))]
-    out = np.empty((keys.size, points.shape[1]), dtype=np.int64)
-    for k, (off, width) in enumerate(zip(offsets, widths, strict=True)):
-        out[:, k] = (((keys >> int(off)) & ((1 << width) - 1)) << shift) + lo[k]
-    return out
+    offsets = np.zeros_like(widths)
+    offsets[:-1] = np.cumsum(widths[::-1])[::-1][1:]  # the last coordinate in the low bits
+    keys = np.sort(_k.pack(points, lo, shift, offsets))  # numpy's sort: faster than numba's
+    return _k.unpack_distinct(keys, lo, shift, offsets, widths)
 
 
 class DistinctPoints:
@@ -64,10 +55,8 @@ class DistinctPoints:
         """Add the rows of an (n, >= d) int64 array (its first d columns; copied)."""
         if points.shape[0] == 0:
             return
-        rows = points[:, : self._points.shape[1]]
-        moved = np.ones(rows.shape[0], dtype=bool)
-        moved[1:] = (rows[1:] != rows[:-1]).any(axis=1)
-        self._pending.append(np.array(rows[moved], dtype=np.int64))
+        rows = np.ascontiguousarray(points, dtype=np.int64)
+        self._pending.append(_k.drop_repeats(rows, self._points.shape[1]))
         self._n_pending += self._pending[-1].shape[0]
         if self._n_pending >= max(_MIN_BATCH, self._points.shape[0]):
             self._flush()
