@@ -112,3 +112,18 @@ def test_trials_through_the_table_equal_the_direct_trials():
     np.testing.assert_array_equal(fast.steps, slow.steps)
     np.testing.assert_array_equal(fast.visited, slow.visited)
     assert (fast.steps > 0).sum() > 5
+
+
+def test_unrecorded_walk_and_depth_limit_equal_the_direct_tests():
+    problem = random_world(8).make_problem()
+    rng = np.random.default_rng(2)
+    for digits in (rng.integers(0, 4, 200_002, dtype=np.uint8), np.tile([1, 3], 500)):
+        plan = DynamicStepPlan(ArraySource(digits))
+        a, b = (
+            run_planar(problem, plan, 100_000, count_visited=False, tables=t)
+            for t in (True, False)
+        )
+        assert (a.outcome, a.steps_taken, a.final_position) == (
+            b.outcome, b.steps_taken, b.final_position,
+        )  # fmt: skip
+    assert a.outcome.name == "DEPTH_LIMIT"

@@ -161,3 +161,24 @@ def test_trials_through_the_table_equal_the_direct_trials():
     np.testing.assert_array_equal(fast.steps, slow.steps)
     np.testing.assert_array_equal(fast.visited, slow.visited)
     assert (fast.steps > 0).sum() > 5
+
+
+def test_unrecorded_walk_depth_limit_and_obstacles_outside_the_box():
+    """The walk without trajectory nor visited set, the depth limit inside the table's
+    walk, and a ball wholly outside the box (it marks no block)."""
+    world = SpatialWorld(
+        (0, 0, 0, 1, 1, 1), balls=((2.0, 2.0, 2.0, 0.1), (0.5, 0.5, 0.5, 0.2)),
+        start=(0.1, 0.1, 0.1), goal=(0.9, 0.9, 0.9), goal_radius=1e-9,
+    )  # fmt: skip
+    problem = world.make_problem()
+    rng = np.random.default_rng(1)
+    for digits in (rng.integers(0, 6, 200_002, dtype=np.uint8), np.tile([1, 5], 500)):
+        plan = DynamicStepPlan(ArraySource(digits, 6))
+        a, b = (
+            spatial.run_spatial(problem, plan, 100_000, count_visited=False, tables=t)
+            for t in (True, False)
+        )
+        assert (a.outcome, a.steps_taken, a.final_position) == (
+            b.outcome, b.steps_taken, b.final_position,
+        )  # fmt: skip
+    assert a.outcome.name == "DEPTH_LIMIT"
