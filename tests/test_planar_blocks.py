@@ -6,8 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uniplan.planar import DynamicStepPlan, PlanarWorld, run_planar
-from uniplan.planar import _blocks
+from uniplan.planar import DynamicStepPlan, PlanarWorld, _blocks, run_planar
 from uniplan.planar import run as planar
 from uniplan.planar._kernels import free_points
 
@@ -55,7 +54,7 @@ def test_free_and_blocked_classes_agree_with_the_point_test(seed):
     assert tab.size > 0
     rng = np.random.default_rng(seed)
     pts = [rng.uniform((0, 0), (2, 1), (20000, 2))]
-    for cx, cy, r in world.discs + ((*world.goal, world.goal_radius),):
+    for cx, cy, r in (*world.discs, (*world.goal, world.goal_radius)):
         t = rng.uniform(0, 2 * np.pi, 3000)
         scale = rng.choice([1e-3, 1e-9, 1e-12, 0.0], 3000) * rng.uniform(-1, 1, 3000)
         pts.append(np.c_[cx + r * (1 + scale) * np.cos(t), cy + r * (1 + scale) * np.sin(t)])
@@ -120,8 +119,7 @@ def test_unrecorded_walk_and_depth_limit_equal_the_direct_tests():
     for digits in (rng.integers(0, 4, 200_002, dtype=np.uint8), np.tile([1, 3], 500)):
         plan = DynamicStepPlan(ArraySource(digits))
         a, b = (
-            run_planar(problem, plan, 100_000, count_visited=False, tables=t)
-            for t in (True, False)
+            run_planar(problem, plan, 100_000, count_visited=False, tables=t) for t in (True, False)
         )
         assert (a.outcome, a.steps_taken, a.final_position) == (
             b.outcome, b.steps_taken, b.final_position,

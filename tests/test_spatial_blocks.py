@@ -6,9 +6,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uniplan.planar import DynamicStepPlan
-from uniplan.spatial import SpatialWorld, VoxelGrid
-from uniplan.spatial import _blocks
+from uniplan.planar import DynamicStepPlan, blocks
+from uniplan.spatial import SpatialWorld, VoxelGrid, _blocks
 from uniplan.spatial import run as spatial
 from uniplan.spatial._kernels import free_points
 
@@ -68,7 +67,9 @@ def classes_at(bt, points_p):
     return out
 
 
-@pytest.mark.parametrize(("d", "seed", "voxels"), [(2, 1, False), (3, 2, True), (3, 3, False), (4, 4, False)])
+@pytest.mark.parametrize(
+    ("d", "seed", "voxels"), [(2, 1, False), (3, 2, True), (3, 3, False), (4, 4, False)]
+)
 def test_free_and_blocked_classes_agree_with_the_point_test(d, seed, voxels):
     world = random_world(d, seed, voxels=voxels)
     problem = world.make_problem()
@@ -89,7 +90,9 @@ def test_free_and_blocked_classes_agree_with_the_point_test(d, seed, voxels):
         near.append(q)
     v = rng.normal(size=(3000, d))
     v /= np.linalg.norm(v, axis=1)[:, None]
-    near.append(np.asarray(world.goal) + v * world.goal_radius * (1 + rng.uniform(-1e-3, 1e-3, (3000, 1))))
+    near.append(
+        np.asarray(world.goal) + v * world.goal_radius * (1 + rng.uniform(-1e-3, 1e-3, (3000, 1)))
+    )
     near.append(rng.uniform(world.lo, world.hi, (20000, d)))
     xs = np.concatenate(near)
     p = np.round((xs - setup.fp[0]) / setup.h).astype(np.int64)
@@ -116,16 +119,19 @@ def test_lattice_bounds_are_the_first_and_last_points_strictly_inside():
 
 def test_block_layout_respects_its_size_and_covers_the_box():
     lb = np.array([-5, 1000, -(2**40), 2**41], dtype=np.int64)
-    geom = _blocks.block_geometry(lb, 45, 1 << 12)
+    geom = blocks.block_geometry(lb, 45, 1 << 12)
     sh, j = geom[0, 0], geom[0, 1]
     assert sh == 45 - j and np.prod(geom[3]) <= 1 << 12
     assert np.all(geom[1] == lb[0::2] >> sh)
     assert np.all(geom[1] + geom[3] - 1 == lb[1::2] >> sh)
-    finer = _blocks.block_geometry(lb, 45, 1 << 20)
+    finer = blocks.block_geometry(lb, 45, 1 << 20)
     assert finer[0, 1] > j
 
 
-@pytest.mark.parametrize(("d", "seed", "voxels"), [(2, 6, False), (3, 7, True), (3, 8, False), (4, 9, False), (5, 11, False)])
+@pytest.mark.parametrize(
+    ("d", "seed", "voxels"),
+    [(2, 6, False), (3, 7, True), (3, 8, False), (4, 9, False), (5, 11, False)],
+)
 @pytest.mark.parametrize("budget", [50_000, 3_000_000])
 def test_walk_through_the_table_equals_the_direct_tests(d, seed, voxels, budget):
     world = random_world(d, seed, voxels=voxels)

@@ -22,8 +22,6 @@ import math
 import numpy as np
 from numba import njit
 
-from uniplan.planar._kernels import _point_free
-
 BLOCKED, FREE, MIXED = 0, 1, 2
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3  # the outcome codes of planar._walks
 _HIGH = np.int64(1) << 60

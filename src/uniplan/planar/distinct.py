@@ -68,5 +68,6 @@ class DistinctPoints:
 
     @property
     def count(self) -> int:
+        """The number of distinct points added so far (the first one included)."""
         self._flush()
         return int(self._points.shape[0])

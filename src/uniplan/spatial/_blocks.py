@@ -33,11 +33,9 @@ import math
 import numpy as np
 from numba import njit
 
-from uniplan.planar.blocks import MAX_BLOCKS, BLOCKS_PER_STEP, block_geometry, step_table  # noqa: F401
-from uniplan.spatial._kernels import _box_meets, _in_goal, _point_free, _sign, _voxels_meet
+from uniplan.spatial._kernels import _box_meets, _in_goal, _point_free, _voxels_meet
 
 BLOCKED, FREE, MIXED = 0, 1, 2
-BLOCKS_PER_STEP = 8
 _HIGH = np.int64(1) << 60
 
 
@@ -195,7 +193,7 @@ def _set(tab, block, value):
 def classify_blocks(geo, fp, fs, geom, margin):
     """The table of ``geom``: every block FREE, then marked by every ball, box, full
     broadphase cell and blocked voxel, and by the goal ball."""
-    box, grid, dims, _cs, _ci, cf, balls, boxes, vox, vgeo, vdims = geo
+    _box, grid, dims, _cs, _ci, cf, balls, boxes, vox, vgeo, vdims = geo
     d = fp.shape[1]
     blocks = np.int64(1)
     for k in range(d):

@@ -79,7 +79,7 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
     trace of it. Array indices are uint64 (known >= 0): numba then skips its
     negative-index fix-up.
     """
-    x, _xc, lo, hi, isc, _ = work
+    x, _xc, _lo, _hi, isc, _ = work
     tab, tbl, lb, geom = bt
     d = pos.shape[0]
     depth_max, max_steps = ip[0], ip[1]
@@ -109,7 +109,13 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
         two = np.uint64(2) * ax
         inside = ~(((npa - lb[two]) | (lb[two + np.uint64(1)] - npa)) >> 63)  # -1 or 0
         block = np.uint64(c + (dc & inside))
-        f = np.int64((tab[block >> np.uint64(5)] >> ((block & np.uint64(31)) << np.uint64(1))) & np.uint64(3)) & inside
+        f = (
+            np.int64(
+                (tab[block >> np.uint64(5)] >> ((block & np.uint64(31)) << np.uint64(1)))
+                & np.uint64(3)
+            )
+            & inside
+        )
         if f >= 2:
             f = _resolve(geo, fp, fs, pos, ax, npa, x, isc)
             if f == 2:

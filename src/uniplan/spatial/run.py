@@ -22,7 +22,7 @@ import numpy as np
 from uniplan.checks import check_max_steps
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
-from uniplan.planar import DynamicStepPlan, PlanarPlan, run_planar
+from uniplan.planar import DynamicStepPlan, PlanarPlan, blocks, run_planar
 from uniplan.planar.distinct import DistinctPoints
 from uniplan.planar.run import LockedSource
 from uniplan.planar.run import trials_at as planar_trials_at
@@ -88,7 +88,7 @@ class _Setup:
         )  # fmt: skip
         self.blocks = None
         if self.dynamic and tables and mode == 0:
-            most = min(_blocks.MAX_BLOCKS, max(1 << 12, _blocks.BLOCKS_PER_STEP * max_steps))
+            most = min(blocks.MAX_BLOCKS, max(1 << 12, blocks.BLOCKS_PER_STEP * max_steps))
             key = ("blocks", self.s0, self.depth, most)
             self.blocks = problem.kernel_table(key, lambda: self._block_table(most))
         if self.blocks is None:  # direct tests
@@ -98,12 +98,12 @@ class _Setup:
     def _block_table(self, most: int):
         """``bt`` of the dynamic plan's block table (None: no layout fits, direct tests)."""
         lb = _blocks.lattice_bounds(self.fp, self.fs, self.geo.box)
-        geom = _blocks.block_geometry(lb, self.depth, most)
+        geom = blocks.block_geometry(lb, self.depth, most)
         if geom is None:
             return None
         margin = _blocks.table_margin(self.geo, self.fp)
         tab = _blocks.classify_blocks(self.geo, self.fp, self.fs, geom, margin)
-        return tab, _blocks.step_table(geom, self.depth, self.d), lb, geom
+        return tab, blocks.step_table(geom, self.depth, self.d), lb, geom
 
 
 def _advance(setup, ip, digits, state, pos, keys, traj, lt):
