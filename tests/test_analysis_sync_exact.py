@@ -7,7 +7,7 @@ import pytest
 
 import naive_sync
 from naive_theory import is_synchronizing, random_grid, shortest_sync_length
-from uniplan.analysis import _sync_kernels
+from uniplan.analysis import _sync_kernels, sync_exact
 from uniplan.analysis.sync import _subset_word, synchronizing_word
 from uniplan.analysis.sync_exact import pack, shortest_sync_word
 from uniplan.loading import load_world
@@ -86,6 +86,11 @@ def test_image_and_preimage_kernels_match_the_reference(seed):
     assert got == naive_sync.preimages(table, sets)
 
 
+def _contain(small, big, want, same):
+    everything = np.full(small.shape[0], big.shape[0], dtype=np.int64)
+    return _sync_kernels.containment(small, big, want, same, everything)
+
+
 @pytest.mark.parametrize("seed", range(12))
 def test_containment_kernel_matches_the_reference(seed):
     rng = np.random.default_rng(50 + seed)
@@ -95,18 +100,63 @@ def test_containment_kernel_matches_the_reference(seed):
     ps, pb = pack(small), pack(big)
     fs, bs = naive_sync.to_sets(ps, n), naive_sync.to_sets(pb, n)
     pairs = naive_sync.contained_pairs(fs, bs)
-    i, j = _sync_kernels.containment(ps, pb, 0, False)
+    i, j = _contain(ps, pb, 0, False)
     assert ((i, j) in pairs) if pairs else (i, j) == (-1, -1)
-    assert _sync_kernels.containment(ps, pb, 1, False).tolist() == [
+    assert _contain(ps, pb, 1, False).tolist() == [
         int(any((a, b) in pairs for b in range(len(bs)))) for a in range(len(fs))
     ]
-    assert _sync_kernels.containment(ps, pb, 2, False).tolist() == [
+    assert _contain(ps, pb, 2, False).tolist() == [
         int(any((a, b) in pairs for a in range(len(fs)))) for b in range(len(bs))
     ]
     rows = np.unique(np.concatenate([ps, pb]), axis=0)  # one level of distinct sets
     sets = naive_sync.to_sets(rows, n)
     inside = [int(any(s < t for t in sets)) for s in sets]
-    assert _sync_kernels.containment(rows, rows, 1, True).tolist() == inside
+    assert _contain(rows, rows, 1, True).tolist() == inside
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_containment_kernel_on_levels_of_thousands_of_rows(seed):
+    # > 4096 rows: several words of the block index; reference: numpy broadcasting
+    rng = np.random.default_rng(70 + seed)
+    n = int(rng.integers(60, 200))
+    big = pack(_random_rows(rng, int(rng.integers(4097, 6000)), n, 0.85))
+    small = pack(_random_rows(rng, 120, n, 0.03))
+    small[:3] = big[rng.integers(0, big.shape[0], 3)] & small[:3]  # some sure hits
+    small[5] = 0  # the empty set is inside every row
+    inside = np.all((small[:, None, :] & ~big[None, :, :]) == 0, axis=2)
+    assert _contain(small, big, 1, False).tolist() == inside.any(1).tolist()
+    assert _contain(small, big, 2, False).tolist() == inside.any(0).tolist()
+    i, j = _contain(small, big, 0, False)
+    assert inside[i, j] and not inside[:i].any()
+    rows = np.unique(big, axis=0)
+    strict = np.all((rows[:, None, :] & ~rows[None, :, :]) == 0, axis=2)
+    np.fill_diagonal(strict, False)
+    assert _contain(rows, rows, 1, True).tolist() == strict.any(1).tolist()
+    assert _contain(small, big[:0], 1, False).tolist() == [0] * 120
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_containment_kernel_scans_only_the_first_limit_rows(seed):
+    rng = np.random.default_rng(90 + seed)
+    n = int(rng.integers(30, 150))
+    big = pack(_random_rows(rng, int(rng.integers(1, 5000)), n, rng.uniform(0.3, 0.9)))
+    big = big[np.argsort(-_sync_kernels.popcounts(big), kind="stable")]
+    small = pack(_random_rows(rng, 80, n, rng.uniform(0.02, 0.3)))
+    limit = rng.integers(-2, big.shape[0] + 3, small.shape[0]).astype(np.int64)
+    inside = np.all((small[:, None, :] & ~big[None, :, :]) == 0, axis=2)
+    inside &= np.arange(big.shape[0])[None, :] < limit[:, None]
+    got = _sync_kernels.containment(small, big, 1, False, limit)
+    assert got.tolist() == inside.any(1).tolist()
+    assert _sync_kernels.containment(small, big, 2, False, limit).tolist() == (
+        inside.any(0).tolist()
+    )
+    i, j = _sync_kernels.containment(small, big, 0, False, limit)
+    assert (inside[i, j] and not inside[:i].any()) if inside.any() else (i, j) == (-1, -1)
+    sizes = np.unpackbits(big.view(np.uint8), axis=1).sum(1)
+    assert _sync_kernels.popcounts(big).tolist() == sizes.tolist()
+    lim = sync_exact._limits(small, big)  # rows no smaller: the only candidates
+    full = np.all((small[:, None, :] & ~big[None, :, :]) == 0, axis=2).any(1)
+    assert _sync_kernels.containment(small, big, 1, False, lim).tolist() == full.tolist()
 
 
 # --- whole searches: obstacle grids, pruning on and off --------------------------------

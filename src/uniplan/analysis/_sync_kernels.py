@@ -74,17 +74,23 @@ def _members(sets, i, n, order, buf):
 
 
 @njit(cache=True)
-def containment(small, big, want, same):
-    """Subset queries small[i] <= big[j] through the column index of ``big``.
+def summary(cols):
+    """The block index of a column index: bit b of ``sb[x, s]`` is set when block
+    ``s * 64 + b`` of column x (64 rows) holds some row containing x."""
+    n, nblk = cols.shape
+    sb = np.zeros((n, max(1, (nblk + 63) >> 6)), dtype=np.uint64)
+    one = np.uint64(1)
+    for x in range(n):
+        for blk in range(nblk):
+            if cols[x, blk]:
+                sb[x, blk >> 6] |= one << np.uint64(blk & 63)
+    return sb
 
-    ``want`` 0: the first pair (i, j) as ``[i, j]`` ([-1, -1] if none); 1: per row of
-    ``small``, whether it is contained in some row of ``big``; 2: per row of ``big``,
-    whether it contains some row of ``small``. ``same``: small and big are one array of
-    distinct rows and a row is never its own witness.
-    """
-    n = small.shape[1] * 64
-    nbig = big.shape[0]
-    cols = columns(big, n)
+
+@njit(cache=True)
+def _rarity(cols):
+    """The states ordered by how few rows contain them (rarest first)."""
+    n = cols.shape[0]
     count = np.zeros(n, dtype=np.int64)
     for x in range(n):
         for c in range(cols.shape[1]):
@@ -92,38 +98,92 @@ def containment(small, big, want, same):
             while v:
                 v &= v - np.uint64(1)
                 count[x] += 1
-    order = np.argsort(count)
+    return np.argsort(count)
+
+
+@njit(cache=True)
+def popcounts(sets):
+    """|S_i| for every row."""
+    out = np.zeros(sets.shape[0], dtype=np.int64)
+    for i in range(sets.shape[0]):
+        for c in range(sets.shape[1]):
+            v = sets[i, c]
+            while v:
+                v &= v - np.uint64(1)
+                out[i] += 1
+    return out
+
+
+@njit(cache=True)
+def containment(small, big, want, same, limit):
+    """Subset queries small[i] <= big[j] for j < limit[i], through the column index of
+    ``big``.
+
+    ``want`` 0: the first pair (i, j) as ``[i, j]`` ([-1, -1] if none); 1: per row of
+    ``small``, whether it is contained in some row of ``big``; 2: per row of ``big``,
+    whether it contains some row of ``small``. ``same``: small and big are one array of
+    distinct rows and a row is never its own witness. ``limit``: with ``big`` sorted by
+    size, largest first, the rows no smaller than small[i] (the only candidates), else
+    ``big.shape[0]``. Per row of ``small`` the block index (:func:`summary`) is ANDed
+    first, 4096 rows a word, so that only the blocks holding a row with all of its
+    states are scanned word by word.
+    """
+    n = small.shape[1] * 64
+    cols = columns(big, n)
+    sb = summary(cols)
+    order = _rarity(cols)
     buf = np.empty(n, dtype=np.int64)
-    size = nbig if want == 2 else small.shape[0]
-    if want == 0:
-        size = 2
+    size = 2 if want == 0 else (big.shape[0] if want == 2 else small.shape[0])
     out = np.zeros(size, dtype=np.int64)
     if want == 0:
         out[:] = -1
-    last = np.uint64(0xFFFFFFFFFFFFFFFF)
-    if nbig & 63:
-        last = (np.uint64(1) << np.uint64(nbig & 63)) - np.uint64(1)
-    nblk = cols.shape[1]
+    if big.shape[0] == 0:
+        return out
+    full = np.uint64(0xFFFFFFFFFFFFFFFF)
+    one = np.uint64(1)
+    nbig = big.shape[0]
+    # (an empty row of small ANDs nothing: the masks keep it to the candidate rows)
     for i in range(small.shape[0]):
+        lim = min(limit[i], nbig)
+        if lim <= 0:
+            continue
         m = _members(small, i, n, order, buf)
-        for blk in range(nblk):
-            acc = last if blk == nblk - 1 else np.uint64(0xFFFFFFFFFFFFFFFF)
-            if same and blk == i >> 6:
-                acc &= ~(np.uint64(1) << np.uint64(i & 63))
+        done = False
+        nb = (lim + 63) >> 6  # blocks of candidate rows
+        lim_row = full if lim & 63 == 0 else (one << np.uint64(lim & 63)) - one
+        lim_blk = full if nb & 63 == 0 else (one << np.uint64(nb & 63)) - one
+        for s in range((nb + 63) >> 6):
+            cand = lim_blk if s == (nb - 1) >> 6 else full
             for t in range(m):
-                acc &= cols[buf[t], blk]
-                if acc == 0:
+                cand &= sb[buf[t], s]
+                if cand == 0:
                     break
-            if acc == 0:
-                continue
-            if want == 1:
-                out[i] = 1
+            while cand:
+                b = 0
+                while not (cand >> np.uint64(b)) & one:
+                    b += 1
+                cand &= ~(one << np.uint64(b))
+                blk = s * 64 + b
+                acc = lim_row if blk == nb - 1 else full
+                if same and blk == i >> 6:
+                    acc &= ~(one << np.uint64(i & 63))
+                for t in range(m):
+                    acc &= cols[buf[t], blk]
+                    if acc == 0:
+                        break
+                if acc == 0:
+                    continue
+                if want == 1:
+                    out[i] = 1
+                    done = True
+                    break
+                for r in range(64):
+                    if (acc >> np.uint64(r)) & one:
+                        if want == 0:
+                            out[0] = i
+                            out[1] = blk * 64 + r
+                            return out
+                        out[blk * 64 + r] = 1
+            if done:
                 break
-            for r in range(64):
-                if (acc >> np.uint64(r)) & np.uint64(1):
-                    if want == 0:
-                        out[0] = i
-                        out[1] = blk * 64 + r
-                        return out
-                    out[blk * 64 + r] = 1
     return out

@@ -71,8 +71,10 @@ class _Side:
                 self.seen.add(kb)
                 keep.append(i)
         idx = np.asarray(keep, dtype=np.int64)
+        if not self.superset and idx.size:  # largest first: see containment's limit
+            idx = idx[np.argsort(-_kernels.popcounts(sets[idx]), kind="stable")]
         if idx.size and self.prune:
-            idx = idx[~_dominated(sets[idx], self._kept(), self.superset)]
+            idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept(), self.superset)]
         if idx.size == 0:
             self.exhausted = True
             return False
@@ -111,12 +113,21 @@ def _dominated(new: np.ndarray, kept: np.ndarray, superset: bool) -> np.ndarray:
     """Rows of ``new`` (distinct) with a subset (``superset``) or a superset among
     ``kept`` or the other rows of ``new``."""
     if superset:
-        out = _kernels.containment(kept, new, 2, False) if kept.shape[0] else 0
-        out = out | _kernels.containment(new, new, 2, True)
-    else:
-        out = _kernels.containment(new, kept, 1, False) if kept.shape[0] else 0
-        out = out | _kernels.containment(new, new, 1, True)
+        everything = np.full(max(new.shape[0], kept.shape[0]), new.shape[0], dtype=np.int64)
+        out = _kernels.containment(kept, new, 2, False, everything)
+        out = out | _kernels.containment(new, new, 2, True, everything)
+    else:  # both sorted by size, largest first
+        out = _kernels.containment(new, kept, 1, False, _limits(new, kept))
+        out = out | _kernels.containment(new, new, 1, True, _limits(new, new))
     return out.astype(bool)
+
+
+def _limits(small: np.ndarray, big: np.ndarray) -> np.ndarray:
+    """Per row of ``small``, how many rows of ``big`` (sorted by size, largest first)
+    are no smaller: only those can contain it."""
+    return np.searchsorted(
+        -_kernels.popcounts(big), -_kernels.popcounts(small), side="right"
+    ).astype(np.int64)
 
 
 def pack(rows: np.ndarray) -> np.ndarray:
@@ -183,7 +194,8 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
                 f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
                 "use --method greedy or chase"
             )
-        i, j = _kernels.containment(fwd.levels[-1], bwd.levels[-1], 0, False)
+        small, big = fwd.levels[-1], bwd.levels[-1]
+        i, j = _kernels.containment(small, big, 0, False, _limits(small, big))
         if i >= 0:
             word = fwd.trace(i) + bwd.trace(j)[::-1]
             return np.asarray(word, dtype=np.uint8)
