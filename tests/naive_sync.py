@@ -193,3 +193,33 @@ def old_shortest_sync_word(table: np.ndarray) -> np.ndarray | None:
             word = fwd.trace(i) + bwd.trace(j)[::-1]
             return np.asarray(word, dtype=np.uint8)
     return None
+
+
+# --- the lower bound of the pruned search
+
+
+def pair_distances(table) -> dict[tuple[int, int], int]:
+    """(x, y) -> length of a shortest word merging x and y, by BFS from each pair."""
+    n, k = table.shape
+    out = {}
+    for x in range(n):
+        for y in range(n):
+            seen, level, d = {(x, y)}, [(x, y)], 0
+            while level and not any(p == q for p, q in level):
+                nxt = []
+                for p, q in level:
+                    for a in range(k):
+                        pq = (int(table[p, a]), int(table[q, a]))
+                        if pq not in seen:
+                            seen.add(pq)
+                            nxt.append(pq)
+                level, d = nxt, d + 1
+            if level:
+                out[(x, y)] = d
+    return out
+
+
+def pair_bound(s: frozenset, dist: dict, cap: int) -> int:
+    """min(cap, max over pairs of s of the merging distance; a never-merging pair: cap)."""
+    pairs = [(x, y) for x in s for y in s if x < y]
+    return min(cap, max([dist.get(p, cap) for p in pairs], default=0))

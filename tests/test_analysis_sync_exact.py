@@ -199,3 +199,24 @@ def test_random_binary_automata_of_150_and_200_states():
         assert word is not None and is_synchronizing(table, word)
         if want is not None:
             assert word.size == want  # measured by the previous (float32) search too
+
+
+# --- the lower bound: pair distances ------------------------------------------------
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_pair_distance_and_bound_kernels_match_the_reference(seed):
+    rng = np.random.default_rng(400 + seed)
+    n, k = int(rng.integers(1, 14)), int(rng.integers(1, 4))
+    table = rng.integers(0, n, size=(n, k)).astype(np.int64)
+    if seed % 3 == 0:
+        table = random_grid(5, 4, 0.2, seed).table.astype(np.int64)
+        n = table.shape[0]
+    ref = naive_sync.pair_distances(table)
+    got = _sync_kernels.pair_distances(table)
+    assert {(x, y): int(got[x, y]) for x in range(n) for y in range(n) if got[x, y] >= 0} == ref
+    rows = _random_rows(rng, 30, n, 0.5)
+    cap = rng.integers(0, 12, 30).astype(np.int64)
+    sets = naive_sync.to_sets(pack(rows), n)
+    want = [naive_sync.pair_bound(s, ref, int(c)) for s, c in zip(sets, cap, strict=True)]
+    assert _sync_kernels.pair_bounds(pack(rows), got, cap).tolist() == want

@@ -187,3 +187,74 @@ def containment(small, big, want, same, limit):
             if done:
                 break
     return out
+
+
+@njit(cache=True)
+def pair_distances(table):
+    """d2[x, y]: the length of a shortest word merging x and y (-1: none), by one
+    backward breadth-first search over the n^2 ordered pairs from the diagonal."""
+    n, k = table.shape
+    start = np.zeros((k, n + 1), dtype=np.int64)  # CSR of the preimages x of p under a
+    for a in range(k):
+        for x in range(n):
+            start[a, table[x, a] + 1] += 1
+        for p in range(n):
+            start[a, p + 1] += start[a, p]
+    pre = np.zeros((k, n), dtype=np.int64)
+    fill = start[:, :n].copy()
+    for a in range(k):
+        for x in range(n):
+            p = table[x, a]
+            pre[a, fill[a, p]] = x
+            fill[a, p] += 1
+    dist = np.full((n, n), -1, dtype=np.int64)
+    queue = np.empty(n * n, dtype=np.int64)
+    tail = 0
+    for p in range(n):
+        dist[p, p] = 0
+        queue[tail] = p * n + p
+        tail += 1
+    head = 0
+    while head < tail:
+        p, q = divmod(queue[head], n)
+        head += 1
+        for a in range(k):
+            for i in range(start[a, p], start[a, p + 1]):
+                x = pre[a, i]
+                for j in range(start[a, q], start[a, q + 1]):
+                    y = pre[a, j]
+                    if dist[x, y] < 0:
+                        dist[x, y] = dist[p, q] + 1
+                        queue[tail] = x * n + y
+                        tail += 1
+    return dist
+
+
+@njit(cache=True)
+def pair_bounds(sets, d2, cap):
+    """Per row S_i, min(cap[i], max over pairs {x, y} of S_i of d2[x, y]): a lower bound
+    on the length of any word synchronizing S_i (the scan stops once cap[i] is reached;
+    a pair that never merges counts as cap[i])."""
+    count = sets.shape[0]
+    n = d2.shape[0]
+    out = np.zeros(count, dtype=np.int64)
+    buf = np.empty(n, dtype=np.int64)
+    one = np.uint64(1)
+    for i in range(count):
+        m = 0
+        for x in range(n):
+            if (sets[i, x >> 6] >> np.uint64(x & 63)) & one:
+                buf[m] = x
+                m += 1
+        best = 0
+        for s in range(m):
+            row = d2[buf[s]]
+            for t in range(s + 1, m):
+                v = row[buf[t]]
+                if v < 0 or v > best:
+                    best = cap[i] if v < 0 else v
+            if best >= cap[i]:
+                best = cap[i]
+                break
+        out[i] = best
+    return out

@@ -27,6 +27,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from uniplan.analysis import _sync_bounds as _bounds
 from uniplan.analysis import _sync_kernels as _kernels
 from uniplan.errors import InputError
 
@@ -59,9 +60,17 @@ class _Side:
     total: int = 0
     exhausted: bool = False
 
-    def add(self, sets: np.ndarray, parents: np.ndarray, actions: np.ndarray) -> bool:
-        """Append the sets not seen before (and not dominated) as the next level; False
-        (and exhausted) when none is new: this side has no deeper level, ever."""
+    def add(
+        self,
+        sets: np.ndarray,
+        parents: np.ndarray,
+        actions: np.ndarray,
+        d2: np.ndarray | None = None,
+        cap: int | None = None,
+    ) -> bool:
+        """Append the sets not seen before (and not dominated, and with a pair bound
+        below ``cap`` when given) as the next level; False (and exhausted) when none is
+        left: this side has no deeper level, ever."""
         _, first = np.unique(sets, axis=0, return_index=True)
         first.sort()  # keep the BFS order (and so the first word found) deterministic
         keep = []
@@ -71,6 +80,9 @@ class _Side:
                 self.seen.add(kb)
                 keep.append(i)
         idx = np.asarray(keep, dtype=np.int64)
+        if cap is not None and idx.size:
+            caps = np.full(idx.size, cap, dtype=np.int64)
+            idx = idx[_kernels.pair_bounds(np.ascontiguousarray(sets[idx]), d2, caps) < cap]
         if not self.superset and idx.size:  # largest first: see containment's limit
             idx = idx[np.argsort(-_kernels.popcounts(sets[idx]), kind="stable")]
         if idx.size and self.prune:
@@ -160,8 +172,9 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
     table : numpy.ndarray
         The (n, k) transition table f.
     prune : bool
-        Keep only maximal preimages on the backward side (same length either way;
-        off only to measure it).
+        Search only for words shorter than a known one, cutting images by the pair
+        bound, and keep only maximal preimages (same length either way; off only to
+        measure and test it).
 
     Raises
     ------
@@ -175,19 +188,34 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
             f"exact subset search: {n} states, more than {MAX_STATES}; use --method greedy or chase"
         )
     table = np.ascontiguousarray(table, dtype=np.int64)
+    if n == 1:
+        return np.empty(0, dtype=np.uint8)
+    d2 = _kernels.pair_distances(table)
+    if (d2 < 0).any():  # a pair that never merges: no word synchronizes X
+        return None
+    upper = _bounds.upper_word(table, d2) if prune else None
+    if upper is not None and upper.size == int(d2.max()):
+        return upper  # it meets the pair bound
+    return _search(table, d2 if prune else None, upper, prune)
+
+
+def _search(table, d2, upper, prune):
+    """The bidirectional search for a word shorter than ``upper`` (any word when None);
+    ``upper`` itself when none is."""
+    n = table.shape[0]
+    best = np.iinfo(np.int64).max if upper is None else upper.size
     fwd, bwd = _Side(prune=False, superset=True), _Side(prune=prune, superset=False)
-    work = 0
     none = np.zeros(1, dtype=np.int64)
     fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
     zeros = np.zeros(n, dtype=np.int64)
     bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
-    if n == 1:
-        return np.empty(0, dtype=np.uint8)
-    while not (fwd.exhausted and bwd.exhausted):
-        grow_fwd = fwd.levels[-1].shape[0] <= bwd.levels[-1].shape[0]
-        side = bwd if fwd.exhausted or (not bwd.exhausted and not grow_fwd) else fwd
-        if not side.add(*_expand(table, side.levels[-1], side is fwd)):
-            continue  # that side is complete; the other goes on (pairs stay exhaustive)
+    work = 0
+    while fwd.depth + bwd.depth + 1 < best:
+        side = fwd if fwd.levels[-1].shape[0] <= bwd.levels[-1].shape[0] else bwd
+        sets, parents, actions = _expand(table, side.levels[-1], side is fwd)
+        cap = None if d2 is None or side is bwd else best - fwd.depth - 1
+        if not side.add(sets, parents, actions, d2, cap):
+            return upper  # no level deeper on this side: no word shorter than best
         work += fwd.levels[-1].shape[0] * bwd.levels[-1].shape[0]
         if work > MAX_WORK:
             raise SearchBudgetError(
@@ -199,4 +227,4 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
         if i >= 0:
             word = fwd.trace(i) + bwd.trace(j)[::-1]
             return np.asarray(word, dtype=np.uint8)
-    return None
+    return upper
