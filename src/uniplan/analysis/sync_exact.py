@@ -38,6 +38,9 @@ MAX_STATES = 256
 #: Containment tests (forward rows x backward rows of the levels paired) after which
 #: the search gives up, so that it always ends (about minutes on this 2-core machine).
 MAX_WORK = 2 * 10**11
+#: A backward level of b sets costs about b (1 + b / BACKWARD_COST) forward sets to grow
+#: (its dominance test is quadratic; measured on obstacle grids of ~200 states).
+BACKWARD_COST = 20_000
 #: Dominance pruning looks for witnesses in this many previous levels of its side (and
 #: in the new level itself): on an 81-state obstacle grid 8.9 s with 1, 14.6 s with all.
 PRUNE_LEVELS = 1
@@ -200,31 +203,47 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
 
 
 def _search(table, d2, upper, prune):
-    """The bidirectional search for a word shorter than ``upper`` (any word when None);
-    ``upper`` itself when none is."""
+    """The shortest word, one length at a time: the first length with a word (``upper``
+    when none is shorter). Lengths below the pair bound need no test."""
     n = table.shape[0]
-    best = np.iinfo(np.int64).max if upper is None else upper.size
-    fwd, bwd = _Side(prune=False, superset=True), _Side(prune=prune, superset=False)
-    none = np.zeros(1, dtype=np.int64)
-    fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
+    bwd = _Side(prune=prune, superset=False)  # shared by all lengths: it has no bound
     zeros = np.zeros(n, dtype=np.int64)
     bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
-    work = 0
-    while fwd.depth + bwd.depth + 1 < best:
-        side = fwd if fwd.levels[-1].shape[0] <= bwd.levels[-1].shape[0] else bwd
-        sets, parents, actions = _expand(table, side.levels[-1], side is fwd)
-        cap = None if d2 is None or side is bwd else best - fwd.depth - 1
-        if not side.add(sets, parents, actions, d2, cap):
-            return upper  # no level deeper on this side: no word shorter than best
-        work += fwd.levels[-1].shape[0] * bwd.levels[-1].shape[0]
-        if work > MAX_WORK:
-            raise SearchBudgetError(
-                f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
-                "use --method greedy or chase"
-            )
-        small, big = fwd.levels[-1], bwd.levels[-1]
-        i, j = _kernels.containment(small, big, 0, False, _limits(small, big))
-        if i >= 0:
-            word = fwd.trace(i) + bwd.trace(j)[::-1]
-            return np.asarray(word, dtype=np.uint8)
+    first = 1 if d2 is None else max(1, int(d2.max()))
+    last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
+    work = [0]
+    for length in range(first, last):
+        word = _word_of_length(table, d2, bwd, length, work)
+        if word is not None:
+            return word
     return upper
+
+
+def _word_of_length(table, d2, bwd, length, work):
+    """A word of exactly ``length`` letters, knowing that none is shorter (else None):
+    forward images X . u with |u| + pair bound <= length, to the depth that meets the
+    backward side's last level; the cheaper side grows meanwhile."""
+    n = table.shape[0]
+    fwd = _Side(prune=False, superset=True)
+    none = np.zeros(1, dtype=np.int64)
+    fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
+    while fwd.depth < length - bwd.depth:
+        f, b = fwd.levels[-1].shape[0], bwd.levels[-1].shape[0]
+        if bwd.exhausted or f <= b * (1 + b / BACKWARD_COST):
+            sets, parents, actions = _expand(table, fwd.levels[-1], True)
+            cap = None if d2 is None else length - fwd.depth
+            if not fwd.add(sets, parents, actions, d2, cap):
+                return None  # every image of this depth is too far from a singleton
+        else:
+            bwd.add(*_expand(table, bwd.levels[-1], False))
+    small, big = fwd.levels[-1], bwd.levels[-1]
+    work[0] += small.shape[0] * big.shape[0]
+    if work[0] > MAX_WORK:
+        raise SearchBudgetError(
+            f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
+            "use --method greedy or chase"
+        )
+    i, j = _kernels.containment(small, big, 0, False, _limits(small, big))
+    if i < 0:
+        return None
+    return np.asarray(fwd.trace(i) + bwd.trace(j)[::-1], dtype=np.uint8)
