@@ -223,3 +223,33 @@ def pair_bound(s: frozenset, dist: dict, cap: int) -> int:
     """min(cap, max over pairs of s of the merging distance; a never-merging pair: cap)."""
     pairs = [(x, y) for x in s for y in s if x < y]
     return min(cap, max([dist.get(p, cap) for p in pairs], default=0))
+
+
+def triple_distance(table, triple) -> int | None:
+    """Length of a shortest word merging the states of ``triple``, by BFS over images."""
+    k = table.shape[1]
+    start = frozenset(int(x) for x in triple)
+    seen, level, d = {start}, [start], 0
+    while level:
+        if any(len(s) == 1 for s in level):
+            return d
+        nxt = []
+        for s in level:
+            for a in range(k):
+                im = frozenset(int(table[x, a]) for x in s)
+                if im not in seen:
+                    seen.add(im)
+                    nxt.append(im)
+        level, d = nxt, d + 1
+    return None
+
+
+def triple_bound(s: frozenset, d2: dict, d3, cap: int) -> int:
+    """min(cap, max(d2 of the first pair with the largest d2 (pairs in increasing
+    order), max over z of s of d3 of that pair and z))."""
+    members = sorted(s)
+    if len(members) < 2:
+        return 0
+    pairs = [(x, y) for i, x in enumerate(members) for y in members[i + 1 :]]
+    worst = max(pairs, key=lambda p: (d2[p], -pairs.index(p)))
+    return min(cap, max([d2[worst]] + [d3(worst[0], worst[1], z) for z in members]))

@@ -220,3 +220,86 @@ def test_pair_distance_and_bound_kernels_match_the_reference(seed):
     sets = naive_sync.to_sets(pack(rows), n)
     want = [naive_sync.pair_bound(s, ref, int(c)) for s, c in zip(sets, cap, strict=True)]
     assert _sync_kernels.pair_bounds(pack(rows), got, cap).tolist() == want
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_triple_distance_and_bound_kernels_match_the_reference(seed):
+    rng = np.random.default_rng(500 + seed)
+    if seed % 2:
+        table = random_grid(4, 4, 0.2, seed).table.astype(np.int64)
+    else:
+        n = int(rng.integers(2, 9))
+        table = rng.integers(0, n, size=(n, int(rng.integers(1, 4)))).astype(np.int64)
+    n = table.shape[0]
+    got = _sync_kernels.triple_distances(table).reshape(n, n, n)
+    for x, y, z in rng.integers(0, n, size=(60, 3)):
+        ref = naive_sync.triple_distance(table, (x, y, z))
+        assert int(got[x, y, z]) == (-1 if ref is None else ref)
+    d2 = _sync_kernels.pair_distances(table)
+    if (d2 < 0).any():
+        return  # the triple bound is used only when every pair merges
+    ref2 = naive_sync.pair_distances(table)
+    rows = _random_rows(rng, 30, n, 0.6)
+    cap = rng.integers(0, 15, 30).astype(np.int64)
+    bounds = _sync_kernels.triple_bounds(pack(rows), d2, got.ravel(), cap)
+    for s, c, b in zip(naive_sync.to_sets(pack(rows), n), cap, bounds, strict=True):
+        assert b == naive_sync.triple_bound(s, ref2, lambda *t: int(got[t]), int(c))
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_pair_and_triple_bounds_never_exceed_the_shortest_word_of_a_set(seed):
+    # admissibility, the property the cut relies on: bound(S) <= |shortest w : |S.w| = 1|
+    rng = np.random.default_rng(600 + seed)
+    if seed % 2:
+        table = random_grid(5, 4, 0.25, seed).table.astype(np.int64)
+    else:
+        n = int(rng.integers(3, 10))
+        table = rng.integers(0, n, size=(n, 2)).astype(np.int64)
+    n = table.shape[0]
+    d2 = _sync_kernels.pair_distances(table)
+    if (d2 < 0).any():
+        return
+    d3 = _sync_kernels.triple_distances(table)
+    rows = _random_rows(rng, 12, n, 0.5)
+    big = np.full(12, 10**6, dtype=np.int64)
+    pair = _sync_kernels.pair_bounds(pack(rows), d2, big)
+    triple = _sync_kernels.triple_bounds(pack(rows), d2, d3, big)
+    for s, p, t in zip(naive_sync.to_sets(pack(rows), n), pair, triple, strict=True):
+        if len(s) >= 2:
+            true = naive_sync.triple_distance(table, s)  # BFS over the images of s
+            assert p <= t <= true
+
+
+# --- exactness of the cut search on hundreds of seeded cases ----------------------------
+
+
+def _case(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(1000 + seed)
+    if seed % 3 == 2:  # an obstacle grid (the letters are push maps)
+        w, h = int(rng.integers(3, 6)), int(rng.integers(3, 6))
+        return random_grid(w, h, float(rng.uniform(0.05, 0.35)), seed).table
+    n, k = int(rng.integers(2, 15)), int(rng.integers(1, 4))
+    return rng.integers(0, n, size=(n, k)).astype(np.uint32)
+
+
+@pytest.mark.parametrize("chunk", range(10))
+def test_the_cut_search_finds_shortest_words_on_300_small_cases(chunk):
+    for seed in range(30 * chunk, 30 * chunk + 30):
+        table = _case(seed)
+        want = naive_sync.shortest_sync_length(table.astype(np.int64))  # plain BFS
+        word = shortest_sync_word(table)
+        plain = shortest_sync_word(table, prune=False)
+        assert (None if word is None else word.size) == want, seed
+        assert (None if plain is None else plain.size) == want, seed
+        if word is not None:
+            assert is_synchronizing(table, word), seed
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_the_cut_search_matches_the_old_search_on_grids_of_25_to_56_states(seed):
+    rng = np.random.default_rng(2000 + seed)
+    w, h = int(rng.integers(6, 9)), int(rng.integers(5, 8))
+    table = random_grid(w, h, float(rng.uniform(0.1, 0.25)), seed).table.astype(np.int64)
+    old = naive_sync.old_shortest_sync_word(table)
+    word = shortest_sync_word(table)
+    assert word.size == old.size and is_synchronizing(table, word)

@@ -190,11 +190,10 @@ def containment(small, big, want, same, limit):
 
 
 @njit(cache=True)
-def pair_distances(table):
-    """d2[x, y]: the length of a shortest word merging x and y (-1: none), by one
-    backward breadth-first search over the n^2 ordered pairs from the diagonal."""
+def _preimage_lists(table):
+    """CSR lists of preimages: the x with f(x, a) = p are pre[a, start[a, p]:start[a, p + 1]]."""
     n, k = table.shape
-    start = np.zeros((k, n + 1), dtype=np.int64)  # CSR of the preimages x of p under a
+    start = np.zeros((k, n + 1), dtype=np.int64)
     for a in range(k):
         for x in range(n):
             start[a, table[x, a] + 1] += 1
@@ -207,6 +206,15 @@ def pair_distances(table):
             p = table[x, a]
             pre[a, fill[a, p]] = x
             fill[a, p] += 1
+    return start, pre
+
+
+@njit(cache=True)
+def pair_distances(table):
+    """d2[x, y]: the length of a shortest word merging x and y (-1: none), by one
+    backward breadth-first search over the n^2 ordered pairs from the diagonal."""
+    n, k = table.shape
+    start, pre = _preimage_lists(table)
     dist = np.full((n, n), -1, dtype=np.int64)
     queue = np.empty(n * n, dtype=np.int64)
     tail = 0
@@ -257,4 +265,73 @@ def pair_bounds(sets, d2, cap):
                 best = cap[i]
                 break
         out[i] = best
+    return out
+
+
+@njit(cache=True)
+def triple_distances(table):
+    """d3[(x * n + y) * n + z]: the length of a shortest word merging x, y and z (-1:
+    none; int16), by one backward breadth-first search over the n^3 ordered triples."""
+    n, k = table.shape
+    start, pre = _preimage_lists(table)
+    dist = np.full(n * n * n, -1, dtype=np.int16)
+    queue = np.empty(n * n * n, dtype=np.int32)  # n <= 256: n^3 < 2^31
+    tail = 0
+    for p in range(n):
+        dist[(p * n + p) * n + p] = 0
+        queue[tail] = (p * n + p) * n + p
+        tail += 1
+    head = 0
+    while head < tail:
+        c = np.int64(queue[head])
+        head += 1
+        pq, r = divmod(c, n)
+        p, q = divmod(pq, n)
+        for a in range(k):
+            for i in range(start[a, p], start[a, p + 1]):
+                x = pre[a, i]
+                for j in range(start[a, q], start[a, q + 1]):
+                    y = pre[a, j]
+                    for m in range(start[a, r], start[a, r + 1]):
+                        cc = (x * n + y) * n + pre[a, m]
+                        if dist[cc] < 0:
+                            dist[cc] = dist[c] + 1
+                            queue[tail] = cc
+                            tail += 1
+    return dist
+
+
+@njit(cache=True)
+def triple_bounds(sets, d2, d3, cap):
+    """Per row S_i, min(cap[i], max(d2 of the first pair {x, y} of S_i with the largest
+    d2, max over z in S_i of d3[x, y, z])): a lower bound on the length of any word
+    synchronizing S_i, as every word doing so merges x, y and z (every pair merges:
+    no -1 in d2 or d3)."""
+    count = sets.shape[0]
+    n = d2.shape[0]
+    out = np.zeros(count, dtype=np.int64)
+    buf = np.empty(n, dtype=np.int64)
+    one = np.uint64(1)
+    for i in range(count):
+        m = 0
+        for x in range(n):
+            if (sets[i, x >> 6] >> np.uint64(x & 63)) & one:
+                buf[m] = x
+                m += 1
+        best, bx, by = 0, 0, 0
+        if m < 2:
+            continue
+        for s in range(m):
+            for t in range(s + 1, m):
+                v = d2[buf[s], buf[t]]
+                if v > best:
+                    best, bx, by = v, buf[s], buf[t]
+        base = (bx * n + by) * n
+        for t in range(m):
+            if best >= cap[i]:
+                break
+            v = np.int64(d3[base + buf[t]])
+            if v > best:
+                best = v
+        out[i] = min(best, cap[i])
     return out

@@ -51,6 +51,22 @@ class SearchBudgetError(InputError):
 
 
 @dataclass
+class _Bound:
+    """Lower bounds on the length of a word synchronizing a set: the pair bound, and the
+    triple bound when ``d3`` is given (:mod:`uniplan.analysis._sync_bounds`)."""
+
+    d2: np.ndarray
+    d3: np.ndarray | None = None
+
+    def of(self, sets: np.ndarray, cap: int) -> np.ndarray:
+        """min(cap, the bound) per row."""
+        caps = np.full(sets.shape[0], cap, dtype=np.int64)
+        if self.d3 is None:
+            return _kernels.pair_bounds(sets, self.d2, caps)
+        return _kernels.triple_bounds(sets, self.d2, self.d3, caps)
+
+
+@dataclass
 class _Side:
     """One direction's BFS: levels of subsets (bitset rows) with parent links and actions."""
 
@@ -68,7 +84,7 @@ class _Side:
         sets: np.ndarray,
         parents: np.ndarray,
         actions: np.ndarray,
-        d2: np.ndarray | None = None,
+        bound: _Bound | None = None,
         cap: int | None = None,
     ) -> bool:
         """Append the sets not seen before (and not dominated, and with a pair bound
@@ -84,8 +100,7 @@ class _Side:
                 keep.append(i)
         idx = np.asarray(keep, dtype=np.int64)
         if cap is not None and idx.size:
-            caps = np.full(idx.size, cap, dtype=np.int64)
-            idx = idx[_kernels.pair_bounds(np.ascontiguousarray(sets[idx]), d2, caps) < cap]
+            idx = idx[bound.of(np.ascontiguousarray(sets[idx]), cap) < cap]
         if not self.superset and idx.size:  # largest first: see containment's limit
             idx = idx[np.argsort(-_kernels.popcounts(sets[idx]), kind="stable")]
         if idx.size and self.prune:
@@ -196,30 +211,35 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
     d2 = _kernels.pair_distances(table)
     if (d2 < 0).any():  # a pair that never merges: no word synchronizes X
         return None
-    upper = _bounds.upper_word(table, d2) if prune else None
-    if upper is not None and upper.size == int(d2.max()):
+    if not prune:
+        return _search(table, None, None, False)
+    upper = _bounds.upper_word(table, d2)
+    if upper.size == int(d2.max()):
         return upper  # it meets the pair bound
-    return _search(table, d2 if prune else None, upper, prune)
+    d3 = _kernels.triple_distances(table)
+    if upper.size == int(d3.max()):
+        return upper  # it meets the triple bound
+    return _search(table, _Bound(d2, d3), upper, True)
 
 
-def _search(table, d2, upper, prune):
+def _search(table, bound, upper, prune):
     """The shortest word, one length at a time: the first length with a word (``upper``
     when none is shorter). Lengths below the pair bound need no test."""
     n = table.shape[0]
     bwd = _Side(prune=prune, superset=False)  # shared by all lengths: it has no bound
     zeros = np.zeros(n, dtype=np.int64)
     bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
-    first = 1 if d2 is None else max(1, int(d2.max()))
+    first = 1 if bound is None else max(1, int(bound.d2.max()), int(bound.d3.max()))
     last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
     work = [0]
     for length in range(first, last):
-        word = _word_of_length(table, d2, bwd, length, work)
+        word = _word_of_length(table, bound, bwd, length, work)
         if word is not None:
             return word
     return upper
 
 
-def _word_of_length(table, d2, bwd, length, work):
+def _word_of_length(table, bound, bwd, length, work):
     """A word of exactly ``length`` letters, knowing that none is shorter (else None):
     forward images X . u with |u| + pair bound <= length, to the depth that meets the
     backward side's last level; the cheaper side grows meanwhile."""
@@ -231,8 +251,8 @@ def _word_of_length(table, d2, bwd, length, work):
         f, b = fwd.levels[-1].shape[0], bwd.levels[-1].shape[0]
         if bwd.exhausted or f <= b * (1 + b / BACKWARD_COST):
             sets, parents, actions = _expand(table, fwd.levels[-1], True)
-            cap = None if d2 is None else length - fwd.depth
-            if not fwd.add(sets, parents, actions, d2, cap):
+            cap = None if bound is None else length - fwd.depth
+            if not fwd.add(sets, parents, actions, bound, cap):
                 return None  # every image of this depth is too far from a singleton
         else:
             bwd.add(*_expand(table, bwd.levels[-1], False))
