@@ -77,6 +77,7 @@ class _Side:
     actions: list[np.ndarray] = field(default_factory=list)
     seen: set[bytes] = field(default_factory=set)
     total: int = 0
+    cut_at: int | None = None  # the first depth where the bound dropped a set
     exhausted: bool = False
 
     def add(
@@ -100,7 +101,10 @@ class _Side:
                 keep.append(i)
         idx = np.asarray(keep, dtype=np.int64)
         if cap is not None and idx.size:
+            count = idx.size
             idx = idx[bound.of(np.ascontiguousarray(sets[idx]), cap) < cap]
+            if idx.size < count and self.cut_at is None:
+                self.cut_at = len(self.levels)
         if not self.superset and idx.size:  # largest first: see containment's limit
             idx = idx[np.argsort(-_kernels.popcounts(sets[idx]), kind="stable")]
         if idx.size and self.prune:
@@ -125,6 +129,17 @@ class _Side:
         if not self.levels:
             return np.zeros((0, 1), dtype=np.uint64)
         return np.concatenate(self.levels[-PRUNE_LEVELS:])
+
+    def uncut(self) -> _Side:
+        """The levels before the first one the bound cut: the same for any longer
+        length, whose bound cuts no more."""
+        side = _Side(prune=self.prune, superset=self.superset)
+        keep = len(self.levels) if self.cut_at is None else self.cut_at
+        side.levels, side.parents = self.levels[:keep], self.parents[:keep]
+        side.actions = self.actions[:keep]
+        side.seen = {row.tobytes() for level in side.levels for row in level}
+        side.total = sum(level.shape[0] for level in side.levels)
+        return side
 
     @property
     def depth(self) -> int:
@@ -232,21 +247,21 @@ def _search(table, bound, upper, prune):
     first = 1 if bound is None else max(1, int(bound.d2.max()), int(bound.d3.max()))
     last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
     work = [0]
-    for length in range(first, last):
-        word = _word_of_length(table, bound, bwd, length, work)
-        if word is not None:
-            return word
-    return upper
-
-
-def _word_of_length(table, bound, bwd, length, work):
-    """A word of exactly ``length`` letters, knowing that none is shorter (else None):
-    forward images X . u with |u| + pair bound <= length, to the depth that meets the
-    backward side's last level; the cheaper side grows meanwhile."""
-    n = table.shape[0]
     fwd = _Side(prune=False, superset=True)
     none = np.zeros(1, dtype=np.int64)
     fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
+    for length in range(first, last):
+        word = _word_of_length(table, bound, fwd, bwd, length, work)
+        if word is not None:
+            return word
+        fwd = fwd.uncut()
+    return upper
+
+
+def _word_of_length(table, bound, fwd, bwd, length, work):
+    """A word of exactly ``length`` letters, knowing that none is shorter (else None):
+    forward images X . u with |u| + pair bound <= length, to the depth that meets the
+    backward side's last level; the cheaper side grows meanwhile."""
     while fwd.depth < length - bwd.depth:
         f, b = fwd.levels[-1].shape[0], bwd.levels[-1].shape[0]
         if bwd.exhausted or f <= b * (1 + b / BACKWARD_COST):
