@@ -1,13 +1,16 @@
 """Exact shortest synchronizing words (uniplan.analysis.sync_exact) against greedy and chase.
 
-    /work/venv/bin/python benchmarks/bench_sync_exact.py [--timeout 60] [--no-grids]
+    PYTHONPATH=src /work/venv/bin/python benchmarks/bench_sync_exact.py [--timeout 60]
+        [--no-grids] [--old-src DIR]
 
 Random binary automata of 100, 150 and 200 states (uniform random table, seed = n) and
-grid worlds with obstacles (density 0.2, seed 1) of 81 to 202 states: the length of the
-exact word and its wall time, each search in its own process killed after ``--timeout``
-seconds (printed as "> T s"); for the grids also the greedy and chase words. Run it with
-another tree's ``PYTHONPATH`` to time an older search on the same inputs. Print the
-load (``uptime``) beside the figures: the machine is shared.
+grid worlds with obstacles (random:WxH, largest component kept) of 81 to 236 states and
+one maze: the length of the exact word and its wall time, each search in its own process
+killed after ``--timeout`` seconds (printed as "> T s"); for the grids also the greedy
+and chase words. With ``--old-src DIR`` (the ``src`` of an older tree, e.g. extracted
+by ``git archive 02f39d0 src``) the older exact search runs on the same inputs in the
+same run, with the same timeout. Print the load (``uptime``) beside the figures: the
+machine is shared.
 """
 
 from __future__ import annotations
@@ -24,6 +27,13 @@ GRIDS = (
     "random:12x12:density=0.2:seed=1",
     "random:14x14:density=0.2:seed=1",
     "random:16x16:density=0.2:seed=1",
+    "grid:15x15",
+    "random:15x15:density=0.05:seed=1",
+    "random:15x15:density=0.1:seed=1",
+    "random:15x15:density=0.1:seed=2",
+    "random:15x15:density=0.15:seed=2",
+    "random:16x16:density=0.1:seed=1",
+    "maze:10x10:seed=1:braid=0.5",
 )
 
 _CHILD = """
@@ -46,7 +56,10 @@ print(json.dumps({"length": length, "states": states, "seconds": time.perf_count
 """
 
 
-def _run(kind: str, arg: str, method: str, timeout: float) -> str:
+def _run(kind: str, arg: str, method: str, timeout: float, src: str | None = None) -> str:
+    env = dict(os.environ)
+    if src is not None:
+        env["PYTHONPATH"] = src
     try:
         out = subprocess.run(
             [sys.executable, "-c", _CHILD, kind, arg, method],
@@ -54,6 +67,7 @@ def _run(kind: str, arg: str, method: str, timeout: float) -> str:
             text=True,
             timeout=timeout,
             check=False,
+            env=env,
         )
     except subprocess.TimeoutExpired:
         return f"> {timeout:.0f} s"
@@ -63,21 +77,33 @@ def _run(kind: str, arg: str, method: str, timeout: float) -> str:
     return f"{data['length']} ({data['seconds']:.1f} s, {data['states']} states)"
 
 
+def _print(name: str, cells: dict[str, str]) -> None:
+    row = ", ".join(f"{m} {v}" for m, v in cells.items())
+    print(f"{name}: {row} [load {os.getloadavg()[0]:.1f}]", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--timeout", type=float, default=60.0)
     parser.add_argument("--no-grids", action="store_true")
+    parser.add_argument("--old-src", default=None, help="src of an older tree to compare")
     args = parser.parse_args()
     print(f"load: {os.getloadavg()[0]:.1f} (1-min average, {os.cpu_count()} cores)")
-    _run("automaton", "12", "exact", 300)  # compile the kernels once (numba cache)
+    for src in [None] + ([args.old_src] if args.old_src else []):  # compile (numba cache)
+        _run("automaton", "30", "exact", 300, src)
+        _run("grid", "random:6x6:density=0.2:seed=1", "exact", 300, src)
     for n in AUTOMATA:
-        cell = _run("automaton", str(n), "exact", args.timeout)
-        print(f"random binary automaton, n = {n}, seed {n}: exact {cell}", flush=True)
+        cells = {"exact": _run("automaton", str(n), "exact", args.timeout)}
+        if args.old_src:
+            cells["old exact"] = _run("automaton", str(n), "exact", args.timeout, args.old_src)
+        _print(f"random binary automaton, n = {n}, seed {n}", cells)
     if args.no_grids:
         return
     for spec in GRIDS:
         cells = {m: _run("grid", spec, m, args.timeout) for m in ("exact", "greedy", "chase")}
-        print(f"{spec}: " + ", ".join(f"{m} {v}" for m, v in cells.items()), flush=True)
+        if args.old_src:
+            cells["old exact"] = _run("grid", spec, "exact", args.timeout, args.old_src)
+        _print(spec, cells)
     print(f"load at the end: {os.getloadavg()[0]:.1f}")
 
 

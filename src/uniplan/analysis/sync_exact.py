@@ -1,24 +1,45 @@
-"""Shortest synchronizing words by bidirectional breadth-first search over subsets.
+"""Shortest synchronizing words by a bounded bidirectional search over subsets.
 
-After Kisielewicz, Kowalski and Szykula (J. Comb. Optim. 2015): a forward search over
-the images X . u (from X) and a backward search over the preimages
-{q} . v^-1 = {x : x . v = q} (from every singleton) meet when some image is contained
-in some preimage: then X . uv = {q}. Every shortest word w of length L splits, for any
-i, into a forward set at depth exactly i and a backward set at depth exactly L - i
-(an earlier occurrence of either would give a shorter word), so once every pair of
-depths (i, j) has been checked without a match, L > i + j, and after adding a level
-only the pair (new level, other side's last level) needs checking. The side with the
-fewer sets in its last level is expanded each round.
+After Kisielewicz, Kowalski and Szykula (J. Comb. Optim. 2015): forward images X . u
+(from X), backward preimages {q} . v^-1 = {x : x . v = q} (from every singleton);
+X . uv = {q} exactly when the image X . u lies inside the preimage {q} . v^-1. Lengths
+L are tested one at a time, upward, each test "is there a word of exactly L letters",
+knowing that none is shorter. Why the answer is a shortest word:
 
-Subsets are bitset rows (uint64 words, :mod:`uniplan.analysis._sync_kernels`); a
-containment query "some f of F inside some B of a level" ANDs, per f, the columns of
-the level's transposed index 64 sets at a time, rarest state first, so most blocks die
-after two or three words. Dominance pruning (KKS): a preimage inside another preimage
-of the same or an earlier depth can be dropped (every image inside it is inside the
-other, with a word no longer), so the backward side keeps maximal sets only (measured:
-an 81-state obstacle grid in 9 s instead of > 100 s); the forward side could keep
-minimal images, but on grids and random automata that prunes < 10% and costs more
-than it saves, so it is off.
+1. *Bounds.* d2(x, y) and d3(x, y, z) are the exact lengths of shortest words merging
+   a pair or a triple (breadth-first search in the pair and triple automata). A word
+   synchronizing a set S merges every pair and triple of S, so
+   h(S) = max(d2, d3 over chosen pairs and triples of S) <= |shortest w : |S . w| = 1|.
+   Lengths below h(X) need no test; a pair with no merging word means no word at all.
+   A synchronizing word U is built first (:mod:`uniplan.analysis._sync_bounds`); only
+   lengths below |U| are tested, and U is returned when none has a word (or at once
+   when |U| = h(X)).
+2. *First depths.* If no word is shorter than L and w has L letters, the image
+   X . w[:i] first occurs at depth i (an earlier X . u' gives the shorter u' w[i:]),
+   and likewise {q} . (w[i:])^-1 at depth L - i: so breadth-first search keeping each
+   set at its first depth loses nothing.
+3. *Forward cut.* If X . u (depth d) is X . w[:d] for a word w of L letters, w[d:]
+   synchronizes it, so d + h(X . u) <= L: images with d + h > L are dropped (and stay
+   useless at any later depth).
+4. *Backward dominance.* A preimage inside a kept preimage of the same or the previous
+   depth is dropped. By induction on depth, every preimage of depth j lies inside a
+   kept one of depth <= j (the preimage of a kept superset is generated at depth <= j
+   and is kept, or seen before, or dominated). For a word w of L letters and no
+   shorter one, X . w[:i] lies in a kept preimage of depth exactly L - i (a smaller
+   depth would give a shorter word).
+5. *One test per length.* By 2-4, a word of L letters exists exactly when some image of
+   the forward level i lies inside some preimage of the backward level L - i, for any
+   i; i is chosen by growing the cheaper side. The backward levels do not depend on L
+   and serve every length; the forward levels before the first one the cut touched are
+   the same for L + 1 (its cut is weaker) and are kept.
+
+Measured (docs/baselines.md): the cut leaves 0.4% of the images at depth 13 on a
+202-state obstacle grid when L = 36, and the triple bound cuts far more than the pair
+bound alone. Letters repeated beyond the width of a grid (a^(p+1) = a^p as maps) would
+prune words, not sets: the search already merges words with equal images, so they are
+not used. Subsets are bitset rows (uint64 words, :mod:`uniplan.analysis._sync_kernels`);
+levels are sorted by size, largest first, so a containment query scans only the rows no
+smaller than its set, through a column index and a block index over it.
 """
 
 from __future__ import annotations
@@ -52,17 +73,15 @@ class SearchBudgetError(InputError):
 
 @dataclass
 class _Bound:
-    """Lower bounds on the length of a word synchronizing a set: the pair bound, and the
-    triple bound when ``d3`` is given (:mod:`uniplan.analysis._sync_bounds`)."""
+    """A lower bound on the length of a word synchronizing a set: the triple bound of
+    :func:`uniplan.analysis._sync_kernels.triple_bounds` (at least the pair bound)."""
 
     d2: np.ndarray
-    d3: np.ndarray | None = None
+    d3: np.ndarray
 
     def of(self, sets: np.ndarray, cap: int) -> np.ndarray:
         """min(cap, the bound) per row."""
         caps = np.full(sets.shape[0], cap, dtype=np.int64)
-        if self.d3 is None:
-            return _kernels.pair_bounds(sets, self.d2, caps)
         return _kernels.triple_bounds(sets, self.d2, self.d3, caps)
 
 
@@ -205,9 +224,9 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
     table : numpy.ndarray
         The (n, k) transition table f.
     prune : bool
-        Search only for words shorter than a known one, cutting images by the pair
-        bound, and keep only maximal preimages (same length either way; off only to
-        measure and test it).
+        Search only for words shorter than a known one, cutting images by the pair and
+        triple bounds, and keep only maximal preimages (same length either way; off
+        only to measure and test it: then every length from 1 up is tested).
 
     Raises
     ------
