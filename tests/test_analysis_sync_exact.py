@@ -7,7 +7,7 @@ import pytest
 
 import naive_sync
 from naive_theory import is_synchronizing, random_grid, shortest_sync_length
-from uniplan.analysis import _sync_kernels
+from uniplan.analysis import _sync_kernels, sync_exact
 from uniplan.analysis.sync import _subset_word, synchronizing_word
 from uniplan.analysis.sync_exact import pack, shortest_sync_word
 from uniplan.loading import load_world
@@ -86,6 +86,11 @@ def test_image_and_preimage_kernels_match_the_reference(seed):
     assert got == naive_sync.preimages(table, sets)
 
 
+def _contain(small, big, want, same):
+    everything = np.full(small.shape[0], big.shape[0], dtype=np.int64)
+    return _sync_kernels.containment(small, big, want, same, everything)
+
+
 @pytest.mark.parametrize("seed", range(12))
 def test_containment_kernel_matches_the_reference(seed):
     rng = np.random.default_rng(50 + seed)
@@ -95,18 +100,63 @@ def test_containment_kernel_matches_the_reference(seed):
     ps, pb = pack(small), pack(big)
     fs, bs = naive_sync.to_sets(ps, n), naive_sync.to_sets(pb, n)
     pairs = naive_sync.contained_pairs(fs, bs)
-    i, j = _sync_kernels.containment(ps, pb, 0, False)
+    i, j = _contain(ps, pb, 0, False)
     assert ((i, j) in pairs) if pairs else (i, j) == (-1, -1)
-    assert _sync_kernels.containment(ps, pb, 1, False).tolist() == [
+    assert _contain(ps, pb, 1, False).tolist() == [
         int(any((a, b) in pairs for b in range(len(bs)))) for a in range(len(fs))
     ]
-    assert _sync_kernels.containment(ps, pb, 2, False).tolist() == [
+    assert _contain(ps, pb, 2, False).tolist() == [
         int(any((a, b) in pairs for a in range(len(fs)))) for b in range(len(bs))
     ]
     rows = np.unique(np.concatenate([ps, pb]), axis=0)  # one level of distinct sets
     sets = naive_sync.to_sets(rows, n)
     inside = [int(any(s < t for t in sets)) for s in sets]
-    assert _sync_kernels.containment(rows, rows, 1, True).tolist() == inside
+    assert _contain(rows, rows, 1, True).tolist() == inside
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_containment_kernel_on_levels_of_thousands_of_rows(seed):
+    # > 4096 rows: several words of the block index; reference: numpy broadcasting
+    rng = np.random.default_rng(70 + seed)
+    n = int(rng.integers(60, 200))
+    big = pack(_random_rows(rng, int(rng.integers(4097, 6000)), n, 0.85))
+    small = pack(_random_rows(rng, 120, n, 0.03))
+    small[:3] = big[rng.integers(0, big.shape[0], 3)] & small[:3]  # some sure hits
+    small[5] = 0  # the empty set is inside every row
+    inside = np.all((small[:, None, :] & ~big[None, :, :]) == 0, axis=2)
+    assert _contain(small, big, 1, False).tolist() == inside.any(1).tolist()
+    assert _contain(small, big, 2, False).tolist() == inside.any(0).tolist()
+    i, j = _contain(small, big, 0, False)
+    assert inside[i, j] and not inside[:i].any()
+    rows = np.unique(big, axis=0)
+    strict = np.all((rows[:, None, :] & ~rows[None, :, :]) == 0, axis=2)
+    np.fill_diagonal(strict, False)
+    assert _contain(rows, rows, 1, True).tolist() == strict.any(1).tolist()
+    assert _contain(small, big[:0], 1, False).tolist() == [0] * 120
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_containment_kernel_scans_only_the_first_limit_rows(seed):
+    rng = np.random.default_rng(90 + seed)
+    n = int(rng.integers(30, 150))
+    big = pack(_random_rows(rng, int(rng.integers(1, 5000)), n, rng.uniform(0.3, 0.9)))
+    big = big[np.argsort(-_sync_kernels.popcounts(big), kind="stable")]
+    small = pack(_random_rows(rng, 80, n, rng.uniform(0.02, 0.3)))
+    limit = rng.integers(-2, big.shape[0] + 3, small.shape[0]).astype(np.int64)
+    inside = np.all((small[:, None, :] & ~big[None, :, :]) == 0, axis=2)
+    inside &= np.arange(big.shape[0])[None, :] < limit[:, None]
+    got = _sync_kernels.containment(small, big, 1, False, limit)
+    assert got.tolist() == inside.any(1).tolist()
+    assert _sync_kernels.containment(small, big, 2, False, limit).tolist() == (
+        inside.any(0).tolist()
+    )
+    i, j = _sync_kernels.containment(small, big, 0, False, limit)
+    assert (inside[i, j] and not inside[:i].any()) if inside.any() else (i, j) == (-1, -1)
+    sizes = np.unpackbits(big.view(np.uint8), axis=1).sum(1)
+    assert _sync_kernels.popcounts(big).tolist() == sizes.tolist()
+    lim = sync_exact._limits(small, big)  # rows no smaller: the only candidates
+    full = np.all((small[:, None, :] & ~big[None, :, :]) == 0, axis=2).any(1)
+    assert _sync_kernels.containment(small, big, 1, False, lim).tolist() == full.tolist()
 
 
 # --- whole searches: obstacle grids, pruning on and off --------------------------------
@@ -149,3 +199,107 @@ def test_random_binary_automata_of_150_and_200_states():
         assert word is not None and is_synchronizing(table, word)
         if want is not None:
             assert word.size == want  # measured by the previous (float32) search too
+
+
+# --- the lower bound: pair distances ------------------------------------------------
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_pair_distance_and_bound_kernels_match_the_reference(seed):
+    rng = np.random.default_rng(400 + seed)
+    n, k = int(rng.integers(1, 14)), int(rng.integers(1, 4))
+    table = rng.integers(0, n, size=(n, k)).astype(np.int64)
+    if seed % 3 == 0:
+        table = random_grid(5, 4, 0.2, seed).table.astype(np.int64)
+        n = table.shape[0]
+    ref = naive_sync.pair_distances(table)
+    got = _sync_kernels.pair_distances(table)
+    assert {(x, y): int(got[x, y]) for x in range(n) for y in range(n) if got[x, y] >= 0} == ref
+    rows = _random_rows(rng, 30, n, 0.5)
+    cap = rng.integers(0, 12, 30).astype(np.int64)
+    sets = naive_sync.to_sets(pack(rows), n)
+    want = [naive_sync.pair_bound(s, ref, int(c)) for s, c in zip(sets, cap, strict=True)]
+    assert _sync_kernels.pair_bounds(pack(rows), got, cap).tolist() == want
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_triple_distance_and_bound_kernels_match_the_reference(seed):
+    rng = np.random.default_rng(500 + seed)
+    if seed % 2:
+        table = random_grid(4, 4, 0.2, seed).table.astype(np.int64)
+    else:
+        n = int(rng.integers(2, 9))
+        table = rng.integers(0, n, size=(n, int(rng.integers(1, 4)))).astype(np.int64)
+    n = table.shape[0]
+    got = _sync_kernels.triple_distances(table).reshape(n, n, n)
+    for x, y, z in rng.integers(0, n, size=(60, 3)):
+        ref = naive_sync.triple_distance(table, (x, y, z))
+        assert int(got[x, y, z]) == (-1 if ref is None else ref)
+    d2 = _sync_kernels.pair_distances(table)
+    if (d2 < 0).any():
+        return  # the triple bound is used only when every pair merges
+    ref2 = naive_sync.pair_distances(table)
+    rows = _random_rows(rng, 30, n, 0.6)
+    cap = rng.integers(0, 15, 30).astype(np.int64)
+    bounds = _sync_kernels.triple_bounds(pack(rows), d2, got.ravel(), cap)
+    for s, c, b in zip(naive_sync.to_sets(pack(rows), n), cap, bounds, strict=True):
+        assert b == naive_sync.triple_bound(s, ref2, lambda *t: int(got[t]), int(c))
+
+
+@pytest.mark.parametrize("seed", range(20))
+def test_pair_and_triple_bounds_never_exceed_the_shortest_word_of_a_set(seed):
+    # admissibility, the property the cut relies on: bound(S) <= |shortest w : |S.w| = 1|
+    rng = np.random.default_rng(600 + seed)
+    if seed % 2:
+        table = random_grid(5, 4, 0.25, seed).table.astype(np.int64)
+    else:
+        n = int(rng.integers(3, 10))
+        table = rng.integers(0, n, size=(n, 2)).astype(np.int64)
+    n = table.shape[0]
+    d2 = _sync_kernels.pair_distances(table)
+    if (d2 < 0).any():
+        return
+    d3 = _sync_kernels.triple_distances(table)
+    rows = _random_rows(rng, 12, n, 0.5)
+    big = np.full(12, 10**6, dtype=np.int64)
+    pair = _sync_kernels.pair_bounds(pack(rows), d2, big)
+    triple = _sync_kernels.triple_bounds(pack(rows), d2, d3, big)
+    for s, p, t in zip(naive_sync.to_sets(pack(rows), n), pair, triple, strict=True):
+        if len(s) >= 2:
+            true = naive_sync.triple_distance(table, s)  # BFS over the images of s
+            assert p <= t <= true
+
+
+# --- exactness of the cut search on hundreds of seeded cases ----------------------------
+
+
+def _case(seed: int) -> np.ndarray:
+    rng = np.random.default_rng(1000 + seed)
+    if seed % 3 == 2:  # an obstacle grid (the letters are push maps)
+        w, h = int(rng.integers(3, 6)), int(rng.integers(3, 6))
+        return random_grid(w, h, float(rng.uniform(0.05, 0.35)), seed).table
+    n, k = int(rng.integers(2, 15)), int(rng.integers(1, 4))
+    return rng.integers(0, n, size=(n, k)).astype(np.uint32)
+
+
+@pytest.mark.parametrize("chunk", range(10))
+def test_the_cut_search_finds_shortest_words_on_300_small_cases(chunk):
+    for seed in range(30 * chunk, 30 * chunk + 30):
+        table = _case(seed)
+        want = naive_sync.shortest_sync_length(table.astype(np.int64))  # plain BFS
+        word = shortest_sync_word(table)
+        plain = shortest_sync_word(table, prune=False)
+        assert (None if word is None else word.size) == want, seed
+        assert (None if plain is None else plain.size) == want, seed
+        if word is not None:
+            assert is_synchronizing(table, word), seed
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_the_cut_search_matches_the_old_search_on_grids_of_25_to_56_states(seed):
+    rng = np.random.default_rng(2000 + seed)
+    w, h = int(rng.integers(6, 9)), int(rng.integers(5, 8))
+    table = random_grid(w, h, float(rng.uniform(0.1, 0.25)), seed).table.astype(np.int64)
+    old = naive_sync.old_shortest_sync_word(table)
+    word = shortest_sync_word(table)
+    assert word.size == old.size and is_synchronizing(table, word)

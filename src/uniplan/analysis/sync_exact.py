@@ -1,24 +1,45 @@
-"""Shortest synchronizing words by bidirectional breadth-first search over subsets.
+"""Shortest synchronizing words by a bounded bidirectional search over subsets.
 
-After Kisielewicz, Kowalski and Szykula (J. Comb. Optim. 2015): a forward search over
-the images X . u (from X) and a backward search over the preimages
-{q} . v^-1 = {x : x . v = q} (from every singleton) meet when some image is contained
-in some preimage: then X . uv = {q}. Every shortest word w of length L splits, for any
-i, into a forward set at depth exactly i and a backward set at depth exactly L - i
-(an earlier occurrence of either would give a shorter word), so once every pair of
-depths (i, j) has been checked without a match, L > i + j, and after adding a level
-only the pair (new level, other side's last level) needs checking. The side with the
-fewer sets in its last level is expanded each round.
+After Kisielewicz, Kowalski and Szykula (J. Comb. Optim. 2015): forward images X . u
+(from X), backward preimages {q} . v^-1 = {x : x . v = q} (from every singleton);
+X . uv = {q} exactly when the image X . u lies inside the preimage {q} . v^-1. Lengths
+L are tested one at a time, upward, each test "is there a word of exactly L letters",
+knowing that none is shorter. Why the answer is a shortest word:
 
-Subsets are bitset rows (uint64 words, :mod:`uniplan.analysis._sync_kernels`); a
-containment query "some f of F inside some B of a level" ANDs, per f, the columns of
-the level's transposed index 64 sets at a time, rarest state first, so most blocks die
-after two or three words. Dominance pruning (KKS): a preimage inside another preimage
-of the same or an earlier depth can be dropped (every image inside it is inside the
-other, with a word no longer), so the backward side keeps maximal sets only (measured:
-an 81-state obstacle grid in 9 s instead of > 100 s); the forward side could keep
-minimal images, but on grids and random automata that prunes < 10% and costs more
-than it saves, so it is off.
+1. *Bounds.* d2(x, y) and d3(x, y, z) are the exact lengths of shortest words merging
+   a pair or a triple (breadth-first search in the pair and triple automata). A word
+   synchronizing a set S merges every pair and triple of S, so
+   h(S) = max(d2, d3 over chosen pairs and triples of S) <= |shortest w : |S . w| = 1|.
+   Lengths below h(X) need no test; a pair with no merging word means no word at all.
+   A synchronizing word U is built first (:mod:`uniplan.analysis._sync_bounds`); only
+   lengths below |U| are tested, and U is returned when none has a word (or at once
+   when |U| = h(X)).
+2. *First depths.* If no word is shorter than L and w has L letters, the image
+   X . w[:i] first occurs at depth i (an earlier X . u' gives the shorter u' w[i:]),
+   and likewise {q} . (w[i:])^-1 at depth L - i: so breadth-first search keeping each
+   set at its first depth loses nothing.
+3. *Forward cut.* If X . u (depth d) is X . w[:d] for a word w of L letters, w[d:]
+   synchronizes it, so d + h(X . u) <= L: images with d + h > L are dropped (and stay
+   useless at any later depth).
+4. *Backward dominance.* A preimage inside a kept preimage of the same or the previous
+   depth is dropped. By induction on depth, every preimage of depth j lies inside a
+   kept one of depth <= j (the preimage of a kept superset is generated at depth <= j
+   and is kept, or seen before, or dominated). For a word w of L letters and no
+   shorter one, X . w[:i] lies in a kept preimage of depth exactly L - i (a smaller
+   depth would give a shorter word).
+5. *One test per length.* By 2-4, a word of L letters exists exactly when some image of
+   the forward level i lies inside some preimage of the backward level L - i, for any
+   i; i is chosen by growing the cheaper side. The backward levels do not depend on L
+   and serve every length; the forward levels before the first one the cut touched are
+   the same for L + 1 (its cut is weaker) and are kept.
+
+Measured (docs/baselines.md): the cut leaves 0.4% of the images at depth 13 on a
+202-state obstacle grid when L = 36, and the triple bound cuts far more than the pair
+bound alone. Letters repeated beyond the width of a grid (a^(p+1) = a^p as maps) would
+prune words, not sets: the search already merges words with equal images, so they are
+not used. Subsets are bitset rows (uint64 words, :mod:`uniplan.analysis._sync_kernels`);
+levels are sorted by size, largest first, so a containment query scans only the rows no
+smaller than its set, through a column index and a block index over it.
 """
 
 from __future__ import annotations
@@ -27,6 +48,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from uniplan.analysis import _sync_bounds as _bounds
 from uniplan.analysis import _sync_kernels as _kernels
 from uniplan.errors import InputError
 
@@ -37,6 +59,9 @@ MAX_STATES = 256
 #: Containment tests (forward rows x backward rows of the levels paired) after which
 #: the search gives up, so that it always ends (about minutes on this 2-core machine).
 MAX_WORK = 2 * 10**11
+#: A backward level of b sets costs about b (1 + b / BACKWARD_COST) forward sets to grow
+#: (its dominance test is quadratic; measured on obstacle grids of ~200 states).
+BACKWARD_COST = 20_000
 #: Dominance pruning looks for witnesses in this many previous levels of its side (and
 #: in the new level itself): on an 81-state obstacle grid 8.9 s with 1, 14.6 s with all.
 PRUNE_LEVELS = 1
@@ -44,6 +69,20 @@ PRUNE_LEVELS = 1
 
 class SearchBudgetError(InputError):
     """The subset search needs more sets than allowed."""
+
+
+@dataclass
+class _Bound:
+    """A lower bound on the length of a word synchronizing a set: the triple bound of
+    :func:`uniplan.analysis._sync_kernels.triple_bounds` (at least the pair bound)."""
+
+    d2: np.ndarray
+    d3: np.ndarray
+
+    def of(self, sets: np.ndarray, cap: int) -> np.ndarray:
+        """min(cap, the bound) per row."""
+        caps = np.full(sets.shape[0], cap, dtype=np.int64)
+        return _kernels.triple_bounds(sets, self.d2, self.d3, caps)
 
 
 @dataclass
@@ -57,11 +96,20 @@ class _Side:
     actions: list[np.ndarray] = field(default_factory=list)
     seen: set[bytes] = field(default_factory=set)
     total: int = 0
+    cut_at: int | None = None  # the first depth where the bound dropped a set
     exhausted: bool = False
 
-    def add(self, sets: np.ndarray, parents: np.ndarray, actions: np.ndarray) -> bool:
-        """Append the sets not seen before (and not dominated) as the next level; False
-        (and exhausted) when none is new: this side has no deeper level, ever."""
+    def add(
+        self,
+        sets: np.ndarray,
+        parents: np.ndarray,
+        actions: np.ndarray,
+        bound: _Bound | None = None,
+        cap: int | None = None,
+    ) -> bool:
+        """Append the sets not seen before (and not dominated, and with a pair bound
+        below ``cap`` when given) as the next level; False (and exhausted) when none is
+        left: this side has no deeper level, ever."""
         _, first = np.unique(sets, axis=0, return_index=True)
         first.sort()  # keep the BFS order (and so the first word found) deterministic
         keep = []
@@ -71,8 +119,15 @@ class _Side:
                 self.seen.add(kb)
                 keep.append(i)
         idx = np.asarray(keep, dtype=np.int64)
+        if cap is not None and idx.size:
+            count = idx.size
+            idx = idx[bound.of(np.ascontiguousarray(sets[idx]), cap) < cap]
+            if idx.size < count and self.cut_at is None:
+                self.cut_at = len(self.levels)
+        if not self.superset and idx.size:  # largest first: see containment's limit
+            idx = idx[np.argsort(-_kernels.popcounts(sets[idx]), kind="stable")]
         if idx.size and self.prune:
-            idx = idx[~_dominated(sets[idx], self._kept(), self.superset)]
+            idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept(), self.superset)]
         if idx.size == 0:
             self.exhausted = True
             return False
@@ -94,6 +149,17 @@ class _Side:
             return np.zeros((0, 1), dtype=np.uint64)
         return np.concatenate(self.levels[-PRUNE_LEVELS:])
 
+    def uncut(self) -> _Side:
+        """The levels before the first one the bound cut: the same for any longer
+        length, whose bound cuts no more."""
+        side = _Side(prune=self.prune, superset=self.superset)
+        keep = len(self.levels) if self.cut_at is None else self.cut_at
+        side.levels, side.parents = self.levels[:keep], self.parents[:keep]
+        side.actions = self.actions[:keep]
+        side.seen = {row.tobytes() for level in side.levels for row in level}
+        side.total = sum(level.shape[0] for level in side.levels)
+        return side
+
     @property
     def depth(self) -> int:
         return len(self.levels) - 1
@@ -111,12 +177,21 @@ def _dominated(new: np.ndarray, kept: np.ndarray, superset: bool) -> np.ndarray:
     """Rows of ``new`` (distinct) with a subset (``superset``) or a superset among
     ``kept`` or the other rows of ``new``."""
     if superset:
-        out = _kernels.containment(kept, new, 2, False) if kept.shape[0] else 0
-        out = out | _kernels.containment(new, new, 2, True)
-    else:
-        out = _kernels.containment(new, kept, 1, False) if kept.shape[0] else 0
-        out = out | _kernels.containment(new, new, 1, True)
+        everything = np.full(max(new.shape[0], kept.shape[0]), new.shape[0], dtype=np.int64)
+        out = _kernels.containment(kept, new, 2, False, everything)
+        out = out | _kernels.containment(new, new, 2, True, everything)
+    else:  # both sorted by size, largest first
+        out = _kernels.containment(new, kept, 1, False, _limits(new, kept))
+        out = out | _kernels.containment(new, new, 1, True, _limits(new, new))
     return out.astype(bool)
+
+
+def _limits(small: np.ndarray, big: np.ndarray) -> np.ndarray:
+    """Per row of ``small``, how many rows of ``big`` (sorted by size, largest first)
+    are no smaller: only those can contain it."""
+    return np.searchsorted(
+        -_kernels.popcounts(big), -_kernels.popcounts(small), side="right"
+    ).astype(np.int64)
 
 
 def pack(rows: np.ndarray) -> np.ndarray:
@@ -149,8 +224,9 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
     table : numpy.ndarray
         The (n, k) transition table f.
     prune : bool
-        Keep only maximal preimages on the backward side (same length either way;
-        off only to measure it).
+        Search only for words shorter than a known one, cutting images by the pair and
+        triple bounds, and keep only maximal preimages (same length either way; off
+        only to measure and test it: then every length from 1 up is tested).
 
     Raises
     ------
@@ -164,27 +240,64 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
             f"exact subset search: {n} states, more than {MAX_STATES}; use --method greedy or chase"
         )
     table = np.ascontiguousarray(table, dtype=np.int64)
-    fwd, bwd = _Side(prune=False, superset=True), _Side(prune=prune, superset=False)
-    work = 0
-    none = np.zeros(1, dtype=np.int64)
-    fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
-    zeros = np.zeros(n, dtype=np.int64)
-    bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
     if n == 1:
         return np.empty(0, dtype=np.uint8)
-    while not (fwd.exhausted and bwd.exhausted):
-        grow_fwd = fwd.levels[-1].shape[0] <= bwd.levels[-1].shape[0]
-        side = bwd if fwd.exhausted or (not bwd.exhausted and not grow_fwd) else fwd
-        if not side.add(*_expand(table, side.levels[-1], side is fwd)):
-            continue  # that side is complete; the other goes on (pairs stay exhaustive)
-        work += fwd.levels[-1].shape[0] * bwd.levels[-1].shape[0]
-        if work > MAX_WORK:
-            raise SearchBudgetError(
-                f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
-                "use --method greedy or chase"
-            )
-        i, j = _kernels.containment(fwd.levels[-1], bwd.levels[-1], 0, False)
-        if i >= 0:
-            word = fwd.trace(i) + bwd.trace(j)[::-1]
-            return np.asarray(word, dtype=np.uint8)
-    return None
+    d2 = _kernels.pair_distances(table)
+    if (d2 < 0).any():  # a pair that never merges: no word synchronizes X
+        return None
+    if not prune:
+        return _search(table, None, None, False)
+    upper = _bounds.upper_word(table, d2)
+    if upper.size == int(d2.max()):
+        return upper  # it meets the pair bound
+    d3 = _kernels.triple_distances(table)
+    if upper.size == int(d3.max()):
+        return upper  # it meets the triple bound
+    return _search(table, _Bound(d2, d3), upper, True)
+
+
+def _search(table, bound, upper, prune):
+    """The shortest word, one length at a time: the first length with a word (``upper``
+    when none is shorter). Lengths below the pair bound need no test."""
+    n = table.shape[0]
+    bwd = _Side(prune=prune, superset=False)  # shared by all lengths: it has no bound
+    zeros = np.zeros(n, dtype=np.int64)
+    bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
+    first = 1 if bound is None else max(1, int(bound.d2.max()), int(bound.d3.max()))
+    last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
+    work = [0]
+    fwd = _Side(prune=False, superset=True)
+    none = np.zeros(1, dtype=np.int64)
+    fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
+    for length in range(first, last):
+        word = _word_of_length(table, bound, fwd, bwd, length, work)
+        if word is not None:
+            return word
+        fwd = fwd.uncut()
+    return upper
+
+
+def _word_of_length(table, bound, fwd, bwd, length, work):
+    """A word of exactly ``length`` letters, knowing that none is shorter (else None):
+    forward images X . u with |u| + pair bound <= length, to the depth that meets the
+    backward side's last level; the cheaper side grows meanwhile."""
+    while fwd.depth < length - bwd.depth:
+        f, b = fwd.levels[-1].shape[0], bwd.levels[-1].shape[0]
+        if bwd.exhausted or f <= b * (1 + b / BACKWARD_COST):
+            sets, parents, actions = _expand(table, fwd.levels[-1], True)
+            cap = None if bound is None else length - fwd.depth
+            if not fwd.add(sets, parents, actions, bound, cap):
+                return None  # every image of this depth is too far from a singleton
+        else:
+            bwd.add(*_expand(table, bwd.levels[-1], False))
+    small, big = fwd.levels[-1], bwd.levels[-1]
+    work[0] += small.shape[0] * big.shape[0]
+    if work[0] > MAX_WORK:
+        raise SearchBudgetError(
+            f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
+            "use --method greedy or chase"
+        )
+    i, j = _kernels.containment(small, big, 0, False, _limits(small, big))
+    if i < 0:
+        return None
+    return np.asarray(fwd.trace(i) + bwd.trace(j)[::-1], dtype=np.uint8)
