@@ -334,34 +334,35 @@ def _block_steps(geo, fp, ip, digits, i, j, n, d, traj, bt, record):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _block_walk(geo, fp, ip, digits, i, j, n, d, traj, bt):
-    return _block_steps(geo, fp, ip, digits, i, j, n, d, traj, bt, False)
+def walk_dynamic_blocks(geo, fp, ip, digits, state, traj, bt):
+    """:func:`walk_dynamic` through the block table ``bt`` (endpoint model, no visited
+    set in the kernel, no trajectory). Separate entry points, so that a run compiles
+    only the variant it uses."""
+    i, j, n, d = state[0], state[1], state[2], state[3]
+    t, i, j, n, d, outcome = _block_steps(geo, fp, ip, digits, i, j, n, d, traj, bt, False)
+    state[0], state[1], state[2], state[3], state[5] = i, j, n, d, outcome
+    state[7] += t
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _block_walk_recorded(geo, fp, ip, digits, i, j, n, d, traj, bt):
-    return _block_steps(geo, fp, ip, digits, i, j, n, d, traj, bt, True)
+def walk_dynamic_blocks_recorded(geo, fp, ip, digits, state, traj, bt):
+    """:func:`walk_dynamic_blocks` writing the trajectory rows (i, j, d) into ``traj``."""
+    i, j, n, d = state[0], state[1], state[2], state[3]
+    t, i, j, n, d, outcome = _block_steps(geo, fp, ip, digits, i, j, n, d, traj, bt, True)
+    state[0], state[1], state[2], state[3], state[5] = i, j, n, d, outcome
+    state[7] += t
 
 
 @njit(cache=True, nogil=True)
-def walk_dynamic(geo, fp, ip, digits, state, keys, traj, bt):
+def walk_dynamic(geo, fp, ip, digits, state, keys, traj):
     """Advance the dynamic step plan (convention 7) over a chunk of digit pairs.
 
     Iteration k reads two digits: the first picks the direction and the robot moves by
     2^(M - d) lattice units; the second updates the depth d: 0, 1, 2 decrement it
     (double the step, never above s0: d stays >= 0), 3 increments it (halves the step).
-    With a block table ``bt`` (non-empty), the endpoint model and no visited set in the
-    kernel (``ip[4]`` = 0), the walk goes through the table; otherwise by direct tests.
+    Direct tests; :func:`walk_dynamic_blocks` is the same walk through a block table.
     """
     i, j, n, d, count = state[0], state[1], state[2], state[3], state[6]
-    if bt[0].shape[0] > 0 and ip[2] == 0 and ip[4] == 0:
-        if ip[3]:
-            t, i, j, n, d, outcome = _block_walk_recorded(geo, fp, ip, digits, i, j, n, d, traj, bt)
-        else:
-            t, i, j, n, d, outcome = _block_walk(geo, fp, ip, digits, i, j, n, d, traj, bt)
-        state[0], state[1], state[2], state[3], state[5] = i, j, n, d, outcome
-        state[7] += t
-        return keys
     t = 0
     while True:
         t, i, j, n, d, count, outcome = _dynamic_steps(

@@ -109,7 +109,11 @@ class _Setup:
 
 def _advance(setup: _Setup, ip: np.ndarray, digits: np.ndarray, state, keys, traj):
     if setup.dynamic:
-        return K.walk_dynamic(setup.geo, setup.fp, ip, digits, state, keys, traj, setup.blocks)
+        if setup.blocks[0].size and ip[2] == 0 and ip[4] == 0:
+            walk = K.walk_dynamic_blocks_recorded if ip[3] else K.walk_dynamic_blocks
+            walk(setup.geo, setup.fp, ip, digits, state, traj, setup.blocks)
+            return keys
+        return K.walk_dynamic(setup.geo, setup.fp, ip, digits, state, keys, traj)
     return K.walk_schedule(
         setup.geo, setup.fp, ip, digits, setup.seg_first, setup.seg_exp, state, keys, traj
     )

@@ -139,34 +139,43 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _block_walk(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt):
-    return _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, False)
+def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
+    t, n, dep, outcome = _block_steps(
+        geo, fp, fs, ip, digits, pos, state[2], state[3], traj, work, bt, False
+    )
+    state[2], state[3], state[5] = n, dep, outcome
+    state[7] += t
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _block_walk_recorded(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt):
-    return _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, True)
+def _block_walk_recorded(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
+    t, n, dep, outcome = _block_steps(
+        geo, fp, fs, ip, digits, pos, state[2], state[3], traj, work, bt, True
+    )
+    state[2], state[3], state[5] = n, dep, outcome
+    state[7] += t
 
 
 @njit(cache=True, nogil=True)
-def walk_dynamic(geo, fp, fs, ip, digits, state, pos, keys, traj, bt):
-    """Advance the dynamic step plan over a chunk of digit pairs; returns ``keys``.
+def walk_dynamic_blocks(geo, fp, fs, ip, digits, state, pos, traj, bt):
+    """:func:`walk_dynamic` through the block table ``bt`` (endpoint model, no visited
+    set in the kernel, no trajectory). Separate entry points, so that a run compiles
+    only the variant it uses."""
+    _block_walk(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt)
 
-    With a block table ``bt`` (non-empty), the endpoint model and no visited set in the
-    kernel (``ip[4]`` = 0), the walk goes through the table; otherwise by direct tests.
-    """
+
+@njit(cache=True, nogil=True)
+def walk_dynamic_blocks_recorded(geo, fp, fs, ip, digits, state, pos, traj, bt):
+    """:func:`walk_dynamic_blocks` writing the trajectory rows (p, depth) into ``traj``."""
+    _block_walk_recorded(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt)
+
+
+@njit(cache=True, nogil=True)
+def walk_dynamic(geo, fp, fs, ip, digits, state, pos, keys, traj):
+    """Advance the dynamic step plan over a chunk of digit pairs by direct tests;
+    returns ``keys`` (:func:`walk_dynamic_blocks` walks through a block table)."""
     work = _scratch(pos.shape[0])
     n, dep, count = state[2], state[3], state[6]
-    if bt[0].shape[0] > 0 and ip[2] == 0 and ip[4] == 0:
-        if ip[3]:
-            t, n, dep, outcome = _block_walk_recorded(
-                geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt
-            )
-        else:
-            t, n, dep, outcome = _block_walk(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt)
-        state[2], state[3], state[5] = n, dep, outcome
-        state[7] += t
-        return keys
     t = 0
     while True:
         t, n, dep, count, outcome = _dynamic_steps(

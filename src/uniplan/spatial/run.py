@@ -108,8 +108,12 @@ class _Setup:
 
 def _advance(setup, ip, digits, state, pos, keys, traj, lt):
     if setup.dynamic:
+        if lt[0].size and ip[2] == 0 and ip[4] == 0:
+            walk = _dynamic.walk_dynamic_blocks_recorded if ip[3] else _dynamic.walk_dynamic_blocks
+            walk(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, traj, lt)
+            return keys
         return _dynamic.walk_dynamic(
-            setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, lt
+            setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj
         )
     return _walks.walk_schedule(
         setup.geo,
