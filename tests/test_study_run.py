@@ -206,6 +206,24 @@ def test_report_is_self_contained_and_figures_decode(tmp_path):
     assert len(paths.trials_csv.read_text().splitlines()) == 1 + 32
 
 
+def test_a_new_report_removes_only_the_figures_its_predecessor_wrote(tmp_path):
+    spec = parse_spec(TINY)
+    run_study(spec, tmp_path / "t.sqlite", progress=False)
+    figures = tmp_path / "rep" / "figures"
+    figures.mkdir(parents=True)
+    (figures / "mine.png").write_bytes(b"a file of the user")
+    with ResultStore(tmp_path / "t.sqlite", spec) as store:
+        result = study_result(store)
+        write_report(tmp_path / "rep", [result], title="tiny")
+        written = sorted(p.name for p in figures.glob("*.png"))
+        assert "tiny-typical.png" in written and len(written) == 3
+        result.figures = result.figures[:1]  # a later run with fewer figures
+        write_report(tmp_path / "rep", [result], title="tiny")
+    left = sorted(p.name for p in figures.glob("*.png"))
+    assert left == sorted(["mine.png", f"{result.figures[0].stem}.png"])
+    assert (figures / "mine.png").read_bytes() == b"a file of the user"
+
+
 CHROMIUM = shutil.which("chromium") or shutil.which("chromium-browser") or "/usr/bin/chromium"
 
 

@@ -308,11 +308,8 @@ def write_report(
     a list of row dicts, ``figure``: a :class:`Figure`) placed after the studies.
     """
     folder = Path(folder)
-    (folder / "figures").mkdir(parents=True, exist_ok=True)
     blocks = _sections(studies, quick, wall_seconds, title, list(extra_blocks))
-    for kind, payload in blocks:
-        if kind == "figure":
-            (folder / "figures" / f"{payload.stem}.png").write_bytes(payload.png)
+    _write_figures(folder / "figures", [p for kind, p in blocks if kind == "figure"])
     md = folder / "report.md"
     md.write_text(markdown(blocks), encoding="utf-8")
     page = folder / "report.html"
@@ -324,6 +321,28 @@ def write_report(
         trials_csv = folder / "trials.csv"
         _write_trials_csv(trials_csv, studies, trial_tables)
     return ReportPaths(folder, page, md, summary, trials_csv)
+
+
+_MANIFEST = ".uniplan-figures"
+
+
+def _write_figures(where: Path, figures: list[Figure]) -> None:
+    """Write the figures' PNGs and delete those an earlier report wrote there and this
+    one does not (listed in a manifest: files of anyone else are never touched), so
+    report.md never sits beside figures of another run."""
+    where.mkdir(parents=True, exist_ok=True)
+    manifest = where / _MANIFEST
+    try:
+        old = set(manifest.read_text(encoding="utf-8").split())
+    except (OSError, UnicodeDecodeError):
+        old = set()
+    names = [f"{fig.stem}.png" for fig in figures]
+    for fig, name in zip(figures, names, strict=True):
+        (where / name).write_bytes(fig.png)
+    for name in sorted(old - set(names)):
+        if "/" not in name and "\\" not in name and name.endswith(".png"):
+            (where / name).unlink(missing_ok=True)
+    manifest.write_text("\n".join(names) + "\n", encoding="utf-8")
 
 
 _SUMMARY_FIELDS = (
