@@ -76,15 +76,17 @@ def rate(fn, steps: int, repeat: int = 3) -> tuple[float, float]:
 
 def table_time(problem, plan, steps: int) -> tuple[float, float]:
     """Seconds to classify the dynamic plan's block table afresh (paid once per problem
-    and step size, then shared by its runs and trials), and its blocks."""
+    and step size, then shared by its runs and trials), and its blocks: the setup of a
+    run on a fresh copy of the problem, whose geometry is compiled beforehand."""
+    fresh = problem.world.make_problem(problem.start, problem.goal, goal_radius=problem.goal_radius)
     if problem.d == 2:  # run_spatial runs the planar engine
-        setup = planar_run._Setup(problem.planar, plan, steps, False, False, True)
+        fresh, engine = fresh.planar, planar_run
     else:
-        setup = spatial._Setup(problem, plan, steps, False, False, True)
-    geom = setup.blocks[3]
+        engine = spatial
+    fresh.compiled  # noqa: B018 (compile the world outside the timing)
     t = time.perf_counter()
-    setup._block_table(int(np.prod(geom[3])))
-    return time.perf_counter() - t, float(np.prod(geom[3]))
+    setup = engine._Setup(fresh, plan, steps, False, False, True)
+    return time.perf_counter() - t, float(np.prod(setup.blocks[3][3]))
 
 
 def rates(problem, steps: int, source) -> dict:

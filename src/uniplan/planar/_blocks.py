@@ -51,11 +51,6 @@ def lattice_bounds(fp, gp):
     return out
 
 
-def table_margin(geo, fp) -> float:
-    """2^-28 of the largest coordinate: far above any rounding, far below any block."""
-    return math.ldexp(float(max(np.abs(geo.gp[:4]).max(), abs(fp[0]), abs(fp[1]))), -28)
-
-
 @njit(cache=True, nogil=True, _nrt=False)
 def _disc_class(cx, cy, r, box, margin):
     qx = min(max(cx, box[0]), box[1]) - cx

@@ -15,7 +15,15 @@ import math
 
 import numpy as np
 
-__all__ = ["BLOCKS_PER_STEP", "MAX_BLOCKS", "block_geometry", "step_table"]
+__all__ = [
+    "BLOCKS_PER_STEP",
+    "MAX_BLOCKS",
+    "block_geometry",
+    "classification_margin",
+    "no_block_table",
+    "problem_block_table",
+    "step_table",
+]
 
 #: Blocks of the largest table (2 bits each: 1 MiB).
 MAX_BLOCKS = 1 << 22
@@ -70,3 +78,35 @@ def step_table(geom: np.ndarray, depth: int, d: int) -> np.ndarray:
             tbl[width * e + 2 * a] = sign * (1 << (j - e)) * int(geom[2, a >> 1])
             tbl[width * e + 2 * a + 1] = sign * (1 << (depth - e))
     return tbl
+
+
+def classification_margin(*coordinates) -> float:
+    """2^-28 of the largest absolute coordinate given: far above the rounding of any
+    point test, far below any block."""
+    return math.ldexp(float(max(np.abs(np.asarray(c)).max() for c in coordinates)), -28)
+
+
+def problem_block_table(problem, *, s0: float, depth: int, d: int, max_steps: int,
+                        bounds, classify) -> tuple:  # fmt: skip
+    """The dynamic plan's ``bt`` = (tab, tbl, lb, geom) for (s0, M, budget), built once
+    per problem (``problem.kernel_table``) and shared by its runs and trials.
+
+    ``bounds()`` gives the lattice bounds lb of the box, ``classify(geom)`` the table;
+    when no layout fits, every array is empty and the walk tests directly.
+    """
+    most = min(MAX_BLOCKS, max(1 << 12, BLOCKS_PER_STEP * max_steps))
+
+    def build():
+        lb = bounds()
+        geom = block_geometry(lb, depth, most)
+        if geom is None:
+            return no_block_table(d)
+        return classify(geom), step_table(geom, depth, d), lb, geom
+
+    return problem.kernel_table(("blocks", s0, depth, most), build)
+
+
+def no_block_table(d: int) -> tuple:
+    """The empty ``bt``: the dynamic plan tests every step directly."""
+    empty = np.zeros(0, dtype=np.int64)
+    return empty.astype(np.uint64), empty, empty, np.zeros((4, d), np.int64)

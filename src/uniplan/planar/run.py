@@ -87,29 +87,22 @@ class _Setup:
             self.seg_first, self.seg_exp = plan.schedule(max_steps)
         self.geo = problem.compiled
         self.start_in_goal = problem.in_goal(problem.start)
-        self.blocks = None
+        # the dynamic plan's block table (endpoint model only; direct tests otherwise)
+        self.blocks = blocks.no_block_table(2)
         if self.dynamic and tables and mode == 0:
-            most = min(blocks.MAX_BLOCKS, max(1 << 12, blocks.BLOCKS_PER_STEP * max_steps))
-            key = ("blocks", self.s0, self.depth, most)
-            self.blocks = problem.kernel_table(key, lambda: self._block_table(most))
-        if self.blocks is None:  # direct tests
-            empty = np.zeros(0, dtype=np.int64)
-            self.blocks = (empty.astype(np.uint64), empty, empty, np.zeros((4, 2), np.int64))
-
-    def _block_table(self, most: int):
-        """``bt`` of the dynamic plan's block table (None: no layout fits, direct tests)."""
-        lb = _blocks.lattice_bounds(self.fp, self.geo.gp)
-        geom = blocks.block_geometry(lb, self.depth, most)
-        if geom is None:
-            return None
-        margin = _blocks.table_margin(self.geo, self.fp)
-        tab = _blocks.classify_blocks(self.geo, self.fp, geom, margin)
-        return tab, blocks.step_table(geom, self.depth, 2), lb, geom
+            self.blocks = blocks.problem_block_table(
+                problem, s0=self.s0, depth=self.depth, d=2, max_steps=max_steps,
+                bounds=lambda: _blocks.lattice_bounds(self.fp, self.geo.gp),
+                classify=lambda geom: _blocks.classify_blocks(
+                    self.geo, self.fp, geom,
+                    blocks.classification_margin(self.geo.gp[:4], self.fp[:2]),
+                ),
+            )  # fmt: skip
 
 
 def _advance(setup: _Setup, ip: np.ndarray, digits: np.ndarray, state, keys, traj):
     if setup.dynamic:
-        if setup.blocks[0].size and ip[2] == 0 and ip[4] == 0:
+        if setup.blocks[0].size:  # (the runs never count visits in this kernel)
             walk = K.walk_dynamic_blocks_recorded if ip[3] else K.walk_dynamic_blocks
             walk(setup.geo, setup.fp, ip, digits, state, traj, setup.blocks)
             return keys

@@ -65,12 +65,6 @@ def lattice_bounds(fp, fs, box):
     return out
 
 
-def table_margin(geo, fp) -> float:
-    """Margin of the classification: far above the rounding of any point test (2^-28 of
-    the largest coordinate), far below any block."""
-    return math.ldexp(float(max(np.abs(geo.box).max(), np.abs(fp[0]).max())), -28)
-
-
 @njit(cache=True, nogil=True, _nrt=False)
 def _block_box(fp, fs, geom, i, margin, lo, hi):
     """Float bounds of absolute block i (int64[d]) grown by the margin."""
@@ -189,6 +183,17 @@ def _set(tab, block, value):
     tab[block >> 5] = word | (np.uint64(value) << shift)
 
 
+@njit(cache=True, nogil=True, _nrt=False)
+def _flat_box(r, strides, origin, size, a, b):
+    """Bounds [a, b] of the grid cell of flat index r (an approximation is enough: it
+    only bounds the blocks :func:`_mark` tests exactly)."""
+    for k in range(a.shape[0]):
+        i = r // strides[k]
+        r = r % strides[k]
+        a[k] = origin[k] + i * size[k]
+        b[k] = origin[k] + (i + 1) * size[k]
+
+
 @njit(cache=True, nogil=True)
 def classify_blocks(geo, fp, fs, geom, margin):
     """The table of ``geom``: every block FREE, then marked by every ball, box, full
@@ -214,21 +219,11 @@ def classify_blocks(geo, fp, fs, geom, margin):
         _mark(geo, fp, fs, geom, tab, 1, q, a, b, margin, work)
     for c in range(cf.shape[0]):
         if cf[c]:
-            r = c
-            for k in range(d):
-                i = r // dims[1, k]
-                r = r % dims[1, k]
-                a[k] = grid[0, k] + i / grid[1, k]
-                b[k] = grid[0, k] + (i + 1) / grid[1, k]
+            _flat_box(c, dims[1], grid[0], 1.0 / grid[1], a, b)
             _mark(geo, fp, fs, geom, tab, 2, c, a, b, margin, work)
     for v in range(vox.shape[0]):
         if vox[v]:
-            r = v
-            for k in range(d):
-                i = r // vdims[1, k]
-                r = r % vdims[1, k]
-                a[k] = vgeo[0, k] + i * vgeo[1, k]
-                b[k] = vgeo[0, k] + (i + 1) * vgeo[1, k]
+            _flat_box(v, vdims[1], vgeo[0], vgeo[1], a, b)
             _mark(geo, fp, fs, geom, tab, 3, v, a, b, margin, work)
     rg = math.sqrt(fs[1])
     for k in range(d):

@@ -86,29 +86,22 @@ class _Setup:
             self.geo.box, problem.start, self.s0, self.depth if lazy else -1,
             _walks.TABLE_MAX_POINTS,
         )  # fmt: skip
-        self.blocks = None
+        # the dynamic plan's block table (endpoint model only; direct tests otherwise)
+        self.blocks = blocks.no_block_table(self.d)
         if self.dynamic and tables and mode == 0:
-            most = min(blocks.MAX_BLOCKS, max(1 << 12, blocks.BLOCKS_PER_STEP * max_steps))
-            key = ("blocks", self.s0, self.depth, most)
-            self.blocks = problem.kernel_table(key, lambda: self._block_table(most))
-        if self.blocks is None:  # direct tests
-            empty = np.zeros(0, dtype=np.int64)
-            self.blocks = (empty.astype(np.uint64), empty, empty, np.zeros((4, self.d), np.int64))
-
-    def _block_table(self, most: int):
-        """``bt`` of the dynamic plan's block table (None: no layout fits, direct tests)."""
-        lb = _blocks.lattice_bounds(self.fp, self.fs, self.geo.box)
-        geom = blocks.block_geometry(lb, self.depth, most)
-        if geom is None:
-            return None
-        margin = _blocks.table_margin(self.geo, self.fp)
-        tab = _blocks.classify_blocks(self.geo, self.fp, self.fs, geom, margin)
-        return tab, blocks.step_table(geom, self.depth, self.d), lb, geom
+            self.blocks = blocks.problem_block_table(
+                problem, s0=self.s0, depth=self.depth, d=self.d, max_steps=max_steps,
+                bounds=lambda: _blocks.lattice_bounds(self.fp, self.fs, self.geo.box),
+                classify=lambda geom: _blocks.classify_blocks(
+                    self.geo, self.fp, self.fs, geom,
+                    blocks.classification_margin(self.geo.box, self.fp[0]),
+                ),
+            )  # fmt: skip
 
 
 def _advance(setup, ip, digits, state, pos, keys, traj, lt):
     if setup.dynamic:
-        if lt[0].size and ip[2] == 0 and ip[4] == 0:
+        if lt[0].size:  # (the runs never count visits in this kernel)
             walk = _dynamic.walk_dynamic_blocks_recorded if ip[3] else _dynamic.walk_dynamic_blocks
             walk(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, traj, lt)
             return keys
