@@ -58,7 +58,8 @@ def test_several_sources_pooled_and_censoring_gives_no_fit():
     assert cells[1].n_run == 0 and cells[2].n_run == 0  # skipped after a fully censored width
     assert result.fits["fixed:s=0.3"]["pooled"] is None and result.fits["fixed:s=0.3"]["pi"] is None
     data = result.to_json()
-    skipped = {"run": 0, "reached": 0, "mean": None, "median": None, "walks": None}
+    skipped = {"run": 0, "reached": None, "mean": None, "mean_at_least": None, "median": None,
+               "walks": None}  # fmt: skip
     assert data["by_source"]["fixed:s=0.3"]["pi"][1] == skipped
     assert data["by_source"]["fixed:s=0.3"]["pi"][0]["walks"] == 0
     assert data["verdict"]["answer"] == "not asked"

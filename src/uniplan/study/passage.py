@@ -20,6 +20,7 @@ unreached or skipped trial at any width gets no fit (``None``), not an exponent.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -47,6 +48,9 @@ GAP_Y = 0.5 + (2**0.5 - 1) / 10
 DEFAULT_PLANS = ("scale-free:w=1", "scale-free:w=0.5", "dynamic", "fixed:s=0.01", "fixed:s=0.002")
 #: The unit step s0 of the passage world (half the width of the unit square).
 S0 = 0.5
+#: Narrowest gap: float64 coordinates near GAP_Y are ~1.1e-16 apart, so a gap below
+#: ~1e-15 closes or rounds to a different width; 1e-12 keeps the width exact to ~1e-4.
+MIN_EPS = 1e-12
 
 
 def passage_problem(eps: float):
@@ -54,8 +58,11 @@ def passage_problem(eps: float):
     from uniplan.planar.world import PlanarWorld
     from uniplan.problem import make_problem
 
-    if not 0 < float(eps) < 1:
-        raise InputError(f"eps: expected widths in (0, 1), got {eps!r}")
+    if not MIN_EPS <= float(eps) < 1:
+        raise InputError(
+            f"eps: expected widths in [{MIN_EPS:g}, 1), got {eps!r} (a narrower gap is not "
+            "resolved by float64 coordinates near y = 0.54)"
+        )
     lo, hi = GAP_Y - eps / 2, GAP_Y + eps / 2
     world = PlanarWorld(
         bounds=(0.0, 0.0, 1.0, 1.0),
@@ -79,7 +86,7 @@ def first_fine_stage(description: str, eps: float) -> int | None:
     kind, params = parse_plan(description)
     if kind != "scale-free":
         return None
-    k = int(np.ceil(np.log2(S0 / float(eps)) - 1e-12))
+    k = math.ceil(math.log2(S0) - math.log2(float(eps)) - 1e-12)  # no overflow at tiny eps
     starts, exps = segment_table(float(params.get("w", 1)), 10**18)
     hits = np.flatnonzero(exps >= k)
     return int(starts[hits[0]]) if hits.size else None
@@ -104,11 +111,19 @@ class PassageCell:
         return self.n_run > 0 and self.n_reached == self.n_run
 
     def to_json(self) -> dict[str, Any]:
-        """``{"run", "reached", "mean", "median"}`` (mean/median None when skipped)."""
-        ok = self.n_run > 0
-        mean, median = (self.mean, self.median) if ok else (None, None)
-        return {"run": self.n_run, "reached": self.n_reached, "mean": mean, "median": median,
-                "walks": self.n_walks}  # fmt: skip
+        """``{"run", "reached", "mean", "mean_at_least", "median", "walks"}``.
+
+        ``mean`` is the mean steps when every trial reached the goal, else None;
+        ``mean_at_least`` counts unreached trials at the budget (a lower bound, equal to
+        ``mean`` when nothing is censored). A skipped cell (``run`` 0) has ``reached``,
+        ``mean``, ``mean_at_least``, ``median`` and ``walks`` None.
+        """
+        if not self.n_run:
+            return {"run": 0, "reached": None, "mean": None, "mean_at_least": None,
+                    "median": None, "walks": None}  # fmt: skip
+        return {"run": self.n_run, "reached": self.n_reached,
+                "mean": self.mean if self.complete else None, "mean_at_least": self.mean,
+                "median": self.median, "walks": self.n_walks}  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -139,13 +154,28 @@ class PassageResult:
         return all(c.complete for s in self.sources for c in self.cells[plan][s])
 
     def to_json(self) -> dict[str, Any]:
-        """JSON of ``uniplan passage``: pooled ``mean_steps``/``reached``, ``by_source``, fits."""
-        reached = {p: [sum(self.cells[p][s][j].n_reached for s in self.sources)
-                       for j in range(len(self.eps))] for p in self.plans}  # fmt: skip
+        """JSON of ``uniplan passage``: pooled means and counts per width, ``by_source``, fits.
+
+        Per plan and width (pooled over the sources): ``run`` trials, ``reached`` (None
+        when not run), ``mean_steps`` (the mean, only when every trial run reached the
+        goal, else None) and ``mean_steps_at_least`` (unreached trials counted at the
+        budget: a lower bound; None when a source was not run at that width).
+        """
+        w = range(len(self.eps))
+        cols = {p: [[self.cells[p][s][j] for s in self.sources] for j in w] for p in self.plans}
+        run = {p: [sum(c.n_run for c in cs) for cs in cols[p]] for p in self.plans}
+        reached = {p: [sum(c.n_reached for c in cs) if all(c.n_run for c in cs) else None
+                       for cs in cols[p]] for p in self.plans}  # fmt: skip
+        at_least = {p: [_num(m) for m in self.pooled(p)] for p in self.plans}
+        mean = {
+            p: [m if all(c.complete for c in cs) else None
+                for m, cs in zip(at_least[p], cols[p], strict=True)]
+            for p in self.plans
+        }  # fmt: skip
         return {
             "eps": list(self.eps), "plans": list(self.plans), "sources": list(self.sources),
             "n_trials": self.n_trials, "max_steps": self.max_steps,
-            "mean_steps": {p: [_num(m) for m in self.pooled(p)] for p in self.plans},
+            "mean_steps": mean, "mean_steps_at_least": at_least, "run": run,
             "reached": reached,
             "by_source": {p: {s: [c.to_json() for c in self.cells[p][s]] for s in self.sources}
                           for p in self.plans},

@@ -61,6 +61,8 @@ def fit_power_law(sizes: Sequence[float], values: Sequence[float]) -> Fit:
     x, y = np.log(np.asarray(sizes, float)), np.log(np.asarray(values, float))
     if x.size < 3:
         raise InputError(f"sizes: expected at least 3 sizes to fit an exponent, got {x.size}")
+    if np.unique(x).size < 2:
+        raise InputError("sizes: every world has the same number of states; no exponent to fit")
     res = stats.linregress(x, y)
     half = stats.t.ppf(0.975, x.size - 2) * res.stderr
     return Fit(
@@ -161,8 +163,8 @@ def scaling_study(
     if family not in FAMILIES:
         raise InputError(f"family: expected one of {', '.join(FAMILIES)}, got {family!r}")
     sizes = [int(s) for s in sizes]
-    if len(sizes) < 3 or min(sizes) < 2:
-        raise InputError(f"sizes: expected at least 3 sizes >= 2, got {sizes}")
+    if len(set(sizes)) < 3 or min(sizes) < 2 or max(sizes) > 4096:
+        raise InputError(f"sizes: expected at least 3 distinct sizes in [2, 4096], got {sizes}")
     if isinstance(n_trials, bool) or not isinstance(n_trials, int) or n_trials < 1:
         raise InputError(f"trials: expected an integer >= 1, got {n_trials!r}")
     cover_max_steps = check_int(cover_max_steps, "cover_max_steps", low=1)

@@ -59,6 +59,13 @@ def primitive_sweeps(prim: Primitive, resolution: float, footprint=None) -> np.n
     return np.unique(np.vstack([prim.cells(resolution), cells]), axis=0)
 
 
+def _inside(cells: np.ndarray, height: int, width: int) -> bool:
+    """Whether every swept offset ``(dx, dy)`` is smaller than the map (|dx| < width...)."""
+    return cells.size == 0 or bool(
+        (np.abs(cells[:, 0]) < width).all() and (np.abs(cells[:, 1]) < height).all()
+    )
+
+
 def compile_table(
     free: np.ndarray, sweeps: Sequence[Sequence[tuple[np.ndarray, tuple[int, int, int]]]]
 ) -> np.ndarray:
@@ -83,8 +90,11 @@ def compile_table(
     n_cells = rows.size
     if n_cells * n_h > MAX_STATES:
         raise InputError(f"lattice: {n_cells * n_h:,} states, more than {MAX_STATES:,}")
-    pad = max([int(np.abs(c).max()) for s in sweeps for c, _ in s] + [0])
     height, width = free.shape
+    # an action sweeping an offset of >= the map's size leaves the map from every cell:
+    # it never applies (it keeps the robot in place), and the padding ignores it
+    sweeps = [[(c, e) if _inside(c, height, width) else None for c, e in s] for s in sweeps]
+    pad = max([int(np.abs(a[0]).max()) for s in sweeps for a in s if a is not None] + [0])
     padded = np.zeros((height + 2 * pad, width + 2 * pad), dtype=bool)
     padded[pad : pad + height, pad : pad + width] = free
     index = np.full(padded.shape, -1, dtype=np.int64)
@@ -99,7 +109,7 @@ def compile_table(
         own = (np.arange(n_cells, dtype=np.int64) * n_h + h).astype(np.uint32)
         for a in range(k):
             block[:, a] = own
-            if a >= len(actions):
+            if a >= len(actions) or actions[a] is None:
                 continue
             cells, (dx, dy, h_end) = actions[a]
             ok[...] = free

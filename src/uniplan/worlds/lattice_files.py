@@ -21,6 +21,7 @@ import math
 from pathlib import Path
 from typing import Any
 
+from uniplan.checks import path_exists, path_is_file
 from uniplan.errors import MapFormatError, SpecError
 
 __all__ = ["LATTICE_KEYS", "load_lattice_file", "load_lattice_spec", "read_keyed_file"]
@@ -33,11 +34,13 @@ _RES_TOL = 1e-6
 
 def read_keyed_file(path: str | Path) -> dict[str, Any]:
     """The top-level table of a ``.json``/``.toml`` file (:func:`uniplan.loading.read_document`)."""
+    from uniplan.checks import path_os_error
     from uniplan.loading import read_document
 
     path = Path(path)
-    if not path.is_file():
-        raise MapFormatError(f"{path}: no such file")
+    if not path_is_file(path):
+        why = path_os_error(path)
+        raise MapFormatError(f"{path}: {why}" if why else f"{path}: no such file")
     return read_document(path)
 
 
@@ -74,7 +77,7 @@ def _primitives(where: str, text: str, base: Path, headings: int, radius: float 
             raise MapFormatError(f"{where}: {exc}") from None
     path = Path(text)
     path = path if path.is_absolute() else base / path
-    if path.suffix.lower() != ".mprim" and not path.is_file():
+    if path.suffix.lower() != ".mprim" and not path_is_file(path):
         raise MapFormatError(
             f"{where}: key 'primitives' expected a .mprim file or one of "
             f"{', '.join(BUILTIN_SETS)}, got {text!r}"
@@ -110,9 +113,12 @@ def build_lattice(where: str, data: dict[str, Any], base: Path, name: str):
             )
     map_path = Path(data["map"].strip())
     map_spec: str | Path = map_path if map_path.is_absolute() else base / map_path
-    if not Path(map_spec).exists() and ":" in data["map"]:
+    if not path_exists(map_spec) and ":" in data["map"]:
         map_spec = data["map"].strip()  # a generator spec such as maze:25x25:seed=1
-    grid = load_world(map_spec if isinstance(map_spec, str) else Path(map_spec))
+    try:
+        grid = load_world(map_spec if isinstance(map_spec, str) else Path(map_spec))
+    except InputError as exc:
+        raise MapFormatError(f"{where}: key 'map': {exc}") from None
     if getattr(grid, "ndim", None) != 2 or not hasattr(grid, "free"):
         raise MapFormatError(f"{where}: key 'map' expected a 2-D grid map, got {grid.name!r}")
     start = _ints(where, "start", data["start"], (3,)) if "start" in data else None

@@ -34,11 +34,20 @@ import numpy as np
 
 from uniplan.errors import MapFormatError
 
-__all__ = ["MAX_ANGLES", "MAX_POSES", "Primitive", "PrimitiveSet", "read_mprim", "write_mprim"]
+__all__ = [
+    "MAX_ANGLES",
+    "MAX_POSES",
+    "MAX_REACH",
+    "Primitive",
+    "PrimitiveSet",
+    "read_mprim",
+    "write_mprim",
+]
 
 MAX_ANGLES = 1024  # numberofangles cap (a lattice is |cells| x angles states)
 MAX_POSES = 10_000  # intermediate poses per primitive
 MAX_PRIMITIVES = 100_000
+MAX_REACH = 4096  # cells: end offsets and intermediate poses within this of the start
 _ANGLE_TOL = 1e-2  # radians: a first pose's theta must match its start angle this well
 
 
@@ -179,6 +188,10 @@ def _read_primitive(lines: _Lines, n_angles: int, resolution: float) -> Primitiv
     if not 0 <= start < n_angles:
         raise lines.error(line, f"startangle_c: expected 0..{n_angles - 1}, got {start}")
     line, (dx, dy, end) = lines.keyed("endpose_c", 3, int)
+    if max(abs(dx), abs(dy)) > MAX_REACH:
+        raise lines.error(
+            line, f"endpose_c: offset ({dx}, {dy}) is more than {MAX_REACH} cells from the start"
+        )
     if not -n_angles <= end < 2 * n_angles:  # SBPL writes -1 for n_angles - 1
         raise lines.error(line, f"endpose_c: end angle expected 0..{n_angles - 1}, got {end}")
     line, (mult,) = lines.keyed("additionalactioncostmult", 1, float)
@@ -193,6 +206,11 @@ def _read_primitive(lines: _Lines, n_angles: int, resolution: float) -> Primitiv
         pline, text = lines.next(f"pose {i + 1} of {count} 'x y theta'")
         first_line = first_line or pline
         poses[i] = lines.values(pline, text, 3, float, f"pose {i + 1} of {count}")
+        if max(abs(poses[i, 0]), abs(poses[i, 1])) > MAX_REACH * resolution:
+            raise lines.error(
+                pline, f"pose {i + 1} of {count}: ({poses[i, 0]:g}, {poses[i, 1]:g}) m is more "
+                f"than {MAX_REACH} cells of {resolution:g} m from the start",
+            )  # fmt: skip
     _check_poses(lines, first_line, poses, start, (dx, dy), n_angles, resolution)
     return Primitive(start, (dx, dy, end % n_angles), mult, poses, prim_id)
 
@@ -249,7 +267,8 @@ def read_mprim(path: str | Path) -> PrimitiveSet:
         One line naming the file and line: a missing or unreadable file, a wrong key,
         a wrong count (of values, poses or primitives), a non-number, an angle index
         outside ``numberofangles``, a first pose that is not ``(0, 0, start angle)``,
-        a last pose outside the ``endpose_c`` cell.
+        a last pose outside the ``endpose_c`` cell, an end offset or a pose more than
+        :data:`MAX_REACH` cells from the start.
     """
     path = Path(path)
     try:
