@@ -164,3 +164,38 @@ def test_n10_passage_json_is_consistent_at_censored_and_skipped_widths():
     assert cells[0]["mean"] is None and cells[0]["mean_at_least"] == 10.0
     assert cells[1] == {"run": 0, "reached": None, "mean": None, "mean_at_least": None,
                         "median": None, "walks": None}  # fmt: skip
+
+
+# --- N7: an action_map error reported under its own key; repeated keys in world specs
+
+
+def test_n7_action_map_error_names_the_action_map_key(tmp_path):
+    from uniplan.errors import SpecError
+    from uniplan.study import parse_spec
+
+    text = ('name = "s"\nsources = ["pi"]\n[[worlds]]\nspec = "grid:3x3"\n[[plans]]\n'
+            'kind = "rich"\naction_map = [0, 1, 2, 9223372036854775808]\n')  # fmt: skip
+    with pytest.raises(SpecError, match=r"line 7: key 'plans\[0\]\.action_map': action map") as i:
+        parse_spec(text, base_dir=tmp_path)
+    _one_line(i.value)
+
+
+@pytest.mark.parametrize(
+    "spec",
+    ["random:10x10:seed=1:seed=2", "maze:5x5:seed=1:braid=0.5:seed=2", "discs:n=3:n=4",
+     "lattice:map=grid:5x5:primitives=unicycle:primitives=ackermann"],
+)  # fmt: skip
+def test_n7_repeated_key_in_a_world_spec(spec):
+    from uniplan.loading import load_world
+
+    with pytest.raises(UniplanError, match=r"key '\w+' given twice") as info:
+        load_world(spec)
+    _one_line(info.value)
+    _assert_cli_error(_cli("world", "info", spec), r"given twice")
+
+
+def test_n7_repeated_key_in_an_env_spec():
+    from uniplan.bridges.rl_envs import parse_env_spec
+
+    with pytest.raises(UniplanError, match=r"key 'map_name' given twice"):
+        parse_env_spec("FrozenLake-v1:map_name=4x4:map_name=8x8")

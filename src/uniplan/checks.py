@@ -209,7 +209,8 @@ def spec_items(spec: str, prefix: str) -> list[tuple[str, str]]:
     Raises
     ------
     SpecError
-        When the spec does not start with ``prefix:`` or a field has no ``=``.
+        When the spec does not start with ``prefix:``, a field has no ``=`` or a key is
+        given twice (``balls:d=3:d=4`` would silently take the last).
     """
     parts = spec.split(":")
     if parts[0] != prefix:
@@ -219,6 +220,8 @@ def spec_items(spec: str, prefix: str) -> list[tuple[str, str]]:
         key, sep, value = part.partition("=")
         if not sep:
             raise SpecError(f"spec {spec!r}: expected key=value, got {part!r}")
+        if any(key == k for k, _ in items):
+            raise SpecError(f"spec {spec!r}: key {key!r} given twice")
         items.append((key, value))
     return items
 

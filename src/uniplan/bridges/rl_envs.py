@@ -37,6 +37,8 @@ def parse_env_spec(spec: str) -> tuple[str, dict[str, Any]]:
         key, eq, text = part.partition("=")
         if not eq or not key.isidentifier() or not text:
             raise InputError(f"env {spec!r}: expected key=value, got {part!r}")
+        if key in kwargs:
+            raise InputError(f"env {spec!r}: key {key!r} given twice")
         kwargs[key] = _parse_value(text)
     return env_id, kwargs
 

@@ -366,7 +366,7 @@ class SpecChecker:
         try:
             return check_plan_params(kind, given)
         except InputError as exc:
-            key = str(exc).split(":", 1)[0]
+            key = str(exc).split(":", 1)[0].strip().replace(" ", "_")  # "action map" too
             raise self.error(at(key if key in given else "kind"), str(exc)) from None
 
 

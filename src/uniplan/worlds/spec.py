@@ -79,6 +79,7 @@ def parse_spec(spec: str) -> tuple[str, tuple[int, ...], dict[str, Any]]:
     if min(size) < 1:
         raise SpecError(f"world spec {spec!r}: extents must be >= 1, got {size_text!r}")
     params = {key: default for key, (_, default) in keys.items()}
+    seen: set[str] = set()
     for pair in pairs:
         key, sep, value = pair.partition("=")
         if not sep:
@@ -86,6 +87,9 @@ def parse_spec(spec: str) -> tuple[str, tuple[int, ...], dict[str, Any]]:
         if key not in keys:
             expected = ", ".join(keys) or "no keys"
             raise SpecError(f"world spec {spec!r}: unknown key {key!r} (expected {expected})")
+        if key in seen:
+            raise SpecError(f"world spec {spec!r}: key {key!r} given twice")
+        seen.add(key)
         params[key] = keys[key][0](spec, key, value)
     return kind, size, params
 
