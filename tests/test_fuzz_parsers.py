@@ -7,9 +7,9 @@ never another exception, never a hang (``fuzz_inputs.PER_INPUT_SECONDS``).
 
 Budget: ``FAST`` inputs per family run always; the ``slow`` part (which CI runs) brings
 every family to ``TOTAL`` = 10^5 inputs. Replay one failure with the input printed in
-its message. Families still to come (a clear place for them): the lattice files
-(``.mprim`` motion primitives, lattice worlds) and automaton files of issue 13: add a
-``_FAMILIES`` entry with their seeds and loader, nothing else changes.
+its message. A new family is one ``_FAMILIES`` entry with its seeds and loader; the
+``.mprim`` motion primitives (each parsed set also compiled into a lattice on a small
+map) and automaton files joined in issue 22.
 """
 
 from __future__ import annotations
@@ -66,6 +66,22 @@ SPEC_PLANS = (
     b'name = "fz2"\nsources = ["e"]\nplans = ["rich", "scale-free:w=2"]\n'
     b'[[worlds]]\nspec = "grid:5x5"\n'
 )
+MPRIM = (
+    b"resolution_m: 0.500000\nnumberofangles: 2\ntotalnumberofprimitives: 3\n"
+    b"primID: 0\nstartangle_c: 0\nendpose_c: 1 0 0\nadditionalactioncostmult: 1\n"
+    b"intermediateposes: 3\n0.0000 0.0000 0.0000\n0.2500 0.0000 0.0000\n0.5000 0.0000 0.0000\n"
+    b"primID: 1\nstartangle_c: 0\nendpose_c: 2 1 1\nadditionalactioncostmult: 2\n"
+    b"intermediateposes: 3\n0.0000 0.0000 0.0000\n0.6000 0.1000 0.7000\n1.0000 0.5000 3.1416\n"
+    b"primID: 0\nstartangle_c: 1\nendpose_c: -1 0 1\nadditionalactioncostmult: 1\n"
+    b"intermediateposes: 2\n0.0000 0.0000 3.1416\n-0.5000 0.0000 3.1416\n"
+)
+AUTOMATON_JSON = json.dumps(
+    {"table": [[1, 0], [2, 0], [2, 1]], "names": ["a", "b", "c"], "start": 0, "goal": [2],
+     "name": "chain"}
+).encode()  # fmt: skip
+AUTOMATON_TOML = (
+    b'table = [[1, 0], [2, 0], [2, 1]]\nnames = ["a", "b", "c"]\nstart = "a"\ngoal = 2\n'
+)
 DIGITS = b"3.14159265358979323846\n26433 83279 50288\n"
 DIGITS_HEX = b"\xef\xbb\xbf243F6A8885A308D3\n13198a2e03707344\n"
 
@@ -118,6 +134,19 @@ def _spec_parse(path: Path) -> None:
 
     spec = load_spec(path)
     assert spec.conditions and spec.trials >= 1 and spec.spec_hash
+
+
+def _mprim_parse(path: Path) -> None:
+    """A primitive set, and its lattice on a small map (the table bounds every sweep)."""
+    from uniplan.worlds.grid import GridWorld
+    from uniplan.worlds.lattice import LatticeWorld
+    from uniplan.worlds.mprim import read_mprim
+
+    prims = read_mprim(path)
+    assert len(prims) >= 1 and all(0 <= p.start_angle < prims.n_angles for p in prims)
+    free = np.ones((5, 6), dtype=bool)
+    free[2, 2:4] = False
+    check_world(LatticeWorld(GridWorld(free), prims))
 
 
 def _world_parse(path: Path) -> None:
@@ -191,7 +220,10 @@ _FAMILIES: dict[str, Family] = {
     ),
     "study-spec": Family(lambda: [SPEC, SPEC_PLANS], (".toml",), _spec_parse),
     "digit-file": Family(lambda: [DIGITS, DIGITS_HEX], (".txt",), _digit_parse),
-    # "lattice": Family(...), "automaton": Family(...)  <- issue 13's files, when they land
+    "mprim": Family(lambda: [MPRIM], (".mprim",), _mprim_parse),
+    "automaton": Family(
+        lambda: [AUTOMATON_JSON, AUTOMATON_TOML], (".json", ".toml"), _world_parse, paired=True
+    ),
 }
 
 
