@@ -48,6 +48,8 @@ FILE_SUFFIXES: dict[str, str] = {
     ".bmp": "uniplan.worlds.loaders:load_png",
     ".tif": "uniplan.worlds.loaders:load_png",
     ".tiff": "uniplan.worlds.loaders:load_png",
+    ".scen": "uniplan.worlds.loaders:refuse_scenario_file",
+    ".3dscen": "uniplan.worlds.loaders:refuse_scenario_file",
 }
 """File suffix -> loader taking a :class:`~pathlib.Path`; other suffixes are text maps."""
 

@@ -77,6 +77,15 @@ def _state(world: DiscreteWorld, cell: Any, what: str) -> int:
     return int(world.state_of(cell))
 
 
+
+def _missing(world: Any, what: str, mark: str) -> str:
+    """One line for a problem without a start (goal): where one can be given."""
+    return (
+        f"{world.name}: no {what} given: pass --{what} X,Y ({what}= in Python); the world "
+        f"has none of its own (a text map marks one with {mark}, a world file with "
+        f"its '{what}' key; a .map or image file has no marks)"
+    )
+
 class Problem(FigureRepr):
     """A discrete planning problem: a world, an initial state x_I and a goal set X_G.
 
@@ -113,11 +122,11 @@ class Problem(FigureRepr):
         if start is None:
             start = getattr(world, "start_cell", None)
             if start is None:
-                raise MissingPlaceError(f"{world.name}: no start given and the map has no S mark")
+                raise MissingPlaceError(_missing(world, "start", "S"))
         if goal is None:
             goal = getattr(world, "goal_cells", None)
             if goal is None:
-                raise MissingPlaceError(f"{world.name}: no goal given and the map has no G mark")
+                raise MissingPlaceError(_missing(world, "goal", "G"))
         self.start_state = _state(world, start, "start")
         mask = goal_mask_of(world, goal)
         self.goal_states = np.flatnonzero(mask).astype(np.int64)

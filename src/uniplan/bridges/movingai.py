@@ -29,7 +29,8 @@ from uniplan.bridges.movingai_files import (
     find_scenario_files,
     read_scen,
 )
-from uniplan.errors import InputError, MapFormatError
+from uniplan.bridges.movingai_scenario import check_scenario_map, load_scenario, scenario_problem
+from uniplan.errors import InputError
 
 __all__ = [
     "BucketSummary",
@@ -37,8 +38,10 @@ __all__ = [
     "Scenario",
     "ScenarioResult",
     "find_scenario_files",
+    "load_scenario",
     "read_scen",
     "run_bench",
+    "scenario_problem",
     "select_scenarios",
 ]
 
@@ -237,18 +240,7 @@ def _run_scenario(world: Any, scenario: Scenario, source: Any, offsets, max_step
     from uniplan.engine import trials
     from uniplan.problem import Problem
 
-    where = f"{scenario.scen_file}, line {scenario.line}"
-    if scenario.depth is None:
-        if (world.width, world.height) != (scenario.width, scenario.height):
-            raise MapFormatError(
-                f"{where}: expected a {world.width}x{world.height} map for "
-                f"{scenario.map_name}, got {scenario.width}x{scenario.height}"
-            )
-    elif world.ndim != 3:
-        raise MapFormatError(f"{where}: a 3-D scenario needs a 3-D map, got {world.ndim}-D")
-    for what, cell in (("start", scenario.start), ("goal", scenario.goal)):
-        if not world.is_free(cell):
-            raise MapFormatError(f"{where}: {what} {cell} is not a passable cell")
+    check_scenario_map(world, scenario)
     problem = Problem(world, scenario.start, scenario.goal)
     if problem.distance is None:
         return ScenarioResult(scenario, None, (), ())

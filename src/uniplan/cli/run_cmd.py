@@ -76,6 +76,16 @@ RadiusOpt = Annotated[
     float | None, typer.Option("--goal-radius", help="Goal ball radius (continuous worlds).")
 ]
 SeedOpt = Annotated[int | None, typer.Option("--seed", help="Seed of the random source.")]
+ScenarioOpt = Annotated[
+    int | None,
+    typer.Option(
+        "--scenario", min=0, help="With --world FILE.scen: run scenario K (0-based, file order)."
+    ),
+]
+MapsOpt = Annotated[
+    Path | None,
+    typer.Option("--maps", help="With --scenario: folder of maps searched first."),
+]
 FigureOpt = Annotated[Path | None, typer.Option("--figure", help="Write a PNG figure.")]
 
 
@@ -85,25 +95,54 @@ def _source(name: str, seed: int | None):
     return get_source(name) if seed is None else get_source(name, seed=seed)
 
 
-def _setup(world_spec, start, goal, goal_radius, collision, plan, source, seed, offset, w, s0):
-    """(problem, plan, diagnosis) of the command-line options, for any kind of world."""
-    from uniplan.engine.dispatch import runner_of
+def _scenario_world(world_spec: str, scenario, maps, start, goal) -> tuple[Any, Any, Any, dict]:
+    """(world, start, goal, extra JSON) of ``--world``, one Moving AI scenario included."""
+    from uniplan.bridges.movingai_scenario import is_scenario_file, load_scenario
+    from uniplan.errors import InputError
     from uniplan.loading import load_world
+
+    if not is_scenario_file(world_spec):
+        if scenario is not None or maps is not None:
+            option = "--scenario" if scenario is not None else "--maps"
+            raise InputError(f"{option}: applies to a Moving AI .scen/.3dscen --world only")
+        return load_world(world_spec), start, goal, {}
+    if scenario is None:
+        raise InputError(
+            f"--world {world_spec}: a Moving AI scenario file holds many problems; "
+            "choose one with --scenario K (0-based, in file order)"
+        )
+    if start or goal:
+        option = "--start" if start else "--goal"
+        raise InputError(f"{option}: --scenario {scenario} gives its own start and goal")
+    world, row, map_path = load_scenario(world_spec, scenario, maps)
+    extra = {"scenario": scenario, "map": str(map_path), "scenario_line": row.line,
+             "bucket": row.bucket, "optimal8": row.optimal8}  # fmt: skip
+    return world, row.start, row.goal, extra
+
+
+def _setup(world_spec, start, goal, goal_radius, collision, plan, source, seed, offset, w, s0,
+           scenario=None, maps=None):  # fmt: skip
+    """(problem, plan, diagnosis) of the command-line options, for any kind of world.
+
+    ``diagnosis`` also carries the scenario's keys (``scenario``, ``map``, ...) when
+    ``--world`` is a Moving AI scenario file.
+    """
+    from uniplan.engine.dispatch import runner_of
     from uniplan.plans import make_plan
     from uniplan.problem import make_problem
 
-    world = load_world(world_spec)
+    world, start, goal, extra = _scenario_world(world_spec, scenario, maps, start, goal)
     place = getattr(world, "parse_place", None)
     problem = make_problem(
         world,
-        place(start, "--start") if start and place else start,
-        place(goal, "--goal") if goal and place else goal,
+        place(start, "--start") if isinstance(start, str) and place else start,
+        place(goal, "--goal") if isinstance(goal, str) and place else goal,
         goal_radius=goal_radius,
         collision=None if collision is None else collision.value,
     )
     description = plan or runner_of(problem).DEFAULT_PLAN
     the_plan = make_plan(description, _source(source, seed), offset, w=w, s0=s0)
-    diagnosis = problem.diagnose(the_plan)
+    diagnosis = {**problem.diagnose(the_plan), **extra}
     for warning in diagnosis.get("warnings", ()):
         sys.stderr.write(f"warning: {warning}\n")
     sys.stderr.flush()
@@ -128,6 +167,8 @@ def run_command(
     collision: CollisionOpt = None,
     goal_radius: RadiusOpt = None,
     seed: SeedOpt = None,
+    scenario: ScenarioOpt = None,
+    maps: MapsOpt = None,
     figure: FigureOpt = None,
     as_json: JsonOption = False,
 ) -> None:
@@ -136,8 +177,9 @@ def run_command(
 
     check_output(figure, "--figure", figure=True)
     problem, the_plan, diagnosis = _setup(
-        world, start, goal, goal_radius, collision, plan, source, seed, offset, w, s0
-    )
+        world, start, goal, goal_radius, collision, plan, source, seed, offset, w, s0,
+        scenario, maps,
+    )  # fmt: skip
     budget = DEFAULT_MAX_STEPS if max_steps is None else max_steps
     result = run(problem, the_plan, budget, record_trajectory=figure is not None)
     out = {**result.to_json(), **_describe(problem, the_plan, diagnosis, world)}
@@ -174,6 +216,8 @@ def trials_command(
     collision: CollisionOpt = None,
     goal_radius: RadiusOpt = None,
     seed: SeedOpt = None,
+    scenario: ScenarioOpt = None,
+    maps: MapsOpt = None,
     threads: Annotated[int | None, typer.Option("--threads", min=1, help="Threads.")] = None,
     coalesce: Annotated[
         Coalesce,
@@ -194,7 +238,7 @@ def trials_command(
     for path, option in ((csv, "--csv"), (parquet, "--parquet"), (out_json, "--out-json")):
         check_output(path, option)
     problem, the_plan, diagnosis = _setup(
-        world, start, goal, goal_radius, collision, plan, source, seed, 0, w, s0
+        world, start, goal, goal_radius, collision, plan, source, seed, 0, w, s0, scenario, maps
     )
     budget = DEFAULT_MAX_STEPS if max_steps is None else max_steps
     result, interrupted = _study(problem, the_plan, n, spacing, budget, threads, coalesce.value)

@@ -200,6 +200,15 @@ def load_movingai(path: str | Path) -> GridWorld:
     return GridWorld(free, name=path.name)
 
 
+def refuse_scenario_file(path: str | Path) -> GridWorld:
+    """A Moving AI ``.scen``/``.3dscen`` file is many problems, not a world: say how to run one."""
+    raise MapFormatError(
+        f"{path}: a Moving AI scenario file, not a map: run one of its scenarios with "
+        "--scenario K (0-based; in Python uniplan.bridges.scenario_problem(path, K)), or "
+        "all of them with 'uniplan bench movingai FOLDER'"
+    )
+
+
 def load_png(path: str | Path, threshold: int = PNG_THRESHOLD) -> GridWorld:
     """Read an image as a grid: one pixel per cell, dark pixels are blocked.
 
