@@ -77,7 +77,6 @@ def _state(world: DiscreteWorld, cell: Any, what: str) -> int:
     return int(world.state_of(cell))
 
 
-
 def _missing(world: Any, what: str, mark: str) -> str:
     """One line for a problem without a start (goal): where one can be given."""
     return (
@@ -85,6 +84,7 @@ def _missing(world: Any, what: str, mark: str) -> str:
         f"has none of its own (a text map marks one with {mark}, a world file with "
         f"its '{what}' key; a .map or image file has no marks)"
     )
+
 
 class Problem(FigureRepr):
     """A discrete planning problem: a world, an initial state x_I and a goal set X_G.
