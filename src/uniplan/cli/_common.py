@@ -138,11 +138,13 @@ def handle_errors(func: F) -> F:
 
     @functools.wraps(func)
     def wrapper(*args: Any, **kwargs: Any) -> Any:
+        from uniplan.cli._announce import announcing
         from uniplan.errors import UniplanError
 
         as_json = bool(kwargs.get("as_json", False))
         try:
-            return func(*args, **kwargs)
+            with announcing():  # first-time digits and kernel compilation, on stderr
+                return func(*args, **kwargs)
         except UniplanError as exc:
             raise fail(str(exc), as_json) from None
         except MemoryError as exc:  # e.g. a world or a count far too large for this machine

@@ -34,8 +34,10 @@ class ProgressBar:
     def _start(self, total: int | None) -> None:
         from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
 
+        from uniplan.cli._announce import register_display
+
         self._bar = Progress(
-            self.label,
+            "{task.description}",
             BarColumn(),
             MofNCompleteColumn(),
             TimeElapsedColumn(),
@@ -43,7 +45,26 @@ class ProgressBar:
             transient=True,
         )
         self._task = self._bar.add_task(self.label, total=total)
+        self._total = total
         self._bar.start()
+        register_display(self)
+
+    @property
+    def console(self) -> Any:
+        """The console the bar draws on (lines printed there appear above it)."""
+        return self._bar.console
+
+    def phase(self, text: str | None) -> None:
+        """Show one-time work (digits, compiling) as the bar's phase; None ends it."""
+        if self._bar is None:
+            return
+        if text is None:
+            self._bar.update(self._task, description=self.label, total=self._total)
+        else:  # a pulsing bar, the clock running: the work has no count of its own
+            self._bar.update(self._task, description=text)
+            for task in self._bar.tasks:  # update(total=None) would keep the total
+                if task.id == self._task:
+                    task.total = None
 
     def __enter__(self) -> ProgressBar:
         if self.enabled and self.total is not None:
@@ -57,12 +78,14 @@ class ProgressBar:
         if self._bar is None:
             self._start(total if self.total is None else self.total)
         if self.total is None and total is not None:
-            self._bar.update(self._task, completed=done, total=total)
-        else:
-            self._bar.update(self._task, completed=done)
+            self._total = total
+        self._bar.update(self._task, completed=done, total=self._total, description=self.label)
 
     def __exit__(self, *exc: object) -> None:
+        from uniplan.cli._announce import unregister_display
+
         if self._bar is not None:
+            unregister_display(self)
             self._bar.stop()
             self._bar = None
 
@@ -142,11 +165,26 @@ class StudyBars:
                 MofNCompleteColumn(),
                 TextColumn("runs"),
             ]
+        from uniplan.cli._announce import register_display
+
         self._bar = Progress(*columns, console=stderr_console(), transient=False)
         self._task = self._bar.add_task(
             event.label, total=event.total, completed=event.done, rate="", world=event.label
         )
+        self._label = event.label
         self._bar.start()
+        register_display(self)
+
+    @property
+    def console(self) -> Any:
+        """The console the bars draw on (lines printed there appear above them)."""
+        return self._bar.console
+
+    def phase(self, text: str | None) -> None:
+        """One-time work (digits, compiling) shown beside the study's name; None ends it."""
+        if self._bar is not None:
+            label = self._label if text is None else f"{self._label}: {text}"
+            self._bar.update(self._task, description=label)
 
     def _update(self, event: Any) -> None:
         if self._bar is None:
@@ -158,6 +196,9 @@ class StudyBars:
             self._bar.update(self._task, completed=event.done, total=event.total, world=event.label)
 
     def _stop(self) -> None:
+        from uniplan.cli._announce import unregister_display
+
         if self._bar is not None:
+            unregister_display(self)
             self._bar.stop()
             self._bar = None

@@ -20,7 +20,6 @@ from uniplan.cli._common import (
     fail,
     handle_errors,
     print_json,
-    stderr_console,
 )
 
 CacheDirOption = Annotated[
@@ -47,51 +46,6 @@ def _cache_dir(cache_dir: Path | None) -> Iterator[None]:
             os.environ.pop("UNIPLAN_CACHE_DIR", None)
         else:
             os.environ["UNIPLAN_CACHE_DIR"] = old
-
-
-class _Spinner:
-    """Progress listener: a spinner on stderr while a long step runs, then its time.
-
-    On a terminal the step shows as a spinner line (FLINT holds the GIL during one big
-    computation, so the spinner may pause, but the line stays up); elsewhere (logs,
-    pipes) the step is announced by a plain line. Either way its duration follows.
-    """
-
-    def __init__(self) -> None:
-        self.console = stderr_console()
-        self.status = None
-
-    def __call__(self, phase: str, message: str, seconds: float | None) -> None:
-        if phase == "start":
-            self._stop()
-            if self.console.is_terminal:
-                self.status = self.console.status(f"{message} ...")
-                self.status.start()
-            else:
-                self.console.print(f"{message} ...", highlight=False)
-        elif phase in ("end", "abort"):
-            self._stop()
-            verb = "done" if phase == "end" else "interrupted"
-            self.console.print(f"{message}: {verb} in {seconds:.1f} s", highlight=False)
-        else:
-            self.console.print(f"warning: {message}", highlight=False, markup=False, soft_wrap=True)
-
-    def _stop(self) -> None:
-        if self.status is not None:
-            self.status.stop()
-            self.status = None
-
-
-@contextlib.contextmanager
-def _progress_on_stderr() -> Iterator[None]:
-    from uniplan.digits import progress
-
-    spinner = _Spinner()
-    try:
-        with progress.listen(spinner):
-            yield
-    finally:
-        spinner._stop()
 
 
 def _open_source(source: str, seed: int | None, base: int):
@@ -151,7 +105,7 @@ def digits_command(
         option = "--offset" if offset != 0 else "--count"
         raise fail(f"{option}: --precompute N fills positions 0..N-1; drop {option}", as_json)
     check_output(figure, "--figure", figure=True)
-    with _cache_dir(cache_dir), _progress_on_stderr():
+    with _cache_dir(cache_dir):
         if stats:
             return _stats(source, base, offset, count, max_k, seed, as_json, figure)
         src = _open_source(source, seed, base)

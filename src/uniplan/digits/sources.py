@@ -21,11 +21,11 @@ import numpy as np
 from uniplan import limits as _limits
 from uniplan.checks import check_int
 from uniplan.digits import progress
+from uniplan.digits._child import fraction_bytes_interruptible, radix_interruptible
 from uniplan.digits.cache import DigitCache, get_cache
-from uniplan.digits.constants import CONSTANTS, fraction_bytes
+from uniplan.digits.constants import CONSTANTS
 from uniplan.digits.packed import PackedDigits, pack_digits, packed_view
 from uniplan.digits.radix import (
-    fraction_to_radix,
     integer_digits,
     power_of_two_exponent,
     to_string,
@@ -275,7 +275,7 @@ class ConstantSource(DigitSource):
 
     def _bits_builder(self, nbytes: int) -> np.ndarray:
         with progress.task(f"computing {self.name} to {8 * nbytes:,} bits"):
-            return np.frombuffer(fraction_bytes(self.name, nbytes), dtype=np.uint8)
+            return np.frombuffer(fraction_bytes_interruptible(self.name, nbytes), dtype=np.uint8)
 
     @staticmethod
     def _bits_bytes(ndigits: int, base: int) -> int:
@@ -286,9 +286,8 @@ class ConstantSource(DigitSource):
             nbytes = self._bits_bytes(ndigits, base)
             while True:
                 bits = self._read_bits(0, nbytes, grow=False)
-                fraction = int.from_bytes(bits.tobytes(), "big")
                 with progress.task(f"converting {self.name} to base {base}: {ndigits:,} digits"):
-                    digits = fraction_to_radix(fraction, 8 * nbytes, base, ndigits)
+                    digits = radix_interruptible(bits.tobytes(), 8 * nbytes, base, ndigits)
                 if digits is not None:
                     return digits
                 nbytes += 32  # a run of b-ary carries not settled: use more bits
