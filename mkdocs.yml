@@ -10,10 +10,12 @@ theme:
   navigation_depth: 3
 exclude_docs: |
   api/_generate.py
+  api/_notebook.py
   __pycache__/
   figures/scaling/*.md
 hooks:
   - docs/api/_generate.py
+  - docs/api/_notebook.py
 nav:
   - Home: index.md
   - Conventions: conventions.md

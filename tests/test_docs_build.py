@@ -37,4 +37,7 @@ def test_docs_build_strict(tmp_path):
     engine = (site / "api" / "engine" / "index.html").read_text(encoding="utf-8")
     assert "uniplan.engine.run" in engine and "Parameters" in engine
     assert (site / "api" / "index.html").exists()
+    # the tutorial notebook is a page of the site, executed, its pictures inline
+    tutorial = (site / "tutorial" / "index.html").read_text(encoding="utf-8")
+    assert "3021003331222202" in tutorial and tutorial.count("data:image/png;base64,") >= 6
     assert not (site / "api" / "cli").exists()
