@@ -195,13 +195,14 @@ def test_report_is_self_contained_and_figures_decode(tmp_path):
     page = paths.html.read_text()
     assert "<img" in page and 'src="figures/' not in page  # nothing outside the file
     images = _embedded_pngs(page)
-    assert len(images) == 2
+    assert len(images) == 4  # two worlds: a typical run and an ECDF each
     for png in images:
         with Image.open(io.BytesIO(png)) as im:
             im.verify()
     md = paths.markdown.read_text()
     assert (
-        "(figures/tiny-typical.png)" in md and (tmp_path / "rep/figures/tiny-typical.png").exists()
+        "(figures/tiny-maze-typical.png)" in md
+        and (tmp_path / "rep/figures/tiny-maze-typical.png").exists()
     )
     assert len(paths.trials_csv.read_text().splitlines()) == 1 + 32
 
@@ -216,7 +217,7 @@ def test_a_new_report_removes_only_the_figures_its_predecessor_wrote(tmp_path):
         result = study_result(store)
         write_report(tmp_path / "rep", [result], title="tiny")
         written = sorted(p.name for p in figures.glob("*.png"))
-        assert "tiny-typical.png" in written and len(written) == 3
+        assert "tiny-maze-typical.png" in written and len(written) == 5
         result.figures = result.figures[:1]  # a later run with fewer figures
         write_report(tmp_path / "rep", [result], title="tiny")
     left = sorted(p.name for p in figures.glob("*.png"))

@@ -82,14 +82,16 @@ def _law(cond) -> tuple[Any, Any] | None:
     return _exact(problem, tuple(float(p) for p in probs))
 
 
-def study_law(spec) -> tuple[Any, Any] | None:
-    """The one exact law shared by every condition of a single-world study, else None."""
+def study_law(spec, conditions=None) -> tuple[Any, Any] | None:
+    """The one exact law shared by every condition of a single-world study (or of the
+    given ``conditions``, e.g. those of one world), else None."""
     from uniplan.errors import UniplanError
 
-    if len({c.world.name for c in spec.conditions}) != 1:
+    conditions = spec.conditions if conditions is None else conditions
+    if len({c.world.name for c in conditions}) != 1:
         return None
     try:
-        laws = [_law(c) for c in spec.conditions]
+        laws = [_law(c) for c in conditions]
     except UniplanError:  # e.g. a trap: E[tau] is infinite
         return None
     first = laws[0]  # the laws are cached: one object per (problem, probabilities)

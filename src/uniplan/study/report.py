@@ -239,7 +239,7 @@ def _sections(
             ("h1", title), ("p", intro), ("h2", "Steps to the goal"),
             ("table", _summary_rows(studies)), ("p", CLUSTER_NOTE),
         ]  # fmt: skip
-        return blocks + tail
+        return [(k, _without_idle_columns(v) if k == "table" else v) for k, v in blocks + tail]
     blocks = [
         ("h1", "Reproduction of Section 6 of “Universal Plans: One Action Sequence to Solve "
                "Them All!”"),
@@ -260,6 +260,23 @@ def _sections(
         ("p", CHAMPERNOWNE_NOTE),
     ]  # fmt: skip
     return blocks + tail
+
+
+#: Columns a plain study report leaves out when they say nothing: one study's name on
+#: every row, or no paper reference on any row.
+_IDLE_COLUMNS = {"study": None, "paper mean / min / max": "-", "paper mean": "-"}
+
+
+def _without_idle_columns(rows: object) -> object:
+    """``rows`` without the :data:`_IDLE_COLUMNS` that hold one value (or only "-")."""
+    if not isinstance(rows, list) or not rows or not isinstance(rows[0], dict):
+        return rows
+    idle = []
+    for key, empty in _IDLE_COLUMNS.items():
+        values = {r.get(key) for r in rows}
+        if key in rows[0] and (values == {empty} if empty else len(values) == 1):
+            idle.append(key)
+    return [{k: v for k, v in r.items() if k not in idle} for r in rows] if idle else rows
 
 
 def _study_blocks(studies: list[StudyResult], beyond: bool = False) -> list[tuple[str, object]]:

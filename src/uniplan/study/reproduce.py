@@ -10,6 +10,7 @@ budgets): a few minutes on a 2-core machine.
 from __future__ import annotations
 
 import json
+import re
 import time
 from dataclasses import dataclass
 from importlib import resources
@@ -167,32 +168,56 @@ def _stored_results(specs, dbs) -> tuple[list[StudyResult], list[list[dict]]]:
 
 
 def study_result(store: ResultStore, figures: bool = True) -> StudyResult:
-    """Statistics, timing and figures (typical run, ECDF) of a stored study."""
+    """Statistics, timing and figures (typical run, ECDF; one of each per world) of a
+    stored study."""
     spec = store.spec
     stats = condition_stats(store)
     result = StudyResult(spec, stats, store.timing(), str(store.path))
     if figures and stats:
-        fig = typical_run_figure(store) if spec.figure else None
-        if fig is not None:
-            result.figures.append(fig)
-        result.figures.append(_ecdf_figure(store))
+        result.figures.extend(study_figures(store))
     return result
 
 
-def _ecdf_figure(store: ResultStore) -> Figure:
+def study_figures(store: ResultStore) -> list[Figure]:
+    """A typical run and an ECDF per world, in spec order. With one world they carry the
+    study's own names (``NAME-typical``, ``NAME-ecdf``); with several, each figure's file
+    name and caption name its world (``NAME-WORLD-typical``, ...)."""
+    spec = store.spec
+    worlds = list(dict.fromkeys(c.world.name for c in spec.conditions))
+    out = []
+    for name in worlds:
+        conds = [c for c in spec.conditions if c.world.name == name]
+        if len(worlds) == 1:
+            tag, where = spec.name, ""
+        else:
+            tag, where = f"{spec.name}-{_slug(name)}", f" on world {name} ({conds[0].world.spec})"
+        fig = typical_run_figure(store, conds[0], tag, where) if spec.figure else None
+        if fig is not None:
+            out.append(fig)
+        if any(store.rows(c.index) for c in conds):
+            out.append(_ecdf_figure(store, conds, tag, where))
+    return out
+
+
+def _slug(text: str) -> str:
+    return re.sub(r"[^A-Za-z0-9_.-]+", "-", text).strip("-.") or "world"
+
+
+def _ecdf_figure(store: ResultStore, conds=None, tag: str = "", where: str = "") -> Figure:
     from uniplan.figures.study import steps_ecdf_png
     from uniplan.study.exact_section import study_law
     from uniplan.study.paper import PAPER
 
     spec = store.spec
+    conds = spec.conditions if conds is None else conds
     groups = []
-    for cond in spec.conditions:
+    for cond in conds:
         rows = store.rows(cond.index)
         if rows:
             steps = np.array([r.steps for r in rows if r.reached])
             groups.append((f"{cond.source}, {cond.plan.label}", steps, len(rows)))
     paper = PAPER.get(spec.paper)
-    law = study_law(spec)
+    law = study_law(spec, conds)
     curve, mean, with_law = None, None, ""
     if law is not None:
         ht, dist = law
@@ -205,23 +230,27 @@ def _ecdf_figure(store: ResultStore) -> Figure:
             "mean dotted" + (", its distribution not resolved within the work budget)"
                              if curve is None else ")")
         )  # fmt: skip
-    png = steps_ecdf_png(groups, paper.mean if paper else None, spec.title or spec.name,
+    title = (spec.title or spec.name) + (f": {conds[0].world.name}" if where else "")
+    png = steps_ecdf_png(groups, paper.mean if paper else None, title,
                          exact=curve, exact_mean=mean)  # fmt: skip
     caption = (
-        f"{spec.title or spec.name}: empirical distribution of steps to the goal over the "
-        "trials (log scale); each curve ends at the share of trials that reached the goal "
-        f"within budget, and the legend gives their mean and how many missed it{with_law}."
+        f"{spec.title or spec.name}{where}: empirical distribution of steps to the goal over "
+        "the trials (log scale); each curve ends at the share of trials that reached the "
+        f"goal within budget, and the legend gives their mean and how many missed it{with_law}."
     )
-    return Figure(f"{spec.name}-ecdf", png, caption)
+    return Figure(f"{tag or spec.name}-ecdf", png, caption)
 
 
-def typical_run_figure(store: ResultStore) -> Figure | None:
-    """Re-run the median trial of the first condition with its trajectory, and draw it."""
+def typical_run_figure(
+    store: ResultStore, cond=None, tag: str = "", where: str = ""
+) -> Figure | None:
+    """Re-run the median trial of a condition (default the first) with its trajectory,
+    and draw it; ``where`` (e.g. " on world maze (maze:10x10:seed=1)") joins the caption."""
     from uniplan.figures.study import run_png
     from uniplan.study.tasks import typical_run
 
     spec = store.spec
-    cond = spec.conditions[0]
+    cond = spec.conditions[0] if cond is None else cond
     rows = [r for r in store.rows(cond.index) if r.reached]
     if not rows:
         return None
@@ -231,13 +260,15 @@ def typical_run_figure(store: ResultStore) -> Figure | None:
     problem, result = typical_run(cond, row.offset, drawn)
     shown = "" if drawn == row.steps else f"; the progress after the first {drawn:,} is shown"
     head = (
-        f"{spec.title or spec.name}, median trial {row.trial} ({cond.source} digits from "
-        f"offset {row.offset:,})"
+        f"{spec.title or spec.name}{where}, median trial {row.trial} ({cond.source} digits "
+        f"from offset {row.offset:,})"
     )
     reached = f"reached the goal in {row.steps:,} steps, {row.visited:,} visited"
     caption = f"{head}: {reached}{shown}; {RUN_KEY}."
     title = f"{cond.source}: {row.steps:,} steps, {row.visited:,} visited"
-    return Figure(f"{spec.name}-typical", run_png(problem, result, title), caption)
+    if where:
+        title = f"{cond.world.name}, {title}"
+    return Figure(f"{tag or spec.name}-typical", run_png(problem, result, title), caption)
 
 
 RUN_KEY = "start x_I red, goal X_G green"
