@@ -156,7 +156,7 @@ def show_cmd(
     if as_json:
         print_json(info)
         return
-    size = f"{info['width']}x{info['height']}"
+    size = _size_text(info)
     free = f", {info['free']} free cells" if "free" in info else ""
     typer.echo(f"wrote {out} ({loaded.name}: {size}{free})")
 
@@ -164,3 +164,11 @@ def show_cmd(
 def register(app: typer.Typer) -> None:
     """Add the ``world`` command group to the main app."""
     app.add_typer(world_app, name="world")
+
+
+def _size_text(info: dict) -> str:
+    """``WxH`` of a grid (``WxHxD`` of voxels), every extent of a continuous world."""
+    if "extents" in info:
+        return "x".join(str(float(v)) for v in info["extents"])
+    dims = info.get("size") or [info[k] for k in ("width", "height") if k in info]
+    return "x".join(str(v) for v in dims)

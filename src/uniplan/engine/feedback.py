@@ -145,6 +145,7 @@ def run(
         source=plan.source_name,
         n_states=cp.n_states,
         applied=int(st[2, 0]),
+        problem=problem,
     )
 
 

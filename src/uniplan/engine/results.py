@@ -74,6 +74,8 @@ class RunResult(RunCore):
         ``visit_counts[x]`` = number of stages n with x_n = x (sums to steps + 1).
     visited_mask : numpy.ndarray or None
         Boolean mask of the visited states (always recorded by :func:`run`).
+    problem : Problem or None
+        The problem that was run (its world draws the notebook picture of the walk).
     """
 
     trajectory: np.ndarray | None = None
@@ -83,6 +85,7 @@ class RunResult(RunCore):
     source: str = ""
     n_states: int = 0
     applied: int = 0
+    problem: Any = field(default=None, repr=False, compare=False)
 
     def summary(self) -> str:
         """One line: steps to X_G (or the budget) and how many of the |X| states were visited."""

@@ -92,6 +92,7 @@ def run_rich(
         source=source_name(getattr(plan, "source", plan)),
         n_states=cp.n_states,
         applied=done,
+        problem=problem,
     )
 
 

@@ -98,12 +98,31 @@ def world_image(world: Any, visited: np.ndarray | None = None) -> np.ndarray:
     return image
 
 
-def _draw_marks(ax, start, goals) -> None:
+MARK_FRACTION = 0.035
+"""Start and goal marks are at least this fraction of the figure's smaller side."""
+_MARKED_GOALS = 50  # a larger goal region shows as its cells alone
+
+
+def _draw_marks(ax, start, goals, cells: int | None = None) -> None:
+    """Start and goal cells; where a cell is smaller than :data:`MARK_FRACTION` of the
+    figure (``cells`` = cells along the longer side), a marker of that size on top."""
     for gx, gy in goals:
         ax.add_patch(Rectangle((gx - 0.5, gy - 0.5), 1, 1, color=GOAL, zorder=3))
     if start is not None:
         sx, sy = start
         ax.add_patch(Rectangle((sx - 0.5, sy - 0.5), 1, 1, color=START, zorder=4))
+    if not cells:
+        return
+    side = float(min(ax.figure.get_size_inches())) * 72  # points
+    mark = MARK_FRACTION * side
+    if side / cells >= mark:
+        return  # a cell is already as large as a mark
+    style = {"ms": mark, "mec": "white", "mew": max(0.6, mark / 10), "ls": "none", "clip_on": False}
+    if 0 < len(goals) <= _MARKED_GOALS:
+        gx, gy = np.asarray(goals, dtype=float).T
+        ax.plot(gx, gy, "s", color=GOAL, zorder=6, **style)
+    if start is not None:
+        ax.plot([start[0]], [start[1]], "o", color=START, zorder=7, **style)
 
 
 def _finish_axes(ax, title: str | None) -> None:
@@ -130,7 +149,7 @@ def plot_world(
     world, start, goals = _world_and_marks(world, start, goal)
     fig, ax = _new_axes(ax, world)
     ax.imshow(world_image(world), interpolation="nearest")
-    _draw_marks(ax, start, goals)
+    _draw_marks(ax, start, goals, max(world.free.shape))
     size = "x".join(str(s) for s in world.size)
     _finish_axes(
         ax, title if title is not None else f"{world.name} ({size}, {world.n_states} free)"
@@ -208,7 +227,7 @@ def plot_run(
         ax.add_collection(
             LineCollection(segments, colors=PATH, linewidths=0.5, alpha=0.7, zorder=2)
         )
-    _draw_marks(ax, start, goals)
+    _draw_marks(ax, start, goals, max(world.free.shape))
     _finish_axes(ax, title)
     ax.set_xlabel(run_caption(int(visited.sum()), world.n_states, int(steps), reached), fontsize=9)
     return _save(fig, out)
@@ -251,7 +270,9 @@ def animate_walk(
     cells = world.cells()
     fig, ax = _new_axes(None, world, size=4.0)
     image = ax.imshow(world_image(world, first <= 0), interpolation="nearest")
-    _draw_marks(ax, start if start is not None else tuple(cells[traj[0]]), goals)
+    _draw_marks(
+        ax, start if start is not None else tuple(cells[traj[0]]), goals, max(world.free.shape)
+    )
     (robot,) = ax.plot([], [], "o", color="black", ms=4, zorder=5)
     _finish_axes(ax, world.name)
 

@@ -5,9 +5,9 @@ problem is drawn by :func:`uniplan.figures.grid.plot_world`, a planar world or p
 by :func:`uniplan.figures.planar.plot_world`, a small automaton as its transition
 graph, a trial set as the empirical distribution of its steps
 (:func:`uniplan.figures.steps.plot_steps_ecdf`), a grid run with a recorded trajectory
-as the number of distinct states visited against steps, a planar run with recorded
-positions as its path. :func:`png_of` renders it to PNG bytes and closes the figure (so
-an inline backend does not show it a second time).
+as its walk on the map (other discrete runs: distinct states visited against steps), a
+planar run with recorded positions as its path. :func:`png_of` renders it to PNG bytes
+and closes the figure (so an inline backend does not show it a second time).
 """
 
 from __future__ import annotations
@@ -144,6 +144,22 @@ def _trials(obj: Any):
 
 
 def _grid_run(obj: Any):
+    """The walk on the map for a 2-D grid (path, visited cells, marks); for other discrete
+    worlds (lattices, automata, voxels) distinct states visited against steps."""
+    problem = getattr(obj, "problem", None)
+    if problem is not None and _is_grid(problem):
+        from uniplan.figures.grid import plot_run
+
+        steps = len(obj.trajectory) - 1
+        return plot_run(problem, obj, path=steps <= RUN_PATH_LIMIT, title=obj.summary())
+    return _visited_curve(obj)
+
+
+RUN_PATH_LIMIT = 20_000
+"""Longer grid walks are drawn as their visited cells only (a path would hide them)."""
+
+
+def _visited_curve(obj: Any):
     import matplotlib.pyplot as plt
 
     traj = np.asarray(obj.trajectory, dtype=np.int64)

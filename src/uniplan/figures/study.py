@@ -91,6 +91,12 @@ def steps_ecdf_png(
     if exact_mean is not None:
         ax.axvline(exact_mean, color="k", ls=":", lw=0.9, label=f"exact mean {exact_mean:,.0f}")
     compare_sources(studies, ax=ax, title=title)
+    reached = [np.asarray(s)[np.asarray(s) > 0] for _, s, _ in groups]
+    reached = [s for s in reached if s.size]
+    if reached:  # the axis spans the data (not 10^0 when every trial took 10^4 steps)
+        low = min(float(s.min()) for s in reached)
+        high = max([float(s.max()) for s in reached] + [exact_mean or 0.0, paper_mean or 0.0])
+        ax.set_xlim(max(low / 1.5, 0.5), high * 1.5)
     return png_bytes(fig)
 
 

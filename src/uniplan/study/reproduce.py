@@ -223,7 +223,8 @@ def _ecdf_figure(store: ResultStore, conds=None, tag: str = "", where: str = "")
         ht, dist = law
         mean = ht.expected_steps
         top = max([1.0] + [float(np.max(s)) for _, s, _ in groups if np.size(s)])
-        ts = np.unique(np.geomspace(1, top, 400).astype(np.int64))
+        low = min([top] + [float(np.min(s)) for _, s, _ in groups if np.size(s)])
+        ts = np.unique(np.geomspace(max(1.0, low / 4), top, 400).astype(np.int64))
         curve = None if dist.exhausted else (ts, dist.cdf(ts))
         with_law = (
             "; in black the exact law of uniform i.i.d. digits on the same problem (its "
