@@ -3,6 +3,7 @@
 * ``shared_data``: the folder of real maps and digit references written by others
   (``../shared/data`` beside the checkout, or ``$UNIPLAN_SHARED_DATA``); tests that use
   it skip when it is absent, as in a user's fresh clone.
+* First-use announcements on stderr are off (``UNIPLAN_ANNOUNCE=0``) except where tested.
 * The digit cache is redirected to one temporary folder per test session, so tests never
   touch the user's cache and the (expensive) constants are computed once per session.
 """
@@ -40,6 +41,20 @@ def movingai_dir(shared_data: Path) -> Path:
     if not path.is_dir():
         pytest.skip(f"Moving AI maps not found at {path}")
     return path
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _no_first_use_announcements():
+    """Commands announce first-time digits and compiling on stderr; which test comes
+    first decides who sees it, so the suite silences it (tests/test_announce.py turns
+    it on where it is tested)."""
+    old = os.environ.get("UNIPLAN_ANNOUNCE")
+    os.environ["UNIPLAN_ANNOUNCE"] = "0"
+    yield
+    if old is None:
+        os.environ.pop("UNIPLAN_ANNOUNCE", None)
+    else:
+        os.environ["UNIPLAN_ANNOUNCE"] = old
 
 
 @pytest.fixture(scope="session", autouse=True)

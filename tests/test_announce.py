@@ -22,6 +22,7 @@ SRC = str(Path(__file__).resolve().parents[1] / "src")
 def _env(**extra: str) -> dict[str, str]:
     env = dict(os.environ)
     env["PYTHONPATH"] = SRC + os.pathsep + env.get("PYTHONPATH", "")
+    env["UNIPLAN_ANNOUNCE"] = "1"  # the suite turns announcements off (conftest)
     env.update(extra)
     return env
 
@@ -74,6 +75,11 @@ def test_ctrl_c_stops_digit_computation_within_a_second(tmp_path):
     # the cache still works: a small read computes and stores normally
     res = CliRunner().invoke(app, ["digits", "pi", "--count", "5", "--cache-dir", str(cache)])
     assert res.exit_code == 0 and res.stdout.strip() == "30210"
+
+
+@pytest.fixture(autouse=True)
+def _announcements_on(monkeypatch):
+    monkeypatch.setenv("UNIPLAN_ANNOUNCE", "1")
 
 
 def test_digit_computation_is_announced_once(tmp_path, monkeypatch):
@@ -142,3 +148,17 @@ def test_progress_bar_phase_restores_label_and_total(total):
         assert task.completed == 2 and task.total == 5
     finally:
         bar.__exit__(None, None, None)
+
+
+def test_announcements_can_be_silenced(tmp_path, monkeypatch):
+    monkeypatch.setenv("UNIPLAN_CACHE_DIR", str(tmp_path / "cache"))
+    monkeypatch.setenv("UNIPLAN_ANNOUNCE", "0")
+    args = ["run", "--world", "grid:3x3", "--source", "e", "--offset", "3000000", "--json"]
+    result = CliRunner().invoke(app, args)
+    assert result.exit_code == 0 and result.stderr == ""
+
+
+def test_small_computations_are_not_announced(tmp_path, monkeypatch):
+    monkeypatch.setenv("UNIPLAN_CACHE_DIR", str(tmp_path / "cache"))
+    result = CliRunner().invoke(app, ["digits", "pi", "--count", "20"])
+    assert result.exit_code == 0 and result.stderr == ""  # 2^20 bits: a tenth of a second

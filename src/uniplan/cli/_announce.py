@@ -13,7 +13,8 @@ when it ends:
 Where the message goes: a live progress bar (:class:`~uniplan.cli._progress.ProgressBar`
 registers itself) shows the work as its phase (label and a pulsing bar, the clock
 running) and prints the end line above itself; without a bar, a spinner on a terminal,
-else plain lines (logs, pipes). numba is never imported here: the listener is installed
+else plain lines (logs, pipes); ``UNIPLAN_ANNOUNCE=0`` silences them. numba is never
+imported here: the listener is installed
 when something else imports numba (a post-import hook), so commands that need no
 kernel pay nothing.
 """
@@ -188,7 +189,14 @@ _HOOK = _NumbaHook()
 
 @contextlib.contextmanager
 def announcing() -> Iterator[None]:
-    """Announce digit computations and kernel compilation during the block."""
+    """Announce digit computations and kernel compilation during the block (not with
+    ``UNIPLAN_ANNOUNCE=0`` in the environment: the test suite sets it, so that a test's
+    stderr does not depend on which test first filled a cache)."""
+    import os
+
+    if os.environ.get("UNIPLAN_ANNOUNCE", "").strip() == "0":
+        yield
+        return
     from uniplan.digits import progress
 
     announcer = _Announcer()

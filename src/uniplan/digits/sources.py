@@ -9,6 +9,7 @@ single digit 0.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import operator
 import os
@@ -21,7 +22,11 @@ import numpy as np
 from uniplan import limits as _limits
 from uniplan.checks import check_int
 from uniplan.digits import progress
-from uniplan.digits._child import fraction_bytes_interruptible, radix_interruptible
+from uniplan.digits._child import (
+    CHILD_MIN_BYTES,
+    fraction_bytes_interruptible,
+    radix_interruptible,
+)
 from uniplan.digits.cache import DigitCache, get_cache
 from uniplan.digits.constants import CONSTANTS
 from uniplan.digits.packed import PackedDigits, pack_digits, packed_view
@@ -40,6 +45,9 @@ MIN_BASE, MAX_BASE = 2, 36
 # (8.6e9 bits of a constant, about 4.3e9 base-4 digits): beyond that the computation
 # would need tens of GiB of memory.
 MIN_CACHE_BYTES, MAX_CACHE_BYTES = 1 << 17, 1 << 30
+#: Computations of at least this many bytes (a few tenths of a second) are announced
+#: (:mod:`uniplan.digits.progress`); smaller ones take too little time to mention.
+ANNOUNCE_BYTES = CHILD_MIN_BYTES
 _EXTRA_BITS = 64  # radix conversion: bits beyond m * log2(b), so all m digits settle
 
 
@@ -274,7 +282,8 @@ class ConstantSource(DigitSource):
         return self.cache.read(self.name, 2, byte0, byte1, self._bits_builder, limits, grow)
 
     def _bits_builder(self, nbytes: int) -> np.ndarray:
-        with progress.task(f"computing {self.name} to {8 * nbytes:,} bits"):
+        step = progress.task(f"computing {self.name} to {8 * nbytes:,} bits")
+        with step if nbytes >= ANNOUNCE_BYTES else contextlib.nullcontext():
             return np.frombuffer(fraction_bytes_interruptible(self.name, nbytes), dtype=np.uint8)
 
     @staticmethod
@@ -286,7 +295,8 @@ class ConstantSource(DigitSource):
             nbytes = self._bits_bytes(ndigits, base)
             while True:
                 bits = self._read_bits(0, nbytes, grow=False)
-                with progress.task(f"converting {self.name} to base {base}: {ndigits:,} digits"):
+                step = progress.task(f"converting {self.name} to base {base}: {ndigits:,} digits")
+                with step if ndigits >= ANNOUNCE_BYTES else contextlib.nullcontext():
                     digits = radix_interruptible(bits.tobytes(), 8 * nbytes, base, ndigits)
                 if digits is not None:
                     return digits
