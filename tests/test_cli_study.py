@@ -11,7 +11,7 @@ from typer.testing import CliRunner
 
 from uniplan.bridges.ompl import ompl_available
 from uniplan.cli.main import app
-from uniplan.study.paper import CLAIMS, PAPER
+from uniplan.study.paper import CLAIMS, COMPANIONS, PAPER
 from uniplan.study.reproduce import BUILTIN_ORDER, builtin_specs
 
 runner = CliRunner()
@@ -90,7 +90,13 @@ def test_builtin_specs_cover_section_6():
     for spec in specs:
         quick = spec.quick()
         assert quick.trials <= spec.trials and quick.max_steps <= spec.max_steps
-        assert spec.trials == 1000 and spec.spacing == 100_000  # the paper's protocol
+        if spec.design == "spaced":
+            assert spec.trials == 1000 and spec.spacing == 100_000  # the paper's protocol
+    # every paper study of a discrete world with a companion: same world and sources
+    by_name = {s.name: s for s in specs}
+    for paper_study, companion in COMPANIONS.items():
+        a, b = by_name[paper_study], by_name[companion]
+        assert b.design == "back-to-back" and (a.worlds, a.sources) == (b.worlds, b.sources)
 
 
 def test_quick_studies_are_the_first_trials_of_the_full_protocol():
@@ -98,29 +104,34 @@ def test_quick_studies_are_the_first_trials_of_the_full_protocol():
     trials are the first trials of the full run, none of which reaches its budget."""
     for spec in builtin_specs():
         quick = spec.quick()
-        if spec.name == "grid-a-champernowne":
-            continue  # spread over the paper's whole offset range instead
+        if spec.name.startswith("grid-a-champernowne"):
+            continue  # spread over the paper's whole offset range, or capped when back to back
         assert (quick.spacing, quick.max_steps) == (spec.spacing, spec.max_steps), spec.name
 
 
 @pytest.mark.slow
-def test_demo_grid_studies_are_uncensored_and_verdicts_need_power(tmp_path):
-    """`uniplan demo`'s pi and pseudorandom studies of world (a): no trial reaches its
-    budget (the old 2*10^6 cap censored 9 of 100 pi trials), and their comparison has
-    too few independent trials for a verdict."""
+def test_demo_concludes_on_the_claims_it_must_decide(tmp_path):
+    """`uniplan demo` (every paper study, quick): no trial of world (a) reaches its budget,
+    the report opens with a summary before its first table, and pi against the exact
+    random walk on world (a) and on the maze, and pi against pseudorandom digits on world
+    (a), get verdicts (supported or contradicted), resting on back-to-back trials."""
+    from uniplan.study.reproduce import paper_studies, reproduce
 
-    from uniplan.study.reproduce import reproduce
-    from uniplan.study.stats import TOO_FEW
-
-    rep = reproduce(tmp_path / "demo", quick=True, only=("grid-a-pi", "grid-a-random"),
-                    progress=False)  # fmt: skip
-    rows = list(csv.DictReader(rep.report.summary_csv.open()))
-    assert [r["censored"] for r in rows] == ["False", "False"]
-    assert [r["n_reached"] for r in rows] == ["100", "100"]
+    rep = reproduce(tmp_path / "demo", quick=True, only=paper_studies(), progress=False)
+    rows = {(r["study"], r["source"]): r for r in csv.DictReader(rep.report.summary_csv.open())}
+    for key in (("grid-a-pi", "pi"), ("grid-a-random", "random:seed=1")):
+        assert (rows[key]["censored"], rows[key]["n_reached"]) == ("False", "100")
     text = rep.report.markdown.read_text()
-    (line,) = [ln for ln in text.splitlines() if ln.startswith("| pi vs pseudorandom")]
-    assert TOO_FEW in line and "censored" not in line
-    assert "≥" not in text
+    lines = text.splitlines()
+    first_table = next(i for i, ln in enumerate(lines) if ln.startswith("|"))
+    assert "## Summary" in lines[:first_table]
+    for claim in ("| pi vs pseudorandom", "| pi comparable to the exact random walk (grid-a)",
+                  "| pi comparable to the exact random walk (maze)"):  # fmt: skip
+        (line,) = [ln for ln in lines if ln.startswith(claim)]
+        cells = [c.strip() for c in line.split("|")]
+        assert cells[2] == "back-to-back", line
+        verdict = cells[-3]
+        assert verdict.startswith(("supported", "contradicted")), line
 
 
 def test_reproduce_only_one_quick_study(tmp_path):

@@ -54,33 +54,36 @@ def test_summary_statistics():
     assert (s.n, s.n_reached, s.mean, s.median, s.min, s.max) == (5, 4, 25.0, 25.0, 10, 40)
     assert s.censored and s.quantiles["q50"] == 25.0
     assert s.ci_low <= s.mean <= s.ci_high
-    assert summarize(steps, reached) == s  # fixed bootstrap seed
+    assert summarize(steps, reached) == s  # deterministic
     none = summarize(np.array([-1]), np.array([False]))
     assert none.n_reached == 0 and none.mean is None and "0 of 1" in str(none)
 
 
-def test_summary_clusters_trials_that_hit_at_one_digit_position():
-    """Trials that merged (same hit position) are one cluster: a wider, honest interval."""
+def test_summary_interval_is_over_trials_with_disjoint_digit_windows():
+    """Merged or overlapping trials are left out of the interval, not of the mean."""
     rng = np.random.default_rng(3)
-    steps = rng.integers(100, 10_000, 40)
-    offsets = np.arange(40) * 10
-    hits = offsets + steps
-    hits[:30] = hits[0]  # 30 trials merged into one walk
-    steps[:30] = hits[0] - offsets[:30]
+    steps = rng.integers(100, 3_000, 40)
+    offsets = np.arange(40) * 500
+    steps[:10] = 9_000 - offsets[:10]  # ten trials merged into one walk, hit at digit 9,000
     reached = np.ones(40, bool)
     plain = summarize(steps, reached)
-    clustered = summarize(steps, reached, hits=hits)
-    assert (plain.ci_clusters, clustered.ci_clusters) == (None, 11)
-    assert plain.mean == clustered.mean
-    assert clustered.ci_high - clustered.ci_low > plain.ci_high - plain.ci_low
-    assert "over 11 hit positions" in str(clustered) and "95% CI" in str(clustered)
+    windows = summarize(steps, reached, starts=offsets, ends=offsets + steps)
+    assert (plain.ci_trials, plain.mean) == (40, windows.mean)
+    kept = [0]
+    for i in range(1, 40):  # the reference rule, written out
+        if offsets[i] >= offsets[kept[-1]] + steps[kept[-1]]:
+            kept.append(i)
+    assert windows.ci_trials == len(kept) and windows.ci_mean == steps[kept].mean()
+    assert windows.ci_high - windows.ci_low > plain.ci_high - plain.ci_low
+    assert "disjoint digit windows" in str(windows) and "95% CI" in str(windows)
 
 
-def test_trial_set_summary_uses_hit_positions(problem, source):
+def test_trial_set_summary_uses_digit_windows(problem, source):
     ts = trials(problem, source, n=30, spacing=1, max_steps=10_000)
     summary = ts.summary()
-    hit = (ts.offsets + ts.steps)[ts.reached]
-    assert summary.ci_clusters == np.unique(hit).size < ts.reached.sum()
+    assert np.array_equal(ts.window_ends, ts.offsets + ts.steps)
+    assert summary.ci_trials == ts.independent_sample().n < ts.reached.sum()
+    assert summary.ci_method == "disjoint digit windows, log-scale t"
 
 
 def test_trial_set_outputs(problem, source, tmp_path):

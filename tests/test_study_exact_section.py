@@ -7,7 +7,6 @@ from uniplan.study import ResultStore, parse_spec, run_study
 from uniplan.study.exact_section import exact_blocks, exact_records
 from uniplan.study.report import write_report
 from uniplan.study.reproduce import study_result
-from uniplan.study.stats import TOO_FEW
 from uniplan.study.tasks import problem_for
 
 ONE = """\
@@ -48,7 +47,7 @@ def test_exact_section_rows_and_figure(tmp_path):
 
 
 def test_claims_table_judges_paper_studies_against_the_exact_walk(tmp_path):
-    from uniplan.study.report import claim_rows
+    from uniplan.study.claims import claim_rows
 
     spec = parse_spec(ONE.replace('name = "one"', 'name = "one"\npaper = "grid-b-pi"'))
     run_study(spec, tmp_path / "t.sqlite", progress=False)
@@ -63,9 +62,10 @@ def test_claims_table_judges_paper_studies_against_the_exact_walk(tmp_path):
     for row in rows:
         assert row["A vs B"].endswith(f"vs exact E = {exact:,.0f}")
         assert row["independent trials (A, B)"].endswith(", exact")
-        assert row["KS p (hit positions)"][0].isdigit() and row["TOST margin"].startswith("x")
-        assert row["verdict"] in ("supported (equivalent within x2)", TOO_FEW,
-                                  "inconclusive (not shown within x2)")  # fmt: skip
+        assert row["KS p"][0].isdigit() and row["TOST margin"].startswith("x")
+        assert row["verdict"] == "supported (equivalent within x2)" or row["verdict"].startswith(
+            "inconclusive (not shown within x2"
+        )
     assert claim_rows([result], []) == []  # the rows come from the exact records
 
 

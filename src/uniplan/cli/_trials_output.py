@@ -61,8 +61,8 @@ def print_trials_table(result, world: str) -> None:
     rows = [
         ("reached", f"{s.n_reached} of {s.n}"),
         ("mean", fmt(s.mean)),
-        (f"{round(100 * s.ci_level)}% CI of mean", f"{fmt(s.ci_low)} .. {fmt(s.ci_high)}"),
-        ("hit positions (CI clusters)", fmt(s.ci_clusters)),
+        (f"{round(100 * s.ci_level)}% CI of E[steps]", f"{fmt(s.ci_low)} .. {fmt(s.ci_high)}"),
+        ("trials with disjoint digit windows (CI)", fmt(s.ci_trials)),
         ("median", fmt(s.median)),
         ("min", fmt(s.min)),
         ("max", fmt(s.max)),

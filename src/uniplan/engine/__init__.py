@@ -4,7 +4,7 @@ problem (numba kernels behind a checked API; each problem names its runner)."""
 from uniplan.engine.dispatch import run, trials
 from uniplan.engine.results import Outcome, RunCore, RunResult, TrialSet
 from uniplan.engine.rich_trials import TrialsInterrupted
-from uniplan.engine.stats import TrialSummary, bootstrap_ci, summarize
+from uniplan.engine.stats import TrialSummary, summarize
 from uniplan.limits import DEFAULT_MAX_STEPS
 
 __all__ = [
@@ -15,7 +15,6 @@ __all__ = [
     "TrialSet",
     "TrialSummary",
     "TrialsInterrupted",
-    "bootstrap_ci",
     "run",
     "summarize",
     "trials",

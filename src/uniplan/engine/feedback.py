@@ -41,9 +41,17 @@ Progress = Callable[[int, int], None]
 
 
 class FeedbackTrialSet(TrialSet):
-    """A :class:`TrialSet` whose bootstrap clusters trials by the digit position at
-    which they reached X_G (``extra["hit_positions"]``): a feedback trial's hit position
-    is not ``offset + steps``."""
+    """A :class:`TrialSet` of a feedback plan: a trial reads a number of digits that is
+    not a multiple of its steps (``extra["digits_read"]``), so its digit window, its hit
+    position and the disjoint-window interval of :meth:`summary` come from those."""
+
+    @property
+    def window_ends(self) -> np.ndarray:
+        """Per trial, the digit position just past the last digit it read."""
+        read = self.extra.get("digits_read")
+        if read is None:
+            return super().window_ends
+        return self.offsets + np.asarray(read, dtype=np.int64)
 
     @property
     def hit_positions(self) -> np.ndarray:
@@ -259,7 +267,7 @@ def _trial_set(plan, offs, st, status, visited, keep, max_steps, meta) -> Feedba
         max_steps=max_steps,
         complete=bool(keep.all()),
         executed_steps=int(st[2, keep].sum()),
-        coalesced=False,
+        coalesced="off",
         extra={
             "plan": plan.kind,
             "digits_read": (st[1, keep] - offs[keep]).tolist(),

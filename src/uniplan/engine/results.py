@@ -11,7 +11,12 @@ from typing import Any
 import numpy as np
 
 from uniplan._repr import FigureRepr
-from uniplan.engine.stats import TrialSummary, summarize
+from uniplan.engine.stats import (
+    IndependentSample,
+    TrialSummary,
+    independent_sample,
+    summarize,
+)
 from uniplan.errors import InputError
 
 __all__ = ["Outcome", "RunCore", "RunResult", "TrialSet"]
@@ -119,6 +124,9 @@ class TrialSet(FigureRepr):
         Steps the engine actually simulated (less than ``steps.sum()`` with coalescing).
     coalesced : str
         The engine that ran: ``"merge"`` (exact coalescing) or ``"off"``.
+    digits_per_step : int
+        Digits a plan reads per step (2 for the dynamic step plan, 1 otherwise): a trial's
+        digit window is ``offset .. offset + digits_per_step * steps``.
     """
 
     offsets: np.ndarray
@@ -133,6 +141,7 @@ class TrialSet(FigureRepr):
     executed_steps: int = 0
     coalesced: str = "off"
     extra: dict[str, Any] = field(default_factory=dict)
+    digits_per_step: int = 1
 
     def __len__(self) -> int:
         return int(self.offsets.size)
@@ -146,13 +155,35 @@ class TrialSet(FigureRepr):
     @property
     def hit_positions(self) -> np.ndarray:
         """Per trial, the digit position at which it reached X_G: ``offset + steps`` for a
-        blind plan (one digit per step); trials sharing one have merged into one walk."""
-        return self.offsets + self.steps
+        blind plan reading one digit per step (``digits_per_step`` digits a step in
+        general); trials sharing one have merged into one walk."""
+        return self.offsets + self.digits_per_step * self.steps
 
-    def summary(self) -> TrialSummary:
-        """Statistics of the steps over the trials that reached X_G (:func:`summarize`),
-        with the confidence interval clustered by :attr:`hit_positions`."""
-        return summarize(self.steps, self.reached, hits=self.hit_positions)
+    @property
+    def window_ends(self) -> np.ndarray:
+        """Per trial, the digit position just past the last digit it read: its digit window
+        is ``[offset, window_end)`` (a trial stopped by the budget read the budget's)."""
+        spent = np.where(self.reached, self.steps, self.max_steps).astype(np.int64)
+        return self.offsets + self.digits_per_step * spent
+
+    def independent_sample(self) -> IndependentSample:
+        """The trials whose digit windows do not overlap (i.i.d. under i.i.d. digits), the
+        budget standing for a censored one (:func:`uniplan.engine.stats.independent_sample`)."""
+        values = np.where(self.reached, self.steps, self.max_steps)
+        return independent_sample(values, self.offsets, self.window_ends)
+
+    def summary(self, level: float = 0.95) -> TrialSummary:
+        """Statistics of the steps over the trials that reached X_G (:func:`summarize`);
+        the interval of E[tau] is taken over the trials whose digit windows
+        (:attr:`window_ends`) do not overlap (docs/reproduction.md)."""
+        return summarize(
+            self.steps,
+            self.reached,
+            level,
+            starts=self.offsets,
+            ends=self.window_ends,
+            max_steps=self.max_steps or None,
+        )
 
     def records(self) -> list[dict[str, Any]]:
         """One dict per trial: offset, steps (None if not reached), reached, visited."""

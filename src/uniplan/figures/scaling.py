@@ -25,9 +25,10 @@ def scaling_png(result, path: str | Path) -> Path:
     Solid black: the exact E[tau] of uniform i.i.d. digits; dashed: sampled hitting
     means; with cover times, dash-dotted triangles for the sampled cover means, a grey
     band between the Matthews lower and upper bounds of the i.i.d. walk's expected cover
-    time, and the Aleliunas et al. bound d N (N - 1). References, not fits: N ln N * 2/pi
-    (stationary hitting time of the 2-D torus) and N ln^2 N / pi (cover time of the 2-D
-    torus, Dembo-Peres-Rosen-Zeitouni 2004); the worlds are boxes with walls, not tori.
+    time, and the Aleliunas et al. bound d N (N - 1). References, not fits: (1/pi) N ln N
+    (stationary hitting time of the 2-D torus; a box is about 4x it, see
+    docs/baselines.md) and N ln^2 N / pi (cover time of the 2-D torus,
+    Dembo-Peres-Rosen-Zeitouni 2004); the worlds are boxes with walls, not tori.
     """
     n = np.asarray(result.n_states, float)
     fig, ax = plt.subplots(figsize=(7.2, 5.4))
@@ -50,8 +51,8 @@ def scaling_png(result, path: str | Path) -> Path:
             d = result.bounds[0].degree
             ax.loglog(n, alel, "k:", lw=1, label=f"cover <= 2|E|(|V|-1) = {d} N (N-1) (Aleliunas)")
     grid = np.geomspace(n.min(), n.max(), 50)
-    ax.loglog(grid, 2 / np.pi * grid * np.log(grid), ":", color="C5",
-              label="(2/pi) N ln N (2-D torus, stationary hitting)")  # fmt: skip
+    ax.loglog(grid, grid * np.log(grid) / np.pi, ":", color="C5",
+              label="(1/pi) N ln N (2-D torus, stationary hitting)")  # fmt: skip
     ax.loglog(grid, grid * np.log(grid) ** 2 / np.pi, "-.", color="C6",
               label="(1/pi) N ln^2 N (2-D torus cover, DPRZ 2004)")  # fmt: skip
     ax.set_xlabel("|X| = N (states reachable from the start)")

@@ -61,6 +61,7 @@ class FeedbackPlan(DigitPlan):
     __slots__ = ()
 
     kind = "feedback"
+    digits_per_step = None  # a bump consumes digits of its own
 
     def __init__(self, source: Any = "pi", offset: int = 0, action_map: Any = None):
         if self.kind not in FEEDBACK_KINDS:

@@ -59,6 +59,8 @@ class DigitPlan:
 
     kind = "digits"
     family = "discrete"
+    digits_per_step: int | None = 1
+    """Digits read per step (None: it depends on the run, as for the feedback plans)."""
     parameters: ClassVar[dict] = {"action_map": lambda value, name: _action_map_param(value, name)}
 
     def __init__(self, source: Any = "pi", offset: int = 0, action_map: Any = None):

@@ -7,6 +7,7 @@ describe live in :mod:`uniplan.study.stats` and :mod:`uniplan.study.baseline`.
 from __future__ import annotations
 
 __all__ = [
+    "BACK_TO_BACK_NOTE",
     "BEYOND_NOTE",
     "CENSORED_NOTE",
     "CLUSTER_NOTE",
@@ -23,44 +24,61 @@ CENSORED_NOTE = (
 
 
 CLUSTER_NOTE = (
-    "“hit positions” counts the distinct digit positions (offset + steps) at which the "
-    "trials reached the goal. Trials from nearby offsets often funnel into the same walk "
-    "(same state at the same digit position, hence the same future), so in grid worlds "
-    "many trials end at the same digit: they are not independent, and the effective "
-    "sample size is closer to the number of hit positions than to n. The 95% CI is "
-    "therefore a cluster bootstrap that resamples hit positions, not single trials."
+    "“hit positions” counts the distinct digit positions at which the trials reached the "
+    "goal: trials from nearby offsets often funnel into the same walk and end at the same "
+    "digit. Even trials that never meet read the same digits where their digit windows "
+    "overlap, so they are not independent either. The 95% CI of the expected steps is "
+    "therefore taken over the trials whose digit windows do not overlap (walking in "
+    "offset order, a trial is kept when it starts after the last kept one stopped): under "
+    "i.i.d. digits those are exactly independent draws of the hitting time, and the "
+    "log-scale t interval over them covers the exact E in 93-97% of replicate studies "
+    "(docs/baselines.md, “Calibration”). The mean is over all trials, as in the paper."
 )
 
 
 QUICK_NOTE = (
-    "This is the quick run: the same protocol with fewer trials per condition (each "
-    "study below states its own). With a dozen or two independent trials per grid "
-    "condition a constant can look twice as good or bad as pi by chance, so those claims "
-    "come out “inconclusive (too few independent trials)”. Run the full “uniplan "
-    "reproduce” (1000 trials per condition) for them."
+    "This is the quick run: fewer trials per condition (each study below states its own). "
+    "The paper's protocol holds about one independent trial per E[tau] digits (about 28 "
+    "in 10^7 digits on world (a)), so the claims rest on back-to-back trials read from "
+    "the same digits where they exist; claims whose samples still cannot decide stay "
+    "“inconclusive”. The full “uniplan reproduce” (1000 trials per condition) decides "
+    "every claim."
 )
 
 
 POWER_NOTE = (
+    "“design”: the trials a verdict rests on. “back-to-back”: each trial starts at the "
+    "digit after the last one its predecessor read, so the trials are independent draws "
+    "under i.i.d. digits (their own section below); “paper protocol”: trial i at offset "
+    "100000(i-1), of which only the trials with disjoint digit windows enter the "
+    "intervals; “paper protocol alone” gives that protocol's verdict beside it. "
     "“comparable” claims are an equivalence test: two one-sided 5% tests (TOST) on the "
-    "ratio of means, with the 90% interval of mean_A / mean_B over independent cluster-"
-    "bootstrap resamples of both sides (the exact law has none); “TOST margin” is the "
-    "smallest factor t with that interval inside [1/t, t], and the claim is supported "
-    "when t ≤ x2, contradicted when the interval lies outside [1/2, 2]. Overlapping CIs "
-    "are no evidence of equivalence. “worse/better” claims are supported when the 95% "
-    "CIs are apart in the claimed direction. The rows “... the exact random walk” put "
-    "each paper study's source beside the exact law of uniform i.i.d. digits on its world "
-    "(KS: all trials against the exact CDF at n_eff independent trials; see the section "
-    "“Against the exact random walk”). A verdict needs samples able to reveal the "
-    "difference a claim is about (a factor 2: the paper's dynamic plan needs half the "
-    "scale-free plan's steps and is called “more efficient”). “independent trials” is "
-    "Kish's effective "
-    "sample size n²/Σc² over the hit-position clusters of sizes c; “detectable ratio” "
-    "is the smallest ratio of means that non-overlapping 95% intervals would reveal "
-    "with 80% power, exp(1.96(s_A + s_B) + 0.84√(s_A² + s_B²)) with s = max(cv, 1)/√n_eff "
-    "the standard error of a log mean (cv: the coefficient of variation of the steps). "
-    "Above x2 the verdict is “inconclusive (too few independent trials)”; "
-    "docs/reproduction.md derives the rule."
+    "ratio of expected steps E_A / E_B, with its 90% log-scale Welch interval over the "
+    "independent trials of both sides (the exact law has no sampling error); “TOST "
+    "margin” is the smallest factor t with that interval inside [1/t, t], and the claim is "
+    "supported when t ≤ x2, contradicted when the interval lies outside [1/2, 2]. The "
+    "paper calls a difference what is at least a factor 2 apart, so “worse” claims are "
+    "supported when the 90% interval lies above 2 and contradicted when it lies below 2 "
+    "(“better”: below and above 1/2): one-sided 5% tests at the boundary, like the TOST. "
+    "All were calibrated by "
+    "simulation with i.i.d. digits (docs/baselines.md): coverage 93-97%, a false "
+    "“comparable” at a true ratio of 2 in at most 5% of studies. An inconclusive verdict "
+    "names the smallest ratio these samples would reveal with 80% power. The rows “... the "
+    "exact random walk” put each paper study's source beside the exact law of uniform "
+    "i.i.d. digits on its world (KS: the independent trials against the exact CDF, "
+    "calibrated; see the section “Against the exact random walk”); docs/reproduction.md "
+    "derives the rules."
+)
+
+
+BACK_TO_BACK_NOTE = (
+    "The paper's protocol spaces its trials 100,000 digits apart, less than a third of "
+    "E[tau] on the grid worlds, so their digit windows overlap and 1000 trials hold only "
+    "about 250 independent ones (28 in the quick run). The studies of this section read "
+    "the same kind of digits back to back: trial 1 from offset 0, each next trial from the "
+    "digit after the last one its predecessor read. Their windows are disjoint, so under "
+    "i.i.d. digits the trials are independent draws of the hitting time (the start of "
+    "each is a stopping time of the digits); the claims rest on them."
 )
 
 

@@ -1,7 +1,8 @@
 """Rendering of report blocks: Markdown (figures as files) and self-contained HTML.
 
 A report is a list of ``(kind, payload)`` blocks: ``("h1" | "h2" | "h3" | "p", text)``,
-``("table", [row dicts with the same keys])`` and ``("figure", Figure)``. Both renderers
+``("list", [items])``, ``("table", [row dicts with the same keys])`` and ``("figure",
+Figure)``. Both renderers
 take the same blocks, so the two formats always say the same thing; the HTML embeds each
 figure as a base64 PNG, the Markdown links ``figures/STEM.png``.
 """
@@ -54,6 +55,8 @@ def markdown(blocks) -> str:
             out.append(f"{'#' * int(kind[1])} {payload}\n")
         elif kind == "p":
             out.append(f"{payload}\n")
+        elif kind == "list":
+            out.append("".join(f"- {item}\n" for item in payload))
         elif kind == "table":
             out.append(_md_table(payload))
         elif kind == "figure":
@@ -78,6 +81,9 @@ def html_page(blocks) -> str:
             out.append(f"<{kind}>{html.escape(payload)}</{kind}>")
         elif kind == "p":
             out.append(f"<p>{html.escape(payload)}</p>")
+        elif kind == "list":
+            items = "".join(f"<li>{html.escape(item)}</li>" for item in payload)
+            out.append(f"<ul>{items}</ul>")
         elif kind == "table":
             out.append(_html_table(payload))
         elif kind == "figure":

@@ -31,11 +31,13 @@ __all__ = ["SpecChecker"]
 _TOP_KEYS = {
     "name", "title", "description", "paper", "figure", "trials", "spacing",
     "first_offset", "max_steps", "batch", "coalesce", "sources", "worlds", "plans", "quick",
+    "design",
 }  # fmt: skip
 _WORLD_KEYS = {"name", "spec", "start", "goal", "goal_radius"}
 _PLAN_KEYS = {"kind", "name", "action_map", "w", "s0", "s", "collision"}
 _IMAGE_SUFFIXES = (".png", ".gif", ".bmp", ".tif", ".tiff")
 _QUICK_KEYS = {"trials", "max_steps", "spacing"}
+DESIGNS = ("spaced", "back-to-back")
 
 
 class SpecChecker:
@@ -132,6 +134,17 @@ class SpecChecker:
 
     def last_position(self, spec: StudySpec, table: str | None = None) -> None:
         """Refuse a protocol whose last trial would read past digit position 2^63 - 1."""
+        if spec.design == "back-to-back":  # every trial may read its whole budget (x2 a step)
+            last = spec.first_offset + 2 * spec.trials * spec.max_steps
+            if last > MAX_POSITION:
+                where = (table, None, "max_steps") if table else (None, None, "max_steps")
+                raise self.error(
+                    where,
+                    f"first_offset {spec.first_offset:,} + 2 x trials x max_steps "
+                    f"{spec.max_steps:,}: back-to-back trials could read digit position "
+                    f"{last:,}, beyond 2^63 - 1",
+                )
+            return
         last = spec.first_offset + (spec.trials - 1) * spec.spacing + spec.max_steps
         if last > MAX_POSITION:
             where = (table, None, "spacing") if table else (None, None, "spacing")
@@ -188,7 +201,21 @@ class SpecChecker:
             if "spacing" in quick
             else None,
             path=self.origin if self.base_dir is not None else None,
+            design=self.design(data),
         )
+
+    def design(self, data: dict) -> str:
+        """The trial design: spaced (default, the paper's) or back-to-back (no spacing)."""
+        value = self.get(data, "design", (str,), (None, None, "design"), "spaced")
+        if value not in DESIGNS:
+            raise self.error((None, None, "design"), f"expected one of {DESIGNS}, got {value!r}")
+        if value == "back-to-back" and "spacing" in data:
+            raise self.error(
+                (None, None, "spacing"),
+                "a back-to-back design has no spacing (each trial starts where the previous "
+                "one stopped); remove the key",
+            )
+        return value
 
     def coalesce(self, data: dict) -> str:
         """The engine's exact coalescing: auto (default), merge or off."""

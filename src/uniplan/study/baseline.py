@@ -1,25 +1,20 @@
 """Sampled steps against the exact i.i.d. hitting-time law: mean, fit and equivalence.
 
-Given a condition's trials (steps, and their hit positions ``offset + steps`` as
-cluster labels, as in :mod:`uniplan.study.stats`) and the exact law of the uniform
-random walk (:class:`uniplan.analysis.hitting.HittingTimes`):
+Given a condition's trials (steps and digit windows [offset, end)) and the exact law of
+the uniform random walk (:class:`uniplan.analysis.hitting.HittingTimes`), everything is
+computed over the trials whose digit windows do not overlap
+(:func:`uniplan.engine.stats.disjoint_windows`): under i.i.d. digits they are exactly
+i.i.d. draws of the law of tau (the start of each is a stopping time of the digits), so
 
-* **mean**: is the exact E[tau] inside the cluster-bootstrap 95% interval of the
-  sampled mean (clusters resampled, as for the reports' intervals)?
-* **goodness of fit**: a Kolmogorov-Smirnov test of all trials against the exact CDF
-  whose p-value uses Kish's effective sample size n_eff = n^2 / sum(c_j^2) over the
-  clusters (hit positions) of sizes c_j instead of n. Trials that share a hit position
-  have merged into one walk: when the members of a cluster were exact copies, the
-  empirical CDF would be a cluster-weighted one with variance F(1 - F) / n_eff, so the
-  Kolmogorov limit at n_eff is the right null; members whose steps differ (they started
-  at different offsets) are less correlated than copies, which makes the test
-  conservative. One trial per cluster is not an option: the earliest offset of a
-  cluster has its largest steps (same hit position), a biased draw. The exact law is
-  discrete, for which the KS p-value (``scipy.stats.kstwo``) is conservative too.
-* **equivalence**: two one-sided tests (TOST, level 5% each) on the ratio
-  R = sampled mean / E[tau], with the cluster bootstrap's 90% percentile interval:
-  equivalent within margin d when the interval lies in [1/(1+d), 1+d]; the smallest
-  such d is the *smallest margin the data support*.
+* **mean**: is the exact E[tau] inside their log-scale t 95% interval?
+* **goodness of fit**: a Kolmogorov-Smirnov test of those k trials against the exact CDF,
+  with the p-value of k i.i.d. draws (``scipy.stats.kstwo(k)``; for a law on the
+  integers it is conservative by a little, measured in docs/baselines.md). All trials
+  at once admit no such null: overlapping trials are dependent, and the old test that
+  used all of them at Kish's n_eff never rejected at 5% in 300 null replicates.
+* **equivalence**: two one-sided tests (TOST, level 5% each) on the ratio R = E_sampled /
+  E[tau] with the 90% log-scale t interval: equivalent within margin d when the interval
+  lies in [1/(1+d), 1+d]; the smallest such d is the *smallest margin the data support*.
 """
 
 from __future__ import annotations
@@ -30,9 +25,8 @@ from typing import Any
 
 import numpy as np
 
-from uniplan.engine.stats import bootstrap_means
+from uniplan.engine.stats import independent_sample, mean_interval, ratio_interval
 from uniplan.errors import InputError
-from uniplan.study.stats import effective_size
 
 __all__ = ["ExactComparison", "compare_to_exact"]
 
@@ -56,7 +50,7 @@ class ExactComparison:
 
     @property
     def mean_in_ci(self) -> bool:
-        """Whether E[tau] lies in the sampled mean's 95% interval."""
+        """Whether E[tau] lies in the 95% interval of the independent trials' mean."""
         return self.ci_low <= self.exact_mean <= self.ci_high
 
     @property
@@ -83,44 +77,38 @@ def _ks_discrete(sample: np.ndarray, cdf) -> float:
     return float(max(np.abs(emp - cdf(values)).max(), np.abs(emp_before - cdf(values - 1)).max()))
 
 
-def compare_to_exact(
-    steps, hits, exact, *, cdf=None, n_boot: int = 2000, seed: int = 0
-) -> ExactComparison:
-    """Compare sampled ``steps`` (all reached) clustered by ``hits`` with ``exact``.
+def compare_to_exact(steps, starts, ends, exact, *, cdf=None) -> ExactComparison:
+    """Compare sampled ``steps`` (all reached) with digit windows [starts, ends) with ``exact``.
 
     Parameters
     ----------
     steps : array of int
         Steps to the goal of each trial (every trial reached the goal).
-    hits : array
-        Cluster label of each trial (its hit digit position ``offset + steps``).
+    starts, ends : array of int
+        Each trial's digit window (its offset, and the digit after its last one).
     exact : HittingTimes
         The exact law (``expected_steps`` and ``cdf``).
     cdf : callable, optional
         The CDF to test against instead of ``exact.cdf`` (e.g. a distribution computed
         with a looser tolerance); ``False``: no KS test (NaN), e.g. when the law was not
         resolved within its budget.
-    n_boot, seed : int
-        Cluster-bootstrap resamples and seed (deterministic reports).
     """
     from scipy import stats
 
     steps = np.asarray(steps, dtype=np.float64)
-    hits = np.asarray(hits)
-    if steps.ndim != 1 or steps.size < 2 or hits.shape != steps.shape:
-        raise InputError(f"steps: expected >= 2 trials with one hit label each, got {steps.size}")
+    starts, ends = np.asarray(starts), np.asarray(ends)
+    if steps.ndim != 1 or steps.size < 2 or starts.shape != steps.shape != ends.shape:
+        raise InputError(f"steps: expected >= 2 trials with one window each, got {steps.size}")
     if (steps < 0).any():
         raise InputError("steps: expected reached trials only (censored trials have no steps)")
-    means = bootstrap_means(steps, hits, n_boot, seed)
-    lo, hi = np.percentile(means, [2.5, 97.5])
-    lo90, hi90 = np.percentile(means, [5.0, 95.0]) / exact.expected_steps
-    n_clusters = int(np.unique(hits).size)
-    n_eff = max(1, round(effective_size(hits)))
-    if cdf is False:
+    sample = independent_sample(steps, starts, ends)
+    lo, hi = mean_interval(sample, 0.95)
+    lo90, hi90 = ratio_interval(sample, float(exact.expected_steps), 0.90)
+    if cdf is False or sample.n < 2:
         d, p = math.nan, math.nan
     else:
-        d = _ks_discrete(steps, exact.cdf if cdf is None else cdf)
-        p = float(stats.kstwo(n_eff).sf(d))
+        d = _ks_discrete(sample.values, exact.cdf if cdf is None else cdf)
+        p = float(stats.kstwo(sample.n).sf(d))
     return ExactComparison(
         exact_mean=float(exact.expected_steps),
         sample_mean=float(steps.mean()),
@@ -129,9 +117,9 @@ def compare_to_exact(
         ks_statistic=d,
         ks_pvalue=p,
         n_trials=int(steps.size),
-        n_clusters=n_clusters,
-        n_effective=n_eff,
-        ratio=float(steps.mean() / exact.expected_steps),
+        n_clusters=int(np.unique(ends).size),
+        n_effective=sample.n,
+        ratio=float(sample.mean / exact.expected_steps),
         ratio_low90=float(lo90),
         ratio_high90=float(hi90),
     )

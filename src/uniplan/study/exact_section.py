@@ -3,8 +3,8 @@
 For every condition whose plan is a Markov chain under i.i.d. digits (a discrete world
 read by the rich plan: :func:`uniplan.analysis.hitting.iid_law_probabilities`), the
 exact law of i.i.d. uniform digits on the same problem (:mod:`uniplan.analysis.hitting`)
-beside the sampled steps: exact E[tau], whether it lies in the sampled mean's
-cluster-bootstrap 95% CI, a KS test of all trials at Kish's n_eff against the exact
+beside the sampled steps: exact E[tau], whether it lies in the 95% CI of the trials with
+disjoint digit windows, a KS test of those (i.i.d. under the null) against the exact
 CDF, and a TOST equivalence test on the ratio of means with the smallest margin the
 data support (:mod:`uniplan.study.baseline`). The same law draws the exact curve of the
 studies' ECDF figures (:func:`study_law`) and gives the claims table its rows "...
@@ -32,14 +32,13 @@ MARGIN = 0.10
 EXACT_NOTE = (
     "Exact baseline: with i.i.d. uniform digits the robot is a Markov chain, so its "
     "hitting time has an exact law (sparse linear solves for the mean, the sub-stochastic "
-    "matrix iterated for the distribution; docs/baselines.md). “in CI”: the exact mean "
-    "lies in the sampled mean's 95% cluster-bootstrap interval. KS: Kolmogorov-Smirnov of "
-    "all trials against the exact CDF with the p-value of n_eff independent trials "
-    "(Kish's effective sample size over the hit positions, as in the claims table), "
-    "since trials sharing a hit position have merged into one walk and are no "
-    "independent draws; the p-value is conservative for such clusters and for a "
-    "discrete law. TOST: two one-sided 5% tests on the "
-    "ratio sampled mean / exact mean with the cluster bootstrap's 90% interval; "
+    "matrix iterated for the distribution; docs/baselines.md). Every column is computed "
+    "over the n_ind trials whose digit windows do not overlap: under i.i.d. digits they "
+    "are exact i.i.d. draws of the hitting time (docs/reproduction.md). “in CI”: the exact "
+    "mean lies in their 95% interval (log-scale t). KS: Kolmogorov-Smirnov of those trials "
+    "against the exact CDF with the p-value of n_ind i.i.d. draws (rejection rate 3-7% at "
+    "level 5% under the null, calibrated in docs/baselines.md). TOST: two one-sided 5% "
+    "tests on the ratio of their mean to the exact mean (90% log-scale t interval); "
     "“smallest margin” is the smallest d with that interval inside [1/(1+d), 1+d], "
     f"and the verdict column applies d = {MARGIN:.0%}."
 )
@@ -126,8 +125,9 @@ def _record(base, stats, rows, law) -> ExactRecord:
     if not all(r.reached for r in rows) or len(rows) < 2:
         return ExactRecord(*base, stats, law, note="censored or too few: not tested")
     steps = np.array([r.steps for r in rows], dtype=np.float64)
-    hits = np.array([r.hit_position for r in rows])
-    c = compare_to_exact(steps, hits, ht, cdf=False if dist.exhausted else dist.cdf)
+    starts = np.array([r.offset for r in rows], dtype=np.int64)
+    ends = np.array([r.hit_position for r in rows], dtype=np.int64)
+    c = compare_to_exact(steps, starts, ends, ht, cdf=False if dist.exhausted else dist.cdf)
     return ExactRecord(*base, stats, law, comparison=c)
 
 
@@ -143,8 +143,8 @@ def _row(rec: ExactRecord) -> dict[str, str]:
         **out,
         "sampled mean [95% CI]": f"{c.sample_mean:,.0f} [{c.ci_low:,.0f}, {c.ci_high:,.0f}]",
         "in CI": "yes" if c.mean_in_ci else "no",
-        "KS D (p), hit positions": f"{ks_text(c)}, {c.n_clusters}",
-        "n_eff": f"{c.n_effective}",
+        "KS D (p)": ks_text(c),
+        "n_ind": f"{c.n_effective}",
         "ratio [90% CI]": f"{c.ratio:.3f} [{c.ratio_low90:.3f}, {c.ratio_high90:.3f}]",
         "smallest margin": f"{c.smallest_margin:.1%}",
         f"equivalent within {MARGIN:.0%}": "yes" if c.equivalent(MARGIN) else "no",
@@ -169,7 +169,7 @@ def exact_stats(rec: ExactRecord):
     return dataclasses.replace(
         rec.stats, source="exact i.i.d. law", n_reached=rec.stats.n, mean=mean, ci_low=mean,
         ci_high=mean, median=median, n_effective=math.inf,
-        cv=float(ht.std_steps) / mean if mean > 0 else math.nan, boot=None,
+        cv=float(ht.std_steps) / mean if mean > 0 else math.nan, sample=None,
     )  # fmt: skip
 
 

@@ -105,7 +105,7 @@ def run_study(
     t0 = time.perf_counter()
     with ResultStore(db, spec) as store:
         done = {c.index: store.done_trials(c.index) for c in spec.conditions}
-        tasks = make_tasks(spec, done)
+        tasks = make_tasks(spec, done, _resume_offsets(spec, store))
         n_total = spec.trials * len(spec.conditions)
         n_stored = n_total - sum(len(t.trials) for t in tasks)
         bar = Reporter(progress, "study", spec.name, n_total, n_stored)
@@ -133,6 +133,23 @@ def run_study(
         steps_executed=sink.steps,
         executor=executor,
     )
+
+
+def _resume_offsets(spec: StudySpec, store: ResultStore) -> dict[int, int]:
+    """Back-to-back studies: per condition, the digit after its last stored trial's window."""
+    if spec.design != "back-to-back":
+        return {}
+    from uniplan.plans import plan_class
+
+    out = {}
+    for cond in spec.conditions:
+        rows = store.rows(cond.index)
+        if rows:
+            last = rows[-1]
+            per_step = getattr(plan_class(cond.plan.kind), "digits_per_step", None) or 1
+            end = last.hit_position if last.reached else None
+            out[cond.index] = end if end is not None else last.offset + per_step * spec.max_steps
+    return out
 
 
 class _Sink:

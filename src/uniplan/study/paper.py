@@ -12,6 +12,7 @@ __all__ = [
     "CHAMPERNOWNE_NOTE",
     "CLAIMS",
     "CLAIM_TOLERANCE",
+    "COMPANIONS",
     "PAPER",
     "Claim",
     "PaperResult",
@@ -21,9 +22,21 @@ __all__ = [
 CLAIM_TOLERANCE = 2.0
 """The ratio of means a claim of Section 6 is about. The smallest difference the paper
 reports as a difference is the dynamic plan's mean, half the scale-free plan's (741.7
-against 1,477.7: "more efficient"), so "comparable" means closer than a factor 2, and a
-sample that cannot reveal a factor 2 can judge neither kind of claim (the power rule of
-:mod:`uniplan.study.stats`)."""
+against 1,477.7: "more efficient"), so "comparable" means closer than a factor 2: the
+equivalence margin of the TOST of :mod:`uniplan.study.stats`."""
+
+COMPANIONS: dict[str, str] = {
+    "grid-a-pi": "grid-a-pi-independent",
+    "grid-b-pi": "grid-b-pi-independent",
+    "grid-a-random": "grid-a-random-independent",
+    "grid-a-constants": "grid-a-constants-independent",
+    "grid-a-champernowne": "grid-a-champernowne-independent",
+    "maze-pi": "maze-pi-independent",
+}
+"""Paper study -> its back-to-back companion (same world and sources, disjoint digit
+windows). A claim rests on a side's companion when the report has it: the paper's
+protocol (offsets 100000(i-1), windows overlapping) keeps the numbers set beside the
+paper's, but its 1000 trials hold only about 10^8 / E[tau] independent ones."""
 
 
 @dataclass(frozen=True)
@@ -61,7 +74,7 @@ PAPER: dict[str, PaperResult] = {
         ),
         PaperResult(
             "grid-a-champernowne", "5c", "world (a), Champernowne's number",
-            107_870_540, 3_745, 179_099_807, "107,870.540 / 3,745 / 179,099,807",
+            107_870_540, 3_745, 179_099_807, "107,870,540 / 3,745 / 179,099,807",
             "Applying Champernowne's number results in 11903745 steps; the progress "
             "after 50000 steps is shown.",
         ),
@@ -138,7 +151,8 @@ def exact_relation(source: str) -> str:
 
 
 CHAMPERNOWNE_NOTE = (
-    'The paper prints the Champernowne mean as "107,870.540". Read literally (about '
+    'The paper prints the Champernowne mean as "107,870.540"; this report writes it '
+    "107,870,540 throughout, for this reason. Read literally (about "
     "107,871 steps) it is impossible: 1000 trials with a maximum of 179,099,807 and a "
     "minimum of 3,745 have a mean of at least (179,099,807 + 999 x 3,745) / 1000 = "
     "182,841. So the period must be a misplaced comma: 107,870,540 steps, about 10^8 per "

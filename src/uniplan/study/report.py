@@ -11,13 +11,13 @@ from __future__ import annotations
 
 import csv
 import datetime as _dt
-import math
 import platform
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from uniplan import __version__
 from uniplan.study._notes import (
+    BACK_TO_BACK_NOTE,
     BEYOND_NOTE,
     CENSORED_NOTE,
     CLUSTER_NOTE,
@@ -27,10 +27,11 @@ from uniplan.study._notes import (
     TIMING_NOTE,
 )
 from uniplan.study._render import Figure, html_page, markdown
-from uniplan.study.exact_section import exact_blocks, exact_claims, exact_records
-from uniplan.study.paper import CHAMPERNOWNE_NOTE, CLAIM_TOLERANCE, CLAIMS, PAPER
+from uniplan.study.claims import claim_rows, judged_claims, summary_blocks
+from uniplan.study.exact_section import exact_blocks, exact_records
+from uniplan.study.paper import CHAMPERNOWNE_NOTE, PAPER
 from uniplan.study.spec import StudySpec
-from uniplan.study.stats import ConditionStats, compare
+from uniplan.study.stats import ConditionStats
 
 __all__ = ["Figure", "ReportPaths", "StudyResult", "claim_rows", "write_report"]
 
@@ -95,58 +96,6 @@ def _summary_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
                 }
             )
     return rows
-
-
-def claim_rows(studies: list[StudyResult], exact: list | None = None) -> list[dict[str, str]]:
-    """Each claim of Section 6 judged on our data (claims whose studies ran), then each
-    paper study's source against the exact random walk (``exact``: the records of
-    :func:`uniplan.study.exact_section.exact_records`)."""
-
-    index = {(st.spec.name, s.source): s for st in studies for s in st.stats}
-    rows = []
-    for claim in CLAIMS:
-        a, b = index.get(claim.a), index.get(claim.b)
-        if a is not None and b is not None:
-            ab = f"{a.source} ({a.study}) vs {b.source} ({b.study})"
-            rows.append(
-                _claim_row(claim.text, ab, compare(a, b), claim.relation, "–", claim.tolerance)
-            )
-    paper = tuple(st.spec.name for st in studies if st.spec.paper)
-    for text, ab, c, relation, ks in exact_claims(exact or [], paper):
-        rows.append(_claim_row(text, ab, c, relation, ks))
-    return rows
-
-
-def _claim_row(
-    text: str, ab: str, c, relation: str, ks: str, tolerance: float = CLAIM_TOLERANCE
-) -> dict[str, str]:
-    a, b = c.a, c.b
-    b_trials = "exact" if math.isinf(b.n_effective) else f"{b.n_effective:.0f}"
-    return {
-        "claim": text,
-        "A vs B": ab,
-        "means differ by": f"{c.diff_percent:+.1f}%",
-        "median ratio": f"{c.median_ratio:.2f}" if math.isfinite(c.median_ratio) else "–",
-        "CI overlap": "yes" if c.ci_overlap else "no",
-        "independent trials (A, B)": f"{a.n_effective:.0f}, {b_trials}",
-        "detectable ratio": _fmt_ratio(c.detectable),
-        "TOST margin": _fmt_ratio(c.smallest_margin) if relation == "comparable" else "–",
-        "KS p (hit positions)": ks,
-        "verdict": c.verdict(relation, tolerance) + _censoring_note(a, b),
-    }
-
-
-def _fmt_ratio(x: float) -> str:
-    return f"x{x:.2f}" if x < 100 else ("> x100" if math.isfinite(x) else "–")
-
-
-def _censoring_note(a: ConditionStats, b: ConditionStats) -> str:
-    """' (A censored: ...)' when trials of A and/or B hit their budget, else ''."""
-    which = [name for name, st in (("A", a), ("B", b)) if st.censored]
-    if not which:
-        return ""
-    what = "its mean is a lower bound" if len(which) == 1 else "their means are lower bounds"
-    return f" ({' and '.join(which)} censored: {what})"
 
 
 def _paper_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
@@ -244,6 +193,7 @@ def _sections(
         ("h1", "Reproduction of Section 6 of “Universal Plans: One Action Sequence to Solve "
                "Them All!”"),
         ("p", intro),
+        *summary_blocks(studies, judged_claims(studies, exact), quick),
         ("p", DISCLAIMER),
         ("h2", "Steps to the goal: the paper and us"),
         ("table", _summary_rows(studies)),
@@ -268,7 +218,11 @@ def _study_blocks(studies: list[StudyResult], beyond: bool = False) -> list[tupl
     if not beyond:
         return [block for st in studies for block in _one_study(st, "h2")]
     blocks = [block for st in studies if st.spec.paper for block in _one_study(st, "h2")]
-    others = [st for st in studies if not st.spec.paper]
+    independent = [st for st in studies if not st.spec.paper and st.spec.design != "spaced"]
+    if independent:
+        blocks += [("h2", "Back-to-back trials"), ("p", BACK_TO_BACK_NOTE)]
+        blocks += [block for st in independent for block in _one_study(st, "h3")]
+    others = [st for st in studies if not st.spec.paper and st.spec.design == "spaced"]
     if others:
         blocks += [("h2", "Beyond the paper"), ("p", BEYOND_NOTE)]
         blocks += [block for st in others for block in _one_study(st, "h3")]
@@ -281,15 +235,24 @@ def _one_study(st: StudyResult, heading: str) -> list[tuple[str, object]]:
     if st.spec.description:
         blocks.append(("p", st.spec.description))
     worlds = ", ".join(f"{w.name} = {w.spec}" for w in st.spec.worlds)
-    blocks.append(
-        ("p", f"World: {worlds}. Trials: {st.spec.trials} at offsets "
-              f"{st.spec.spacing}(i-1), budget {st.spec.max_steps:,} steps per trial.")
-    )  # fmt: skip
+    blocks.append(("p", f"World: {worlds}. {_protocol(st.spec)}"))
     if paper is not None:
         where = f" (Figure {paper.figure})" if paper.figure != "-" else ""
         blocks.append(("p", f"Paper{where}: {paper.caption}"))
     blocks.extend(("figure", fig) for fig in st.figures)
     return blocks
+
+
+def _protocol(spec: StudySpec) -> str:
+    """The trial design in one sentence."""
+    budget = f"budget {spec.max_steps:,} steps per trial"
+    if spec.design == "back-to-back":
+        return (
+            f"Trials: {spec.trials} back-to-back from offset {spec.first_offset:,} (each "
+            f"starts at the digit after the last one its predecessor read), {budget}."
+        )
+    start = f"{spec.first_offset:,} + " if spec.first_offset else ""
+    return f"Trials: {spec.trials} at offsets {start}{spec.spacing:,}(i-1), {budget}."
 
 
 def write_report(

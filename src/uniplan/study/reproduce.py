@@ -28,6 +28,7 @@ from uniplan.study.store import ResultStore
 
 __all__ = [
     "BUILTIN_ORDER",
+    "INDEPENDENT_STUDIES",
     "Reproduction",
     "builtin_specs",
     "paper_studies",
@@ -38,8 +39,13 @@ __all__ = [
 BUILTIN_ORDER = (
     "grid-a-pi", "grid-b-pi", "grid-a-random", "grid-a-champernowne", "grid-a-constants",
     "maze-pi", "discs-scale-free", "discs-dynamic",
+    # the back-to-back design the claims rest on (disjoint digit windows: i.i.d. trials)
+    "grid-a-pi-independent", "grid-b-pi-independent", "grid-a-random-independent",
+    "grid-a-constants-independent", "grid-a-champernowne-independent", "maze-pi-independent",
     "balls3d-beyond",  # beyond the paper (issue 11): a 3-D ball field, clearly marked
 )  # fmt: skip
+INDEPENDENT_STUDIES = tuple(name for name in BUILTIN_ORDER if name.endswith("-independent"))
+"""The back-to-back companions of the paper's studies (the same world and sources)."""
 TRAJECTORY_CAP = 1_000_000  # longer typical runs are drawn as their first PREFIX steps
 PREFIX = 50_000  # as the paper's Figure 5c: "the progress after 50000 steps is shown"
 
@@ -101,8 +107,9 @@ def builtin_specs(only: tuple[str, ...] | None = None) -> list[StudySpec]:
 
 def paper_studies() -> tuple[str, ...]:
     """The names of the built-in studies that reproduce the paper (those with a ``paper``
-    reference), in the paper's order; the others go beyond it."""
-    return tuple(s.name for s in builtin_specs() if s.paper)
+    reference, and their back-to-back companions), in the paper's order; the others go
+    beyond it."""
+    return tuple(s.name for s in builtin_specs() if s.paper or s.name in INDEPENDENT_STUDIES)
 
 
 def reproduce(

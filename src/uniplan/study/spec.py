@@ -24,6 +24,8 @@ that runs ``trials`` trials, trial i (i = 1..n) reading the digits from offset
     kind = "rich"                    # rich | scale-free | dynamic | fixed
     # or, as in Python and on the command line: plans = ["rich", "scale-free:w=1"]
 
+    design = "spaced"                # or "back-to-back": each trial starts where the
+                                     # previous one stopped (no spacing)
     [quick]                          # used by --quick (keys: trials, max_steps, spacing)
     trials = 100
     max_steps = 1_000_000
@@ -141,6 +143,11 @@ class StudySpec:
     quick_max_steps: int | None = None
     quick_spacing: int | None = None
     path: str | None = None
+    design: str = "spaced"
+    """``"spaced"``: trial i at ``first_offset + (i - 1) spacing`` (the paper's protocol);
+    ``"back-to-back"``: trial 1 at ``first_offset``, each next trial from the digit after
+    the last one its predecessor read (disjoint windows: i.i.d. trials under i.i.d.
+    digits)."""
 
     @property
     def conditions(self) -> tuple[Condition, ...]:
@@ -153,7 +160,8 @@ class StudySpec:
         return tuple(out)
 
     def offset_of(self, trial: int) -> int:
-        """Digit offset of trial i (1-based): first_offset + (i - 1) * spacing."""
+        """Digit offset of trial i (1-based) of the spaced design: first_offset + (i - 1)
+        * spacing (a back-to-back trial's offset is known once its predecessor ran)."""
         return self.first_offset + (trial - 1) * self.spacing
 
     def quick(self) -> StudySpec:
@@ -178,6 +186,8 @@ class StudySpec:
             "spacing": self.spacing,
             "first_offset": self.first_offset,
             "max_steps": self.max_steps,
+            # the default design is left out, so stored studies keep their hash
+            **({"design": self.design} if self.design != "spaced" else {}),
         }
 
     @property
@@ -256,4 +266,5 @@ def spec_from_json(data: dict[str, Any]) -> StudySpec:
         description=data.get("description", ""),
         figure=data.get("figure", True),
         paper=data.get("paper", ""),
+        design=data.get("design", "spaced"),
     )

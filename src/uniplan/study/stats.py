@@ -4,23 +4,24 @@ Trials that did not reach the goal within the budget are *censored*: we count th
 the budget, so the mean and median are then lower bounds of the true values, and the
 report says so.
 
-Trials of one condition are not independent: in a grid world, walks started at nearby
-offsets often end up on the same state at the same digit position, and from then on
-they are the same walk (the engine's coalescing exploits exactly this). Such trials hit
-the goal at the same digit position ``offset + steps``. The confidence interval of the
-mean is therefore a *cluster* bootstrap: trials sharing a hit position form one cluster
-and clusters are resampled (percentile interval, fixed seed, so reports are
-deterministic). With all clusters of size one it is the ordinary bootstrap.
+Trials of one condition are not independent: trials whose digit windows overlap are
+driven by the same digits (and in grids often merge into one walk). Every interval of a
+report is therefore taken over the trials whose digit windows do not overlap, which are
+exactly i.i.d. under i.i.d. digits (:mod:`uniplan.engine.stats`; derived in
+docs/reproduction.md, calibrated in docs/baselines.md): the interval of a condition's
+expected steps is a log-scale t interval over those k trials, and the interval of a
+ratio of two conditions' expected steps is the log-scale Welch interval
+``log(m_A / m_B) +- t_nu sqrt(se_A^2 + se_B^2)`` (B exact: se_B = 0).
 
-A verdict on a claim is only given when the two samples could have detected the
-difference the claim is about (the *power rule*, :func:`detectable_ratio`; derived in
-docs/reproduction.md): each condition's effective sample size is Kish's
-``n_eff = n^2 / sum(c_j^2)`` over its clusters (hit positions) of sizes ``c_j``, the
-standard error of its log mean is ``max(cv, 1) / sqrt(n_eff)`` (cv: the coefficient of
-variation of the steps, floored at 1, the exponential tail of a hitting time), and the
-smallest ratio of means that non-overlapping 95% intervals would reveal with 80%
-power is ``exp(1.96 (s_A + s_B) + 0.84 sqrt(s_A^2 + s_B^2))``. When that ratio exceeds
-the claim's tolerance the verdict is "inconclusive (too few independent trials)".
+Verdicts (:meth:`Comparison.verdict`): the claims' relations split the ratio of expected
+steps at the claim's factor t = 2 (comparable within it, worse or better beyond it), and
+each verdict is a pair of one-sided 5% tests at those boundaries (for "comparable" the
+TOST). No separate power rule is needed: their error rates are those of the intervals,
+which the calibration measures (a false "comparable" at a true ratio of 2 in at most 5%
+of replicate studies). The
+``detectable`` ratio (the smallest ratio of means these samples would reveal with 80%
+power, ``exp(1.96 (s_A + s_B) + 0.84 sqrt(s_A^2 + s_B^2))``) is reported beside an
+inconclusive verdict to say how far the data are from deciding it.
 """
 
 from __future__ import annotations
@@ -31,37 +32,36 @@ from typing import Any
 
 import numpy as np
 
-from uniplan.engine.stats import bootstrap_ci, bootstrap_means, percentile_interval
+from uniplan.engine.stats import (
+    IndependentSample,
+    independent_sample,
+    mean_interval,
+    ratio_interval,
+)
 from uniplan.study.paper import CLAIM_TOLERANCE
 from uniplan.study.store import ResultStore
 
 __all__ = [
     "CLAIM_TOLERANCE",
-    "TOO_FEW",
     "Comparison",
     "ConditionStats",
-    "bootstrap_ci",
     "compare",
     "condition_stats",
     "detectable_ratio",
-    "effective_size",
 ]
 
-STUDY_RESAMPLES, STUDY_SEED = 2000, 0
-"""Resamples and seed of the reports' intervals (kept: stored reports stay reproducible)."""
-
 Z_LEVEL, Z_POWER = 1.959964, 0.841621
-"""Normal quantiles of the power rule: two-sided 95% intervals, 80% power."""
-
-TOO_FEW = "inconclusive (too few independent trials)"
-
-RATIO_SEED = 1
-"""Seed of the shuffle pairing A's and B's resamples in :func:`compare`."""
+"""Normal quantiles of the detectable ratio: two-sided 95% intervals, 80% power."""
 
 
 @dataclass(frozen=True)
 class ConditionStats:
-    """Steps-to-goal statistics of one condition (world, source, plan) of a study."""
+    """Steps-to-goal statistics of one condition (world, source, plan) of a study.
+
+    ``mean``, ``median``, ``min``, ``max`` are over all trials (the paper's numbers);
+    ``ci_low``/``ci_high`` the 95% interval of E[tau] over the ``n_effective`` trials with
+    disjoint digit windows (``sample``).
+    """
 
     study: str
     world: str
@@ -80,8 +80,8 @@ class ConditionStats:
     n_clusters: int
     n_effective: float = math.nan
     cv: float = math.nan
-    boot: np.ndarray | None = field(default=None, repr=False, compare=False)
-    """The cluster-bootstrap resample means behind the CI (for ratio intervals)."""
+    sample: IndependentSample | None = field(default=None, repr=False, compare=False)
+    """The independent trials behind the interval (None for an exact law)."""
 
     @property
     def censored(self) -> bool:
@@ -90,17 +90,15 @@ class ConditionStats:
 
     @property
     def log_se(self) -> float:
-        """Standard error of the log mean by the power rule: ``max(cv, 1) / sqrt(n_eff)``.
-
-        Infinite when fewer than two effective trials (or unknown statistics).
-        """
-        if not self.n_effective >= 2 or math.isnan(self.cv):
-            return math.inf
-        return max(self.cv, 1.0) / math.sqrt(self.n_effective)
+        """Standard error of the log of the independent trials' mean (0 for an exact law;
+        infinite below two independent trials)."""
+        if self.sample is None:
+            return 0.0 if math.isinf(self.n_effective) else math.inf
+        return self.sample.log_se
 
     def to_json(self) -> dict[str, Any]:
-        """Every field but the resamples as a JSON-ready dict, plus ``censored``."""
-        out = {k: v for k, v in self.__dict__.items() if k != "boot"}
+        """Every field but the sample as a JSON-ready dict, plus ``censored``."""
+        out = {k: v for k, v in self.__dict__.items() if k != "sample"}
         return {**out, "censored": self.censored}
 
 
@@ -108,10 +106,9 @@ class ConditionStats:
 class Comparison:
     """Condition A against condition B (a sampled condition or the exact law).
 
-    ``ratio_low90``/``ratio_high90``: the 90% cluster-bootstrap interval of the ratio of
-    means mean_A / mean_B, the interval of two one-sided 5% tests (TOST); NaN when the
-    resamples are not known. ``b_se`` overrides B's log standard error (0 for an exact
-    mean).
+    ``ratio_low90``/``ratio_high90``: the 90% interval of E_A / E_B (the interval of two
+    one-sided 5% tests, TOST); ``ratio_low95``/``ratio_high95``: the 95% interval. NaN
+    when a side has fewer than two independent trials.
     """
 
     a: ConditionStats
@@ -121,13 +118,13 @@ class Comparison:
     ci_overlap: bool
     ratio_low90: float = math.nan
     ratio_high90: float = math.nan
-    b_se: float | None = None
+    ratio_low95: float = math.nan
+    ratio_high95: float = math.nan
 
     @property
     def detectable(self) -> float:
         """The smallest ratio of means these samples reveal (:func:`detectable_ratio`)."""
-        sb = self.b.log_se if self.b_se is None else self.b_se
-        return _detectable(self.a.log_se, sb)
+        return _detectable(self.a.log_se, self.b.log_se)
 
     @property
     def smallest_margin(self) -> float:
@@ -139,53 +136,76 @@ class Comparison:
     def verdict(self, relation: str, tolerance: float = CLAIM_TOLERANCE) -> str:
         """Judge a claim: 'comparable', 'worse' (A above B) or 'better' (A below B).
 
+        The three relations split the ratio R = E_A / E_B at the claim's factor t:
+        comparable is 1/t <= R <= t, worse is R > t, better is R < 1/t (the paper calls
+        a difference what is at least a factor 2 apart). Every verdict uses the 90% ratio
+        interval, i.e. one-sided 5% tests at the boundaries, so a false "supported" at a
+        true ratio on the boundary has probability at most 5% (calibrated in
+        docs/baselines.md).
+
         Parameters
         ----------
         relation : str
             The claim's kind.
         tolerance : float
-            The ratio of means the claim is about (> 1); when the samples cannot reveal
-            it (:attr:`detectable` above it) the verdict is :data:`TOO_FEW`.
+            The factor t > 1.
 
         Returns
         -------
         str
-            Comparable claims are an equivalence test (TOST on the ratio of means at the
-            margin ``tolerance``): "supported (equivalent within x2)", "contradicted
-            (ratio beyond x2)" when the 90% interval lies outside [1/t, t], else
-            "inconclusive (not shown within x2)". Worse/better claims: "supported" /
-            "contradicted" / "inconclusive" by the 95% CIs. Or :data:`TOO_FEW`.
+            Comparable: "supported (equivalent within x2)" when the interval lies inside
+            [1/t, t] (TOST), "contradicted (ratio beyond x2)" when it lies outside, else
+            "inconclusive (...)". Worse: "supported (worse by more than x2)" when the
+            interval lies above t, "contradicted (not x2 worse)" when it lies below t;
+            better likewise below and above 1/t. An inconclusive verdict names the ratio
+            these samples could reveal, or that a side has fewer than two independent
+            trials.
         """
-        if not self.detectable <= tolerance:
-            return TOO_FEW
+        lo, hi = self.ratio_low90, self.ratio_high90
+        if math.isnan(lo):
+            return "inconclusive (fewer than two independent trials)"
+        within = f"x{tolerance:g}"
         if relation == "comparable":
-            within = f"x{tolerance:g}"
             if self.smallest_margin <= tolerance:
                 return f"supported (equivalent within {within})"
-            if self.ratio_low90 > tolerance or self.ratio_high90 < 1.0 / tolerance:
+            if lo > tolerance or hi < 1.0 / tolerance:
                 return f"contradicted (ratio beyond {within})"
-            return f"inconclusive (not shown within {within})"
-        a_above = self.a.ci_low > self.b.ci_high
-        a_below = self.a.ci_high < self.b.ci_low
+            return f"inconclusive (not shown within {within}; {self._reach()})"
         if relation == "worse":
-            return "supported" if a_above else ("contradicted" if a_below else "inconclusive")
-        return "supported" if a_below else ("contradicted" if a_above else "inconclusive")
+            if lo > tolerance:
+                return f"supported (worse by more than {within})"
+            return f"contradicted (not {within} worse)" if hi < tolerance else self._open()
+        if hi < 1.0 / tolerance:
+            return f"supported (better by more than {within})"
+        return f"contradicted (not {within} better)" if lo > 1.0 / tolerance else self._open()
+
+    def _reach(self) -> str:
+        return f"these samples reveal x{self.detectable:.2g}"
+
+    def _open(self) -> str:
+        return f"inconclusive ({self._reach()})"
 
 
 def condition_stats(store: ResultStore) -> list[ConditionStats]:
     """Statistics of every condition of the store's study that has stored trials."""
+    from uniplan.plans import plan_class
+
     spec = store.spec
     out = []
     for cond in spec.conditions:
         rows = store.rows(cond.index)
         if not rows:
             continue
+        per_step = getattr(plan_class(cond.plan.kind), "digits_per_step", None) or 1
         steps = np.array([r.steps if r.reached else spec.max_steps for r in rows], float)
-        # a trial's cluster: its hit digit position (unreached trials: each its own)
-        hits = np.array([r.hit_position if r.reached else -r.trial for r in rows])
+        starts = np.array([r.offset for r in rows], dtype=np.int64)
+        ends = np.array(
+            [r.hit_position if r.reached else r.offset + per_step * spec.max_steps for r in rows],
+            dtype=np.int64,
+        )
+        sample = independent_sample(steps, starts, ends)
+        lo, hi = mean_interval(sample)
         sd = float(steps.std(ddof=1)) if steps.size > 1 else math.nan
-        boot = bootstrap_means(steps, hits, n_boot=STUDY_RESAMPLES, seed=STUDY_SEED)
-        lo, hi = percentile_interval(boot)
         out.append(
             ConditionStats(
                 study=spec.name,
@@ -202,10 +222,10 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
                 min=float(steps.min()),
                 max=float(steps.max()),
                 mean_visited=float(np.mean([r.visited for r in rows])),
-                n_clusters=int(np.unique(hits).size),
-                n_effective=effective_size(hits),
+                n_clusters=int(np.unique(ends[[r.reached for r in rows]]).size),
+                n_effective=float(sample.n),
                 cv=sd / float(steps.mean()) if steps.mean() > 0 else math.nan,
-                boot=boot,
+                sample=sample,
             )
         )
     return out
@@ -213,16 +233,14 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
 
 def compare(a: ConditionStats, b: ConditionStats) -> Comparison:
     """A against B: (mean_A - mean_B) / mean_B in percent, median ratio, CI overlap and
-    the 90% interval of mean_A / mean_B over independent cluster-bootstrap resamples (B
-    exact, ``n_effective`` infinite: over A's resamples divided by B's mean)."""
+    the 90% and 95% intervals of E_A / E_B (:func:`uniplan.engine.stats.ratio_interval`
+    over the independent trials of both; B exact when it has no sample)."""
     overlap = not (a.ci_low > b.ci_high or b.ci_low > a.ci_high)
-    lo90 = hi90 = math.nan
-    if a.boot is not None and math.isinf(b.n_effective):  # B is exact: no resampling error
-        lo90, hi90 = percentile_interval(a.boot / b.mean, 0.90)
-    elif a.boot is not None and b.boot is not None and a.boot.size == b.boot.size > 0:
-        # both resample with the same seed: shuffle B's so the pairs are independent
-        shuffled = b.boot[np.random.default_rng(RATIO_SEED).permutation(b.boot.size)]
-        lo90, hi90 = percentile_interval(a.boot / shuffled, 0.90)
+    lo90 = hi90 = lo95 = hi95 = math.nan
+    if a.sample is not None:
+        other = b.mean if b.sample is None else b.sample
+        lo90, hi90 = ratio_interval(a.sample, other, 0.90)
+        lo95, hi95 = ratio_interval(a.sample, other, 0.95)
     return Comparison(
         a=a,
         b=b,
@@ -231,31 +249,18 @@ def compare(a: ConditionStats, b: ConditionStats) -> Comparison:
         ci_overlap=overlap,
         ratio_low90=lo90,
         ratio_high90=hi90,
+        ratio_low95=lo95,
+        ratio_high95=hi95,
     )
 
 
-def effective_size(clusters: np.ndarray) -> float:
-    """Kish's effective sample size ``n^2 / sum(c_j^2)`` of trials with cluster labels.
-
-    Trials of one cluster (the same hit position) count as one observation repeated
-    ``c_j`` times: the variance of the mean is then ``sigma^2 sum(c_j^2) / n^2``, that of
-    ``n_eff`` independent trials. Equals n when every trial is its own cluster, the
-    number of clusters when they have equal sizes, and less when a few are large.
-    """
-    _, counts = np.unique(np.asarray(clusters), return_counts=True)
-    if counts.size == 0:
-        return 0.0
-    counts = counts.astype(np.float64)
-    return float(counts.sum() ** 2 / (counts**2).sum())
-
-
 def detectable_ratio(a: ConditionStats, b: ConditionStats) -> float:
-    """The smallest ratio of means that A's and B's samples would reveal (power rule).
+    """The smallest ratio of means that A's and B's samples would reveal with 80% power.
 
-    Non-overlapping 95% intervals of the log means need ``|log(mean_A / mean_B)| >
-    1.96 (s_A + s_B)``; with 80% power the true log ratio must exceed that by
-    ``0.84 sqrt(s_A^2 + s_B^2)``. ``s`` is :attr:`ConditionStats.log_se`. Infinite when
-    either side has fewer than two effective trials.
+    Two-sided 95% intervals of the log means need ``|log(mean_A / mean_B)| >
+    1.96 (s_A + s_B)`` to be apart; with 80% power the true log ratio must exceed that by
+    ``0.84 sqrt(s_A^2 + s_B^2)``. ``s`` is :attr:`ConditionStats.log_se` (over the
+    independent trials). Infinite when either side has fewer than two of them.
     """
     return _detectable(a.log_se, b.log_se)
 

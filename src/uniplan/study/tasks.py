@@ -9,6 +9,7 @@ and problems are cached per process.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import time
 from dataclasses import dataclass
@@ -43,6 +44,9 @@ class Task:
     offsets: tuple[int, ...]
     max_steps: int
     coalesce: str = "auto"
+    back_to_back: bool = False
+    """Design "back-to-back": ``offsets`` holds only the first trial's offset; each next
+    trial starts at the digit after the last one its predecessor read."""
 
     @property
     def key(self) -> str:
@@ -58,27 +62,42 @@ class TaskResult:
     seconds: float
 
 
-def make_tasks(spec: StudySpec, done: dict[int, set[int]]) -> list[Task]:
-    """Split the trials not yet in ``done`` into batches of ``spec.batch`` trials."""
+def make_tasks(
+    spec: StudySpec, done: dict[int, set[int]], resume: dict[int, int] | None = None
+) -> list[Task]:
+    """Split the trials not yet in ``done`` into batches of ``spec.batch`` trials.
+
+    A back-to-back study gets one task per condition with all of its missing trials
+    (each starts where the previous one stopped), the first at ``resume[condition]``
+    (the digit after the last stored trial's window; default ``first_offset``).
+    """
     tasks = []
     for cond in spec.conditions:
         todo = [i for i in range(1, spec.trials + 1) if i not in done.get(cond.index, ())]
+        if spec.design == "back-to-back":
+            if todo:
+                start = (resume or {}).get(cond.index, spec.first_offset)
+                tasks.append(_task(spec, cond, tuple(todo), (start,)))
+            continue
         for k in range(0, len(todo), spec.batch):
             chunk = tuple(todo[k : k + spec.batch])
             tasks.append(_task(spec, cond, chunk))
     return tasks
 
 
-def _task(spec: StudySpec, cond: Condition, trials: tuple[int, ...]) -> Task:
+def _task(
+    spec: StudySpec, cond: Condition, trials: tuple[int, ...], offsets: tuple[int, ...] = ()
+) -> Task:
     return Task(
         condition=cond.index,
         world=cond.world,
         source=cond.source,
         plan=cond.plan,
         trials=trials,
-        offsets=tuple(spec.offset_of(i) for i in trials),
+        offsets=offsets or tuple(spec.offset_of(i) for i in trials),
         max_steps=spec.max_steps,
         coalesce=spec.coalesce,
+        back_to_back=spec.design == "back-to-back",
     )
 
 
@@ -97,6 +116,8 @@ def run_task(task: Task) -> TaskResult:
     :class:`TaskInterrupted` so the caller can still store them.
     """
     t0 = time.perf_counter()
+    if task.back_to_back:
+        return _run_back_to_back(task, t0)
     try:
         result = _trials(task)
     except KeyboardInterrupt as exc:
@@ -107,6 +128,48 @@ def run_task(task: Task) -> TaskResult:
         raise TaskInterrupted(TaskResult(rows, time.perf_counter() - t0)) from None
     seconds = time.perf_counter() - t0
     return TaskResult(rows=_rows(task, result), seconds=seconds)
+
+
+def _run_back_to_back(task: Task, t0: float) -> TaskResult:
+    """Trials one after another: trial k + 1 reads from the digit after trial k's window."""
+    rows: list[TrialRow] = []
+    offset = task.offsets[0]
+    try:
+        for trial in task.trials:
+            row, offset = _one_trial(dataclasses.replace(task, trials=(trial,), offsets=(offset,)))
+            rows.append(row)
+    except KeyboardInterrupt:
+        raise TaskInterrupted(TaskResult(tuple(rows), time.perf_counter() - t0)) from None
+    return TaskResult(rows=tuple(rows), seconds=time.perf_counter() - t0)
+
+
+def _one_trial(task: Task) -> tuple[TrialRow, int]:
+    """One trial and the digit after its window: ``run`` when the plan reads a fixed
+    number of digits a step, else a one-trial ``trials`` (which reports its window)."""
+    from uniplan.engine import run
+
+    offset = task.offsets[0]
+    problem = problem_for(task.world, task.plan.collision)
+    plan = _plan(task, offset)
+    per_step = getattr(plan, "digits_per_step", None)
+    if not isinstance(per_step, int):
+        result = _trials(task)
+        return _rows(task, result)[0], int(result.window_ends[0])
+    r = run(problem, plan, task.max_steps)
+    steps = int(r.steps) if r.reached else None
+    hit = offset + per_step * steps if r.reached else None
+    row = TrialRow(task.condition, task.trials[0], offset, steps, bool(r.reached),
+                   int(r.visited), hit)  # fmt: skip
+    return row, hit if hit is not None else offset + per_step * task.max_steps
+
+
+def _plan(task: Task, offset: int):
+    try:
+        return plan_for(task.plan, source_for(task.source), offset)
+    except SpecError:
+        raise
+    except InputError as exc:
+        raise SpecError(f"plan {task.plan.label!r} on world {task.world.name!r}: {exc}") from None
 
 
 def _rows(task: Task, result: Any, exact: bool = True) -> tuple[TrialRow, ...]:
