@@ -37,6 +37,7 @@ class ExactComparison:
 
     exact_mean: float
     sample_mean: float
+    independent_mean: float
     ci_low: float
     ci_high: float
     ks_statistic: float
@@ -112,6 +113,7 @@ def compare_to_exact(steps, starts, ends, exact, *, cdf=None) -> ExactComparison
     return ExactComparison(
         exact_mean=float(exact.expected_steps),
         sample_mean=float(steps.mean()),
+        independent_mean=sample.mean,
         ci_low=float(lo),
         ci_high=float(hi),
         ks_statistic=d,

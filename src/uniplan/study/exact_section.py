@@ -138,10 +138,12 @@ def _row(rec: ExactRecord) -> dict[str, str]:
     if rec.law is None:
         return out
     if c is None:
-        return {**out, "sampled mean [95% CI]": rec.note}
+        return {**out, "mean (all trials)": rec.note}
     return {
         **out,
-        "sampled mean [95% CI]": f"{c.sample_mean:,.0f} [{c.ci_low:,.0f}, {c.ci_high:,.0f}]",
+        "mean (all trials)": f"{c.sample_mean:,.0f}",
+        "independent trials: mean [95% CI]": f"{c.independent_mean:,.0f} [{c.ci_low:,.0f}, "
+        f"{c.ci_high:,.0f}]",
         "in CI": "yes" if c.mean_in_ci else "no",
         "KS D (p)": ks_text(c),
         "n_ind": f"{c.n_effective}",

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import csv
 import datetime as _dt
+import math
 import platform
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -88,14 +89,24 @@ def _summary_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
                     "paper mean / min / max": paper.printed if paper else "-",
                     "n (reached)": f"{s.n} ({s.n_reached})",
                     "hit positions": f"{s.n_clusters}",
-                    "mean [95% CI]": f"{lb}{_fmt(s.mean, d)} [{_fmt(s.ci_low, d)}, "
-                    f"{_fmt(s.ci_high, d)}]",
+                    "mean": f"{lb}{_fmt(s.mean, d)}",
+                    "independent trials: k, mean [95% CI of E]": _independent(s, d),
                     "median": lb + _fmt(s.median),
                     "min": _fmt(s.min),
                     "max": (f"> {_fmt(s.max_steps)}" if s.censored else _fmt(s.max)),
                 }
             )
     return rows
+
+
+def _independent(s: ConditionStats, digits: int) -> str:
+    """``k, m [lo, hi]`` of the trials with disjoint digit windows behind the interval."""
+    if s.sample is None or s.sample.n == 0:
+        return "-"
+    if math.isnan(s.ci_low):
+        return f"{s.sample.n}, {_fmt(s.sample.mean, digits)} [-]"
+    m, lo, hi = (_fmt(v, digits) for v in (s.sample.mean, s.ci_low, s.ci_high))
+    return f"{s.sample.n}, {m} [{lo}, {hi}]"
 
 
 def _paper_rows(studies: list[StudyResult]) -> list[dict[str, str]]:
