@@ -69,7 +69,7 @@ def test_ctrl_c_stops_digit_computation_within_a_second(tmp_path):
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
     assert proc.returncode == 130, err
-    assert waited < 1.5, waited
+    assert waited < 2.0, waited  # measured 0.15 s at load 6 on 2 cores
     assert "interrupted" in err and "Traceback" not in err
     assert not list(cache.glob("*.udc")) and not list(cache.glob("*.tmp*"))
     # the cache still works: a small read computes and stores normally

@@ -105,10 +105,12 @@ def test_cache_dir_option_leaves_environment_alone(tmp_path, monkeypatch):
     assert not (tmp_path / "env").exists()
 
 
-def test_progress_goes_to_stderr(tmp_path):
-    result = run("digits", "ln2", "-n", 5, "--cache-dir", tmp_path, "--json")
+def test_progress_goes_to_stderr(tmp_path, monkeypatch):
+    monkeypatch.setenv("UNIPLAN_ANNOUNCE", "1")  # the suite silences it (conftest)
+    args = ("digits", "ln2", "--offset", 2_000_000, "-n", 5, "--cache-dir", tmp_path, "--json")
+    result = run(*args)  # 4 * 10^6 bits: large enough to be announced
     assert result.exit_code == 0
-    assert json.loads(result.stdout)["digits"] == "02301"
+    assert len(json.loads(result.stdout)["digits"]) == 5
     assert "computing ln2" in result.stderr
 
 

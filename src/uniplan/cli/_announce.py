@@ -94,6 +94,11 @@ class _Announcer:
         else:
             self._print(f"warning: {message}")
 
+    def warnings_only(self, phase: str, message: str, seconds: float | None) -> None:
+        """:meth:`digits` for warnings (a repaired cache file), silent on the rest."""
+        if phase == "warning":
+            self.digits(phase, message, seconds)
+
     # -- numba events ------------------------------------------------------------
     def compile_start(self, name: str) -> None:
         self._depth += 1
@@ -194,10 +199,12 @@ def announcing() -> Iterator[None]:
     stderr does not depend on which test first filled a cache)."""
     import os
 
-    if os.environ.get("UNIPLAN_ANNOUNCE", "").strip() == "0":
-        yield
-        return
     from uniplan.digits import progress
+
+    if os.environ.get("UNIPLAN_ANNOUNCE", "").strip() == "0":  # warnings still print
+        with progress.listen(_Announcer().warnings_only):
+            yield
+        return
 
     announcer = _Announcer()
     _current.append(announcer)
