@@ -112,7 +112,17 @@ def main() -> None:
     ap.add_argument("--trials", type=int, default=200)
     ap.add_argument("--tost-replicates", type=int, default=400)
     ap.add_argument("--seed", type=int, default=1000)
+    ap.add_argument("--part", choices=("all", "coverage", "tost"), default="all")
     args = ap.parse_args()
+    t0 = time.perf_counter()
+    if args.part in ("all", "coverage"):
+        coverage_table(args)
+    if args.part in ("all", "tost"):
+        tost_table(args)
+    print(f"\ntotal: {time.perf_counter() - t0:.0f} s")
+
+
+def coverage_table(args) -> None:
     names = ("disjoint windows (ours)", "cluster bootstrap", "batch means", "Newey-West")
     print(f"R = {args.replicates} replicates of n = {args.trials} trials per cell\n")
     print("| world | E | spacing / E | independent trials | " + " | ".join(names)
@@ -126,6 +136,9 @@ def main() -> None:
             row = f"| {label} | {exact:,.0f} | {ratio:g} | {kept:.1f} | {cells} | {ks:.3f} |"
             print(row, flush=True)
     print(f"\ncoverage cells: {time.perf_counter() - t0:.0f} s\n")
+
+
+def tost_table(args) -> None:
     print(
         "| world | spacing / E | P(digit 0) | true ratio | false comparable vs sampled | vs exact |"
     )
@@ -138,7 +151,6 @@ def main() -> None:
                 f"{c.false_vs_sampled:.3f} | {c.false_vs_exact:.3f} |",
                 flush=True,
             )
-    print(f"\ntotal: {time.perf_counter() - t0:.0f} s")
 
 
 if __name__ == "__main__":

@@ -16,7 +16,7 @@ from uniplan.engine.stats import (
     ratio_interval,
     summarize,
 )
-from uniplan.study.stats import ConditionStats, compare, detectable_ratio
+from uniplan.study.stats import VERDICT_LEVEL, ConditionStats, compare, detectable_ratio
 
 
 def _naive_disjoint(starts, ends):
@@ -52,9 +52,11 @@ def test_mean_interval_is_the_log_scale_t_interval():
     x = np.array([120.0, 40.0, 300.0, 80.0, 55.0, 210.0])
     lo, hi = mean_interval(IndependentSample(x, np.arange(x.size)), 0.95)
     m, s, k = x.mean(), x.std(ddof=1), x.size
-    half = sps.t.ppf(0.975, k - 1) * s / (m * math.sqrt(k))
-    assert (lo, hi) == pytest.approx((m * math.exp(-half), m * math.exp(half)))
-    assert lo * hi == pytest.approx(m * m)  # symmetric on the log scale
+    se = s / (m * math.sqrt(k))
+    half = sps.t.ppf(0.975, k - 1) * se
+    centre = m * math.exp(se * se / 2)  # log m is biased low by se^2 / 2
+    assert (lo, hi) == pytest.approx((centre * math.exp(-half), centre * math.exp(half)))
+    assert lo * hi == pytest.approx(centre * centre)  # symmetric on the log scale
     one = IndependentSample(np.array([5.0]), np.array([0]))
     assert all(math.isnan(v) for v in mean_interval(one))
     zeros = IndependentSample(np.zeros(3), np.arange(3))
@@ -67,12 +69,14 @@ def test_ratio_interval_welch_and_exact():
     sa, sb = a.log_se, b.log_se
     nu = (sa**2 + sb**2) ** 2 / (sa**4 / 3 + sb**4 / 2)
     half = sps.t.ppf(0.95, nu) * math.hypot(sa, sb)
+    centre = (25 / 25) * math.exp((sa**2 - sb**2) / 2)
     lo, hi = ratio_interval(a, b, 0.90)
-    assert (lo, hi) == pytest.approx((25 / 25 * math.exp(-half), math.exp(half)))
+    assert (lo, hi) == pytest.approx((centre * math.exp(-half), centre * math.exp(half)))
     # B exact: only A's error, with A's k - 1 degrees of freedom
     lo, hi = ratio_interval(a, 50.0, 0.90)
     half = sps.t.ppf(0.95, 3) * sa
-    assert (lo, hi) == pytest.approx((0.5 * math.exp(-half), 0.5 * math.exp(half)))
+    centre = 0.5 * math.exp(sa**2 / 2)
+    assert (lo, hi) == pytest.approx((centre * math.exp(-half), centre * math.exp(half)))
     short = IndependentSample(np.array([3.0]), np.array([0]))
     assert all(math.isnan(v) for v in ratio_interval(short, b, 0.9))
 
@@ -114,9 +118,9 @@ def _around(mean, log_sd, n, seed):
 def test_comparable_is_an_equivalence_test_on_the_ratio_of_means():
     a, b = _stats(_around(50, 0.5, 200, 1)), _stats(_around(52, 0.5, 200, 2))
     c = compare(a, b)
-    ref = ratio_interval(a.sample, b.sample, 0.90)
-    assert (c.ratio_low90, c.ratio_high90) == pytest.approx(ref)
-    assert c.smallest_margin == pytest.approx(max(c.ratio_high90, 1 / c.ratio_low90))
+    ref = ratio_interval(a.sample, b.sample, VERDICT_LEVEL)
+    assert VERDICT_LEVEL == 0.95 and (c.ratio_low, c.ratio_high) == pytest.approx(ref)
+    assert c.smallest_margin == pytest.approx(max(c.ratio_high, 1 / c.ratio_low))
     assert c.verdict("comparable") == "supported (equivalent within x2)"
     tight = c.verdict("comparable", tolerance=1.01)
     assert tight.startswith("inconclusive (not shown within x1.01; these samples reveal x")

@@ -27,10 +27,10 @@ digits from a stopping time on are independent of those before it and have the s
 (the strong Markov property of an i.i.d. sequence), so the kept trials' steps are
 *exactly* i.i.d. draws from the law of tau, whatever the spacing and whatever the world.
 Their mean estimates E[tau] without dependence; the interval is a Student-t interval on
-the log scale, ``m exp(+-t_(k-1) s / (m sqrt k))`` over the k kept trials (mean m,
-standard deviation s): hitting times are right-skewed with a coefficient of variation
-near 1, for which the log scale is close to the exact chi-square interval of an
-exponential mean. Replicate studies with i.i.d. digits (``benchmarks/bench_calibration.py``)
+the log scale, ``m exp(se^2 / 2 +- t_(k-1) se)`` with se = s / (m sqrt k) over the k kept
+trials (mean m, standard deviation s; the se^2 / 2 corrects the bias of log m): hitting
+times are right-skewed with a coefficient of variation near 1, for which the log scale
+is close to the exact chi-square interval of an exponential mean. Replicate studies with i.i.d. digits (``benchmarks/bench_calibration.py``)
 measure its coverage at 0.93-0.97 from spacing 0.05 E to 5 E. The point estimate printed
 as ``mean`` stays the mean over all trials (the paper's number); ``ci_mean`` is the mean
 of the kept trials, at the centre of the interval on the log scale.
@@ -137,15 +137,18 @@ def independent_sample(values: np.ndarray, starts: np.ndarray, ends: np.ndarray)
 
 
 def mean_interval(sample: IndependentSample, level: float = 0.95) -> tuple[float, float]:
-    """The log-scale t interval ``m exp(+-t s / (m sqrt k))`` of E[tau] at ``level``.
+    """The log-scale t interval ``m exp(se^2 / 2 +- t se)``, se = s / (m sqrt k), of E[tau].
 
-    NaN for fewer than two trials; ``(0, 0)`` when every value is 0.
+    The centre ``log m + se^2 / 2`` corrects the second-order bias of log m
+    (E log m = log E - cv^2 / (2k) + ...). NaN for fewer than two trials; ``(0, 0)``
+    when every value is 0.
     """
     se = sample.log_se
     if math.isinf(se):
         return math.nan, math.nan
     half = float(_t_quantile(0.5 + level / 2, sample.df)) * se
-    return sample.mean * math.exp(-half), sample.mean * math.exp(half)
+    centre = sample.mean * math.exp(se * se / 2)
+    return centre * math.exp(-half), centre * math.exp(half)
 
 
 def ratio_interval(
@@ -153,7 +156,8 @@ def ratio_interval(
 ) -> tuple[float, float]:
     """Interval of the ratio E_A / E_B of two independent conditions (or B exact).
 
-    On the log scale ``log(m_A / m_B) +- t_nu sqrt(se_A^2 + se_B^2)`` with Welch-
+    On the log scale ``log(m_A / m_B) + (se_A^2 - se_B^2) / 2 +- t_nu sqrt(se_A^2 +
+    se_B^2)`` (the centre bias-corrected as in :func:`mean_interval`) with Welch-
     Satterthwaite degrees of freedom ``nu`` (B given as a float: its exact mean, se 0).
     NaN when a side has fewer than two trials.
     """
@@ -168,7 +172,7 @@ def ratio_interval(
         return a.mean / mb, a.mean / mb
     nu = var**2 / (sa**4 / a.df + (0.0 if exact else sb**4 / db))
     half = float(_t_quantile(0.5 + level / 2, nu)) * math.sqrt(var)
-    centre = math.log(a.mean / mb)
+    centre = math.log(a.mean / mb) + (sa**2 - sb**2) / 2
     return math.exp(centre - half), math.exp(centre + half)
 
 

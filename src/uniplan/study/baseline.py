@@ -12,8 +12,9 @@ i.i.d. draws of the law of tau (the start of each is a stopping time of the digi
   integers it is conservative by a little, measured in docs/baselines.md). All trials
   at once admit no such null: overlapping trials are dependent, and the old test that
   used all of them at Kish's n_eff never rejected at 5% in 300 null replicates.
-* **equivalence**: two one-sided tests (TOST, level 5% each) on the ratio R = E_sampled /
-  E[tau] with the 90% log-scale t interval: equivalent within margin d when the interval
+* **equivalence**: two one-sided tests (TOST, level 2.5% each, as the claims'; see
+  :data:`uniplan.study.stats.VERDICT_LEVEL`) on the ratio R = E_sampled / E[tau] with the
+  95% log-scale t interval: equivalent within margin d when the interval
   lies in [1/(1+d), 1+d]; the smallest such d is the *smallest margin the data support*.
 """
 
@@ -46,8 +47,8 @@ class ExactComparison:
     n_clusters: int
     n_effective: int
     ratio: float
-    ratio_low90: float
-    ratio_high90: float
+    ratio_low: float
+    ratio_high: float
 
     @property
     def mean_in_ci(self) -> bool:
@@ -56,8 +57,8 @@ class ExactComparison:
 
     @property
     def smallest_margin(self) -> float:
-        """Smallest d with the 90% ratio interval inside [1/(1+d), 1+d] (TOST at 5%)."""
-        return max(self.ratio_high90 - 1.0, 1.0 / self.ratio_low90 - 1.0, 0.0)
+        """Smallest d with the 95% ratio interval inside [1/(1+d), 1+d] (TOST, 2.5% a side)."""
+        return max(self.ratio_high - 1.0, 1.0 / self.ratio_low - 1.0, 0.0)
 
     def equivalent(self, margin: float) -> bool:
         """TOST verdict at margin d: the ratio of means is within a factor 1+d."""
@@ -104,7 +105,7 @@ def compare_to_exact(steps, starts, ends, exact, *, cdf=None) -> ExactComparison
         raise InputError("steps: expected reached trials only (censored trials have no steps)")
     sample = independent_sample(steps, starts, ends)
     lo, hi = mean_interval(sample, 0.95)
-    lo90, hi90 = ratio_interval(sample, float(exact.expected_steps), 0.90)
+    lo_r, hi_r = ratio_interval(sample, float(exact.expected_steps), 0.95)
     if cdf is False or sample.n < 2:
         d, p = math.nan, math.nan
     else:
@@ -122,6 +123,6 @@ def compare_to_exact(steps, starts, ends, exact, *, cdf=None) -> ExactComparison
         n_clusters=int(np.unique(ends).size),
         n_effective=sample.n,
         ratio=float(sample.mean / exact.expected_steps),
-        ratio_low90=float(lo90),
-        ratio_high90=float(hi90),
+        ratio_low=float(lo_r),
+        ratio_high=float(hi_r),
     )

@@ -196,10 +196,11 @@ def tost_cell(
 
     A: ``biased:p=P:seed=K`` (exact E twice the uniform one, :func:`doubling_bias`); B:
     ``random:seed=K'`` with the same protocol, or the exact uniform E. "Comparable" is
-    the report's verdict: the 90% ratio interval inside [1/2, 2].
+    the report's verdict: the ratio interval at ``VERDICT_LEVEL`` (95%) inside [1/2, 2].
     """
     from uniplan.analysis.hitting import hitting_times
     from uniplan.engine.stats import ratio_interval
+    from uniplan.study.stats import VERDICT_LEVEL
 
     _check(n_trials, replicates, spacing_ratio, seed)
     problem = _problem(world)
@@ -211,8 +212,8 @@ def tost_cell(
         a = _study(problem, f"biased:p={p}:seed={seed + k}", n_trials, spacing)
         b = _study(problem, f"random:seed={seed + replicates + k}", n_trials, spacing)
         sa, sb = a.independent_sample(), b.independent_sample()
-        vs_sampled += _comparable(ratio_interval(sa, sb, 0.90))
-        vs_exact += _comparable(ratio_interval(sa, float(exact), 0.90))
+        vs_sampled += _comparable(ratio_interval(sa, sb, VERDICT_LEVEL))
+        vs_exact += _comparable(ratio_interval(sa, float(exact), VERDICT_LEVEL))
         if progress is not None:
             progress(k + 1, replicates)
     r = float(replicates)

@@ -102,7 +102,7 @@ def _row(j: JudgedClaim) -> dict[str, str]:
     c = j.comparison
     b_trials = "exact" if math.isinf(c.b.n_effective) else f"{c.b.n_effective:.0f}"
     comparable = j.relation == "comparable"
-    lo, hi = c.ratio_low90, c.ratio_high90
+    lo, hi = c.ratio_low, c.ratio_high
     ratio = "–" if math.isnan(lo) else f"{c.a.sample.mean / _centre(c):.3g} [{lo:.3g}, {hi:.3g}]"
     return {
         "claim": j.text,
@@ -110,7 +110,7 @@ def _row(j: JudgedClaim) -> dict[str, str]:
         "A vs B": j.ab,
         "means differ by": f"{c.diff_percent:+.1f}%",
         "independent trials (A, B)": f"{c.a.n_effective:.0f}, {b_trials}",
-        "ratio of E [90% CI]": ratio,
+        "ratio of E [95% CI]": ratio,
         "TOST margin": _fmt_ratio(c.smallest_margin) if comparable else "–",
         "KS p": j.ks,
         "verdict": j.verdict,
@@ -178,6 +178,6 @@ def _claim_sentence(j: JudgedClaim) -> str:
         trials = f"{c.a.n_effective:.0f} independent trials against the exact law"
     else:
         trials = f"{c.a.n_effective:.0f} and {c.b.n_effective:.0f} independent trials"
-    lo, hi = c.ratio_low90, c.ratio_high90
-    interval = "" if math.isnan(lo) else f"; ratio of expected steps 90% CI {lo:.3g}..{hi:.3g}"
+    lo, hi = c.ratio_low, c.ratio_high
+    interval = "" if math.isnan(lo) else f"; ratio of expected steps 95% CI {lo:.3g}..{hi:.3g}"
     return f"{j.text}: {j.verdict} ({j.design}, {trials}{interval})."

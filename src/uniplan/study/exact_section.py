@@ -37,8 +37,9 @@ EXACT_NOTE = (
     "are exact i.i.d. draws of the hitting time (docs/reproduction.md). “in CI”: the exact "
     "mean lies in their 95% interval (log-scale t). KS: Kolmogorov-Smirnov of those trials "
     "against the exact CDF with the p-value of n_ind i.i.d. draws (rejection rate 3-7% at "
-    "level 5% under the null, calibrated in docs/baselines.md). TOST: two one-sided 5% "
-    "tests on the ratio of their mean to the exact mean (90% log-scale t interval); "
+    "level 5% under the null, calibrated in docs/baselines.md). TOST: two one-sided "
+    "tests (2.5% each) on the ratio of their mean to the exact mean (95% log-scale t "
+    "interval); "
     "“smallest margin” is the smallest d with that interval inside [1/(1+d), 1+d], "
     f"and the verdict column applies d = {MARGIN:.0%}."
 )
@@ -147,7 +148,7 @@ def _row(rec: ExactRecord) -> dict[str, str]:
         "in CI": "yes" if c.mean_in_ci else "no",
         "KS D (p)": ks_text(c),
         "n_ind": f"{c.n_effective}",
-        "ratio [90% CI]": f"{c.ratio:.3f} [{c.ratio_low90:.3f}, {c.ratio_high90:.3f}]",
+        "ratio [95% CI]": f"{c.ratio:.3f} [{c.ratio_low:.3f}, {c.ratio_high:.3f}]",
         "smallest margin": f"{c.smallest_margin:.1%}",
         f"equivalent within {MARGIN:.0%}": "yes" if c.equivalent(MARGIN) else "no",
     }

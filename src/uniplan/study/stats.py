@@ -15,10 +15,10 @@ ratio of two conditions' expected steps is the log-scale Welch interval
 
 Verdicts (:meth:`Comparison.verdict`): the claims' relations split the ratio of expected
 steps at the claim's factor t = 2 (comparable within it, worse or better beyond it), and
-each verdict is a pair of one-sided 5% tests at those boundaries (for "comparable" the
-TOST). No separate power rule is needed: their error rates are those of the intervals,
-which the calibration measures (a false "comparable" at a true ratio of 2 in at most 5%
-of replicate studies). The
+each verdict is a pair of one-sided 2.5% tests at those boundaries (for "comparable" the
+TOST on the 95% interval). No separate power rule is needed: their error rates are those
+of the intervals, which the calibration measures (a false "comparable" at a true ratio of
+2 in at most 5% of replicate studies). The
 ``detectable`` ratio (the smallest ratio of means these samples would reveal with 80%
 power, ``exp(1.96 (s_A + s_B) + 0.84 sqrt(s_A^2 + s_B^2))``) is reported beside an
 inconclusive verdict to say how far the data are from deciding it.
@@ -45,10 +45,15 @@ __all__ = [
     "CLAIM_TOLERANCE",
     "Comparison",
     "ConditionStats",
+    "VERDICT_LEVEL",
     "compare",
     "condition_stats",
     "detectable_ratio",
 ]
+
+VERDICT_LEVEL = 0.95
+"""Level of the ratio intervals behind every verdict (one-sided 2.5% tests at each
+boundary; chosen by the calibration of docs/baselines.md, see :meth:`Comparison.verdict`)."""
 
 Z_LEVEL, Z_POWER = 1.959964, 0.841621
 """Normal quantiles of the detectable ratio: two-sided 95% intervals, 80% power."""
@@ -106,9 +111,9 @@ class ConditionStats:
 class Comparison:
     """Condition A against condition B (a sampled condition or the exact law).
 
-    ``ratio_low90``/``ratio_high90``: the 90% interval of E_A / E_B (the interval of two
-    one-sided 5% tests, TOST); ``ratio_low95``/``ratio_high95``: the 95% interval. NaN
-    when a side has fewer than two independent trials.
+    ``ratio_low``/``ratio_high``: the interval of E_A / E_B at :data:`VERDICT_LEVEL`
+    (95%: every verdict is a pair of one-sided 2.5% tests, see :meth:`verdict`). NaN when
+    a side has fewer than two independent trials.
     """
 
     a: ConditionStats
@@ -116,10 +121,8 @@ class Comparison:
     diff_percent: float
     median_ratio: float
     ci_overlap: bool
-    ratio_low90: float = math.nan
-    ratio_high90: float = math.nan
-    ratio_low95: float = math.nan
-    ratio_high95: float = math.nan
+    ratio_low: float = math.nan
+    ratio_high: float = math.nan
 
     @property
     def detectable(self) -> float:
@@ -128,20 +131,21 @@ class Comparison:
 
     @property
     def smallest_margin(self) -> float:
-        """The smallest factor t >= 1 with the 90% ratio interval inside [1/t, t] (TOST)."""
-        if math.isnan(self.ratio_low90) or not self.ratio_low90 > 0:
+        """The smallest factor t >= 1 with the ratio interval inside [1/t, t] (TOST)."""
+        if math.isnan(self.ratio_low) or not self.ratio_low > 0:
             return math.inf
-        return max(self.ratio_high90, 1.0 / self.ratio_low90, 1.0)
+        return max(self.ratio_high, 1.0 / self.ratio_low, 1.0)
 
     def verdict(self, relation: str, tolerance: float = CLAIM_TOLERANCE) -> str:
         """Judge a claim: 'comparable', 'worse' (A above B) or 'better' (A below B).
 
         The three relations split the ratio R = E_A / E_B at the claim's factor t:
         comparable is 1/t <= R <= t, worse is R > t, better is R < 1/t (the paper calls
-        a difference what is at least a factor 2 apart). Every verdict uses the 90% ratio
-        interval, i.e. one-sided 5% tests at the boundaries, so a false "supported" at a
-        true ratio on the boundary has probability at most 5% (calibrated in
-        docs/baselines.md).
+        a difference what is at least a factor 2 apart). Every verdict uses the 95% ratio
+        interval, i.e. one-sided 2.5% tests at the boundaries: the log-scale t interval's
+        upper side errs more often than nominal for right-skewed hitting times (5.7-9% at
+        a nominal 5%, docs/baselines.md), and at 2.5% a false "supported" at a true ratio
+        on the boundary stays below 5% (calibrated there).
 
         Parameters
         ----------
@@ -161,7 +165,7 @@ class Comparison:
             these samples could reveal, or that a side has fewer than two independent
             trials.
         """
-        lo, hi = self.ratio_low90, self.ratio_high90
+        lo, hi = self.ratio_low, self.ratio_high
         if math.isnan(lo):
             return "inconclusive (fewer than two independent trials)"
         within = f"x{tolerance:g}"
@@ -233,24 +237,21 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
 
 def compare(a: ConditionStats, b: ConditionStats) -> Comparison:
     """A against B: (mean_A - mean_B) / mean_B in percent, median ratio, CI overlap and
-    the 90% and 95% intervals of E_A / E_B (:func:`uniplan.engine.stats.ratio_interval`
+    the interval of E_A / E_B at :data:`VERDICT_LEVEL` (:func:`uniplan.engine.stats.ratio_interval`
     over the independent trials of both; B exact when it has no sample)."""
     overlap = not (a.ci_low > b.ci_high or b.ci_low > a.ci_high)
-    lo90 = hi90 = lo95 = hi95 = math.nan
+    lo = hi = math.nan
     if a.sample is not None:
         other = b.mean if b.sample is None else b.sample
-        lo90, hi90 = ratio_interval(a.sample, other, 0.90)
-        lo95, hi95 = ratio_interval(a.sample, other, 0.95)
+        lo, hi = ratio_interval(a.sample, other, VERDICT_LEVEL)
     return Comparison(
         a=a,
         b=b,
         diff_percent=100.0 * (a.mean - b.mean) / b.mean,
         median_ratio=a.median / b.median,
         ci_overlap=overlap,
-        ratio_low90=lo90,
-        ratio_high90=hi90,
-        ratio_low95=lo95,
-        ratio_high95=hi95,
+        ratio_low=lo,
+        ratio_high=hi,
     )
 
 
