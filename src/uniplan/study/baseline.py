@@ -7,8 +7,8 @@ computed over the trials whose digit windows do not overlap
 i.i.d. draws of the law of tau (the start of each is a stopping time of the digits), so
 
 * **mean**: is the exact E[tau] inside their log-scale t 95% interval?
-* **goodness of fit**: a Kolmogorov-Smirnov test of those k trials against the exact CDF,
-  with the p-value of k i.i.d. draws (``scipy.stats.kstwo(k)``; for a law on the
+* **goodness of fit**: a Kolmogorov-Smirnov test of those k trials (but a length-biased
+  last one, :func:`_ks_sample`) against the exact CDF, with the p-value of i.i.d. draws (``scipy.stats.kstwo(k)``; for a law on the
   integers it is conservative by a little, measured in docs/baselines.md). All trials
   at once admit no such null: overlapping trials are dependent, and the old test that
   used all of them at Kish's n_eff never rejected at 5% in 300 null replicates.
@@ -79,6 +79,17 @@ def _ks_discrete(sample: np.ndarray, cdf) -> float:
     return float(max(np.abs(emp - cdf(values)).max(), np.abs(emp_before - cdf(values - 1)).max()))
 
 
+def _ks_sample(sample, starts: np.ndarray) -> np.ndarray:
+    """The kept trials the KS test uses: all but a last kept trial that is not the
+    study's last trial. That one was kept last because its window reaches past the last
+    offset, which favours a long trial (the inspection paradox); it is left out of the
+    fit (a KS size of 8% instead of 5% at about 11 kept trials otherwise)."""
+    values = sample.values
+    if sample.n and starts[sample.indices[-1]] != starts.max():
+        values = values[:-1]
+    return values
+
+
 def compare_to_exact(steps, starts, ends, exact, *, cdf=None) -> ExactComparison:
     """Compare sampled ``steps`` (all reached) with digit windows [starts, ends) with ``exact``.
 
@@ -106,11 +117,12 @@ def compare_to_exact(steps, starts, ends, exact, *, cdf=None) -> ExactComparison
     sample = independent_sample(steps, starts, ends)
     lo, hi = mean_interval(sample, 0.95)
     lo_r, hi_r = ratio_interval(sample, float(exact.expected_steps), 0.95)
-    if cdf is False or sample.n < 2:
+    tested = _ks_sample(sample, starts)
+    if cdf is False or tested.size < 2:
         d, p = math.nan, math.nan
     else:
-        d = _ks_discrete(sample.values, exact.cdf if cdf is None else cdf)
-        p = float(stats.kstwo(sample.n).sf(d))
+        d = _ks_discrete(tested, exact.cdf if cdf is None else cdf)
+        p = float(stats.kstwo(tested.size).sf(d))
     return ExactComparison(
         exact_mean=float(exact.expected_steps),
         sample_mean=float(steps.mean()),
