@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import sqlite3
 
 import pytest
@@ -38,7 +39,7 @@ def test_each_trial_starts_at_the_digit_after_its_predecessor(tmp_path):
     rows = _rows(tmp_path / "a.sqlite", spec)
     assert [r.trial for r in rows] == list(range(1, 21)) and rows[0].offset == 0
     problem = make_problem(load_world("grid:6x6"))
-    for prev, row in zip(rows, rows[1:], strict=False):
+    for prev, row in itertools.pairwise(rows):
         assert row.offset == prev.offset + prev.steps
     for row in rows:  # each trial is the plain run from its offset
         assert run(problem, make_plan("rich", "pi", row.offset), 1_000_000).steps == row.steps

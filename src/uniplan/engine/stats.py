@@ -30,8 +30,9 @@ Their mean estimates E[tau] without dependence; the interval is a Student-t inte
 the log scale, ``m exp(se^2 / 2 +- t_(k-1) se)`` with se = s / (m sqrt k) over the k kept
 trials (mean m, standard deviation s; the se^2 / 2 corrects the bias of log m): hitting
 times are right-skewed with a coefficient of variation near 1, for which the log scale
-is close to the exact chi-square interval of an exponential mean. Replicate studies with i.i.d. digits (``benchmarks/bench_calibration.py``)
-measure its coverage at 0.93-0.97 from spacing 0.05 E to 5 E. The point estimate printed
+is close to the exact chi-square interval of an exponential mean. Replicate studies with
+i.i.d. digits (``benchmarks/bench_calibration.py``) measure its coverage at 0.93-0.97
+from spacing 0.05 E to 5 E. The point estimate printed
 as ``mean`` stays the mean over all trials (the paper's number); ``ci_mean`` is the mean
 of the kept trials, at the centre of the interval on the log scale.
 """

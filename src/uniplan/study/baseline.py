@@ -8,8 +8,8 @@ i.i.d. draws of the law of tau (the start of each is a stopping time of the digi
 
 * **mean**: is the exact E[tau] inside their log-scale t 95% interval?
 * **goodness of fit**: a Kolmogorov-Smirnov test of those k trials (but a length-biased
-  last one, :func:`_ks_sample`) against the exact CDF, with the p-value of i.i.d. draws (``scipy.stats.kstwo(k)``; for a law on the
-  integers it is conservative by a little, measured in docs/baselines.md). All trials
+  last one, :func:`_ks_sample`) against the exact CDF, with the p-value of i.i.d. draws
+  (``scipy.stats.kstwo``; its size is measured in docs/baselines.md). All trials
   at once admit no such null: overlapping trials are dependent, and the old test that
   used all of them at Kish's n_eff never rejected at 5% in 300 null replicates.
 * **equivalence**: two one-sided tests (TOST, level 2.5% each, as the claims'; see

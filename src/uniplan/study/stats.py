@@ -43,9 +43,9 @@ from uniplan.study.store import ResultStore
 
 __all__ = [
     "CLAIM_TOLERANCE",
+    "VERDICT_LEVEL",
     "Comparison",
     "ConditionStats",
-    "VERDICT_LEVEL",
     "compare",
     "condition_stats",
     "detectable_ratio",
