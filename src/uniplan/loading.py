@@ -7,7 +7,7 @@ A world is named by one string, a file path or a generator spec:
   ``.json``/``.toml`` documents are told apart by their top-level keys (``bounds``: a
   continuous world);
 * generator specs ``<kind>:...``: ``random:``, ``maze:``, ``grid:`` (discrete),
-  ``discs:`` (continuous planar).
+  ``discs:`` and ``balls:`` (continuous).
 
 Each kind's loader lives in the kind's own module; this module only holds the tables
 that route a name to it, so a new world kind is one module plus one line here (see
@@ -34,9 +34,9 @@ SPEC_KINDS: dict[str, str] = {
     "random": "uniplan.worlds.spec:generate",
     "maze": "uniplan.worlds.spec:generate",
     "grid": "uniplan.worlds.spec:generate",
-    "discs": "uniplan.planar.io:load_planar_world",
+    "discs": "uniplan.continuous.io:load_continuous_world",
     "lattice": "uniplan.worlds.lattice_files:load_lattice_spec",
-    "balls": "uniplan.spatial.io:load_spatial_world",
+    "balls": "uniplan.continuous.io:load_continuous_world",
 }
 """Generator spec prefix -> loader taking the whole spec string."""
 
@@ -55,7 +55,7 @@ TEXT_MAP_LOADER = "uniplan.worlds.loaders:load_text"
 
 DOCUMENT_SUFFIXES = (".json", ".toml")
 DOCUMENT_KINDS: tuple[tuple[str, str], ...] = (
-    ("bounds", "uniplan.spatial.io:read_continuous_file"),  # planar when 4 bounds and 2-D keys
+    ("bounds", "uniplan.continuous.io:read_world_file"),
     ("primitives", "uniplan.worlds.lattice_files:load_lattice_file"),
     ("table", "uniplan.worlds.automaton:load_automaton_file"),
 )
@@ -132,7 +132,7 @@ def load_world(spec: str | Path):
     -------
     world
         A discrete world (``world.family == "discrete"``: GridWorld, Automaton) or a
-        continuous one (``"continuous"``: PlanarWorld). Generated worlds are cached by
+        continuous one (``"continuous"``: ContinuousWorld). Generated worlds are cached by
         spec; treat worlds as read-only.
     """
     if isinstance(spec, Path):

@@ -1,4 +1,4 @@
-"""uniplan's worlds as Gymnasium environments: ``uniplan/Grid-v0`` and ``uniplan/Planar-v0``.
+"""uniplan's worlds as Gymnasium environments: ``uniplan/Grid-v0``, ``uniplan/Planar-v0``.
 
 This module exists for Gymnasium, so it imports ``gymnasium`` at the top; nothing in the
 core imports it. Importing it registers both ids (as ``gym.make("uniplan.bridges.gym_env:
@@ -10,12 +10,15 @@ index, ``Discrete(|X|)``; actions ``Discrete(k)`` (k = 2n for an n-D grid, in th
 order v_l, v_r, v_u, v_d); f(x, u) = x + u if free, else x; the episode terminates in the
 goal set with reward 1 (0 otherwise). ``info["cell"]`` is the cell ``(x, y)``.
 
-``uniplan/Planar-v0``: a ``PlanarWorld`` (object, file or spec such as ``discs:n=4:seed=1``).
-Observation: the position ``(x, y)`` (Box, y up). Action ``a`` moves by ``s0 * 2^-m`` in
-direction ``c(a mod 4)``, ``m = a // 4`` for ``m < n_scales`` (``Discrete(4 * n_scales)``);
-positions stay on the exact lattice ``x_I + Z^2 * s0 * 2^-(n_scales-1)``; a move whose
-endpoint (``collision="endpoint"``, the paper's model) or segment (``"segment"``) is not
-free leaves the robot in place. Terminates in the open goal ball, reward 1.
+``uniplan/Planar-v0`` and ``uniplan/Spatial-v0`` (one class, :class:`ContinuousEnv`): a
+continuous world of any dimension d (object, file or spec such as ``discs:n=4:seed=1`` or
+``balls:d=3:n=50:seed=1``). Observation: the position (Box of the world's bounds, y up).
+Action ``a`` moves by ``s0 * 2^-m`` in direction ``c(a mod 2d)`` (convention 9),
+``m = a // 2d`` for ``m < n_scales`` (``Discrete(2d * n_scales)``); positions stay on the
+exact lattice ``x_I + Z^d * s0 * 2^-(n_scales-1)``; a move whose endpoint
+(``collision="endpoint"``, the paper's model) or segment (``"segment"``) is not free
+leaves the robot in place. Terminates in the open goal ball, reward 1. Rendering draws
+the plane of ``render_axes`` through the robot.
 """
 
 from __future__ import annotations
@@ -27,20 +30,24 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from uniplan.checks import check_int
 from uniplan.errors import InputError
 
-__all__ = ["GRID_ID", "PLANAR_ID", "GridEnv", "PlanarEnv", "register_envs"]
+__all__ = ["GRID_ID", "PLANAR_ID", "SPATIAL_ID", "ContinuousEnv", "GridEnv", "register_envs"]
 
 GRID_ID = "uniplan/Grid-v0"
 PLANAR_ID = "uniplan/Planar-v0"
+SPATIAL_ID = "uniplan/Spatial-v0"
 _METADATA: dict[str, Any] = {"render_modes": ["ansi", "rgb_array"], "render_fps": 8}
 
 
 def register_envs() -> None:
-    """Register ``uniplan/Grid-v0`` and ``uniplan/Planar-v0`` (idempotent)."""
+    """Register ``uniplan/Grid-v0``, ``uniplan/Planar-v0`` and ``uniplan/Spatial-v0`` (the
+    last two: :class:`ContinuousEnv`, any d; idempotent)."""
     for env_id, entry, steps in (
         (GRID_ID, "uniplan.bridges.gym_env:GridEnv", 1_000_000),
-        (PLANAR_ID, "uniplan.bridges.gym_env:PlanarEnv", 100_000),
+        (PLANAR_ID, "uniplan.bridges.gym_env:ContinuousEnv", 100_000),
+        (SPATIAL_ID, "uniplan.bridges.gym_env:ContinuousEnv", 100_000),
     ):
         if env_id not in gym.registry:
             gym.register(id=env_id, entry_point=entry, max_episode_steps=steps)
@@ -180,16 +187,21 @@ class GridEnv(gym.Env):
         return np.kron(image, np.ones((4, 4, 1), dtype=np.uint8))
 
 
-_DIRECTIONS = np.array([[-1, 0], [1, 0], [0, 1], [0, -1]], dtype=np.int64)  # l, r, u, d (y up)
+def _direction(digit: int, d: int) -> np.ndarray:
+    """Unit lattice move of a digit (convention 9: 0 -> -x, 1 -> +x, 2k -> +e_k, 2k+1 -> -e_k)."""
+    out = np.zeros(d, dtype=np.int64)
+    out[digit // 2] = -1 if digit == 0 else (1 if digit == 1 or digit % 2 == 0 else -1)
+    return out
 
 
-class PlanarEnv(gym.Env):
-    """A planar world with a multi-scale step action set, as a Gymnasium environment.
+class ContinuousEnv(gym.Env):
+    """A continuous world of any dimension d >= 2 with a multi-scale step action set.
 
     Parameters
     ----------
-    world : PlanarWorld or str or path
-    start, goal : (x, y), optional
+    world : ContinuousWorld or str or path
+        E.g. ``"discs:n=4:seed=1"`` or ``"balls:d=3:n=50:seed=1"``.
+    start, goal : d coordinates, optional
         Default the world's ``start``/``goal``; with no start, a uniformly random free
         point of the bounding box is drawn from ``np_random`` at each reset.
     goal_radius : float, optional
@@ -197,13 +209,15 @@ class PlanarEnv(gym.Env):
     n_scales : int
         Step sizes s0, s0/2, ..., s0 * 2^-(n_scales-1).
     s0 : float, optional
-        Unit step; default half the width of the world's bounding box (convention 6,
-        docs/conventions.md).
+        Unit step; default half the x-extent of the world's box (convention 6).
     collision : {"endpoint", "segment"}
+    render_mode : {"ansi", "rgb_array"}, optional
+    render_axes : two distinct axes, optional
+        The plane :meth:`render` draws through the robot (default x-y, axes 0 and 1).
 
     Attributes
     ----------
-    problem : PlanarProblem
+    problem : ContinuousProblem
         The episode's planning problem: its goal ball (``problem.in_goal``) and collision
         model are the engine's. Before the first reset of a random-start environment its
         start is the goal centre.
@@ -211,47 +225,42 @@ class PlanarEnv(gym.Env):
 
     metadata: ClassVar[dict[str, Any]] = _METADATA
 
-    def __init__(
-        self,
-        world: Any,
-        start: Any = None,
-        goal: Any = None,
-        goal_radius: float | None = None,
-        n_scales: int = 6,
-        s0: float | None = None,
-        collision: str = "endpoint",
-        render_mode: str | None = None,
-    ) -> None:
-        from uniplan.planar import PlanarProblem, PlanarWorld
+    def __init__(self, world: Any, start: Any = None, goal: Any = None,
+                 goal_radius: float | None = None, n_scales: int = 6, s0: float | None = None,
+                 collision: str = "endpoint", render_mode: str | None = None,
+                 render_axes: Any = (0, 1)) -> None:  # fmt: skip
+        from uniplan.continuous import ContinuousWorld
 
         self.world = _load(world)
-        if not isinstance(self.world, PlanarWorld):
-            raise InputError(f"world: expected a planar world, got {type(self.world).__name__}")
+        if not isinstance(self.world, ContinuousWorld):
+            raise InputError(
+                f"world: expected a continuous world, got {type(self.world).__name__}"
+            )
         start = start if start is not None else self.world.start
         goal = self.world.require_free(
             goal if goal is not None else self.world.default_goal(), "goal"
         )
         anchor = start if start is not None else goal  # a random start is drawn at reset
-        self.problem = PlanarProblem(self.world, anchor, goal, goal_radius, collision)
+        self.problem = self.world.make_problem(
+            anchor, goal, goal_radius=goal_radius, collision=collision
+        )
         self._compiled = self.problem.compiled  # the world's kernel arrays, built once
         self._fixed_start = None if start is None else self.problem.start
-        if int(n_scales) < 1 or int(n_scales) > 40:
-            raise InputError(f"n_scales: expected 1..40, got {n_scales}")
-        self.n_scales = int(n_scales)
-        xmin, ymin, xmax, ymax = self.world.bounds
-        self.s0 = float(s0) if s0 is not None else (xmax - xmin) / 2.0
+        self.n_scales = check_int(n_scales, "n_scales", low=1, high=40)
+        self.d = self.world.d
+        self.s0 = float(s0) if s0 is not None else self.world.width / 2.0
         if not self.s0 > 0:
             raise InputError(f"s0: expected a positive step, got {s0}")
         self.h = self.s0 / 2.0 ** (self.n_scales - 1)  # lattice unit
-        self.observation_space = spaces.Box(
-            np.array([xmin, ymin]), np.array([xmax, ymax]), dtype=np.float64
-        )
-        self.action_space = spaces.Discrete(4 * self.n_scales)
+        lo, hi = np.asarray(self.world.lo), np.asarray(self.world.hi)
+        self.observation_space = spaces.Box(lo, hi, dtype=np.float64)
+        self.action_space = spaces.Discrete(2 * self.d * self.n_scales)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise InputError(f"render_mode: expected 'ansi' or 'rgb_array', got {render_mode!r}")
         self.render_mode = render_mode
-        self.origin = np.zeros(2) if start is None else np.asarray(self._fixed_start, float)
-        self.lattice = np.zeros(2, dtype=np.int64)
+        self.render_axes = _check_axes(render_axes, self.d)
+        self.origin = np.zeros(self.d) if start is None else np.asarray(self._fixed_start, float)
+        self.lattice = np.zeros(self.d, dtype=np.int64)
 
     @property
     def position(self) -> np.ndarray:
@@ -259,8 +268,7 @@ class PlanarEnv(gym.Env):
         return self.origin + self.lattice * self.h
 
     def _obs(self) -> np.ndarray:
-        lo, hi = self.observation_space.low, self.observation_space.high
-        return np.clip(self.position, lo, hi)
+        return np.clip(self.position, self.observation_space.low, self.observation_space.high)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         """Start an episode at x_I and return its observation and info.
@@ -271,24 +279,24 @@ class PlanarEnv(gym.Env):
         Returns
         -------
         observation : numpy.ndarray
-            The start position ``(x, y)``.
+            The start position (d floats).
         info : dict
-            ``{"position": (x, y)}``.
+            ``{"position": (x_1, ..., x_d)}``.
         """
         super().reset(seed=seed)
         if options and "start" in options:
-            start = options["start"]
+            start = tuple(options["start"])
         elif self._fixed_start is not None:
             start = self._fixed_start
         else:
             start = _sample_free(self.problem, self._compiled, self.np_random)
         self.problem = dataclasses.replace(self.problem, start=start)  # validates the start
         self.origin = np.asarray(self.problem.start, float)
-        self.lattice = np.zeros(2, dtype=np.int64)
+        self.lattice = np.zeros(self.d, dtype=np.int64)
         return self._obs(), {"position": tuple(self.position.tolist())}
 
     def step(self, action: Any):
-        """Move by ``s0 * 2^-(action // 4)`` in direction ``c(action % 4)``, if allowed.
+        """Move by ``s0 * 2^-(action // 2d)`` in direction ``c(action % 2d)``, if allowed.
 
         A move whose endpoint (or segment, per ``collision``) is not free leaves the robot in
         place.
@@ -296,7 +304,7 @@ class PlanarEnv(gym.Env):
         Returns
         -------
         observation : numpy.ndarray
-            The new position ``(x, y)``, clipped to the bounding box.
+            The new position, clipped to the bounding box.
         reward : float
             1.0 if the new position is in X_G, else 0.0.
         terminated : bool
@@ -304,16 +312,16 @@ class PlanarEnv(gym.Env):
         truncated : bool
             Always False (time limits come from the registered ``max_episode_steps``).
         info : dict
-            ``{"position": (x, y)}``, unclipped.
+            ``{"position": (x_1, ..., x_d)}``, unclipped.
         """
-        from uniplan.planar.collision import move_allowed  # numba: loaded by a planar env only
+        from uniplan.continuous.collision import move_allowed
 
         if not self.action_space.contains(action):
             raise InputError(
                 f"action: expected an int in 0..{self.action_space.n - 1}, got {action!r}"
             )
-        direction, scale = int(action) % 4, int(action) // 4
-        moved = self.lattice + _DIRECTIONS[direction] * (1 << (self.n_scales - 1 - scale))
+        digit, scale = int(action) % (2 * self.d), int(action) // (2 * self.d)
+        moved = self.lattice + _direction(digit, self.d) * (1 << (self.n_scales - 1 - scale))
         target = self.origin + moved * self.h
         if move_allowed(self._compiled, self.position, target, self.problem.collision):
             self.lattice = moved
@@ -322,49 +330,63 @@ class PlanarEnv(gym.Env):
         return self._obs(), 1.0 if terminated else 0.0, terminated, False, info
 
     def render(self):
-        """Draw the world per ``render_mode``, or return None if it is None.
+        """Draw the plane of :attr:`render_axes` through the robot, or None without a mode.
 
-        ``"ansi"``: a 24 x 48 text raster (``@`` obstacle, ``.`` free, ``G`` goal, ``R`` robot);
-        ``"rgb_array"``: a 96 x 96 RGB image with the same four classes.
+        ``"ansi"``: a 24 x 48 text raster (``@`` obstacle, ``.`` free, ``G`` goal, ``R``
+        robot), first axis to the right, second upwards; ``"rgb_array"``: a 96 x 96 RGB
+        image of the same four classes.
         """
         if self.render_mode is None:
             return None
         if self.render_mode == "ansi":
-            glyphs = np.array(["@", ".", "G", "R"])
-            image = glyphs[_raster(self.problem, self._compiled, 24, 48, self.position)]
+            image = np.array(["@", ".", "G", "R"])[self._slice(24, 48)]
             return "\n".join("".join(row) for row in image) + "\n"
-        image = _raster(self.problem, self._compiled, 96, 96, self.position)
         palette = np.array([[40, 40, 40], [255, 255, 255], [40, 170, 60], [220, 40, 40]], np.uint8)
-        return palette[image]
+        return palette[self._slice(96, 96)]
+
+    def _slice(self, rows: int, cols: int) -> np.ndarray:
+        """rows x cols classes (row 0 at the top): 0 obstacle, 1 free, 2 goal, 3 robot."""
+        i, j = self.render_axes
+        lo, hi, here = np.asarray(self.world.lo), np.asarray(self.world.hi), self.position
+        us = lo[i] + (np.arange(cols) + 0.5) * (hi[i] - lo[i]) / cols
+        vs = hi[j] - (np.arange(rows) + 0.5) * (hi[j] - lo[j]) / rows
+        points = np.repeat(here[None, :], rows * cols, axis=0)
+        points[:, i] = np.tile(us, rows)
+        points[:, j] = np.repeat(vs, cols)
+        free = self.world.points_free(points)
+        goal = ((points - np.asarray(self.problem.goal)) ** 2).sum(axis=1) < (
+            self.problem.goal_radius**2
+        )
+        image = np.where(free & goal, 2, free.astype(np.uint8)).astype(np.uint8)
+        image = image.reshape(rows, cols)
+        c = int((here[i] - lo[i]) / (hi[i] - lo[i]) * cols)
+        r = int((hi[j] - here[j]) / (hi[j] - lo[j]) * rows)
+        image[min(max(r, 0), rows - 1), min(max(c, 0), cols - 1)] = 3
+        return image
+
+
+def _check_axes(axes: Any, d: int) -> tuple[int, int]:
+    """Two distinct axes in 0..d-1, or a one-line InputError."""
+    try:
+        first, second = axes
+    except (TypeError, ValueError):
+        raise InputError(f"render_axes: expected two axes, got {axes!r}") from None
+    pair = tuple(check_int(a, "render_axes", low=0, high=d - 1) for a in (first, second))
+    if pair[0] == pair[1]:
+        raise InputError(f"render_axes: expected two distinct axes, got {axes!r}")
+    return pair
 
 
 def _sample_free(problem: Any, compiled: Any, rng: np.random.Generator, tries=100_000) -> tuple:
     """A uniformly random free point of the box (rejection sampling), not in X_G."""
-    from uniplan.planar.collision import point_free
+    from uniplan.continuous.collision import point_free
 
-    xmin, ymin, xmax, ymax = problem.world.bounds
+    lo, hi = problem.world.lo, problem.world.hi
     for _ in range(tries):
-        point = (float(rng.uniform(xmin, xmax)), float(rng.uniform(ymin, ymax)))
+        point = tuple(float(rng.uniform(a, b)) for a, b in zip(lo, hi, strict=True))
         if point_free(compiled, point) and not problem.in_goal(point):
             return point
     raise InputError(f"no free start point found in {tries} uniform samples")
-
-
-def _raster(problem: Any, compiled: Any, rows: int, cols: int, robot: Any) -> np.ndarray:
-    """A rows x cols image (row 0 at the top): 0 obstacle, 1 free, 2 goal, 3 robot."""
-    from uniplan.planar.collision import point_free
-
-    xmin, ymin, xmax, ymax = problem.world.bounds
-    xs = xmin + (np.arange(cols) + 0.5) * (xmax - xmin) / cols
-    ys = ymax - (np.arange(rows) + 0.5) * (ymax - ymin) / rows
-    image = np.zeros((rows, cols), dtype=np.uint8)
-    for i, y in enumerate(ys.tolist()):
-        for j, x in enumerate(xs.tolist()):
-            image[i, j] = 2 if problem.in_goal((x, y)) else int(point_free(compiled, (x, y)))
-    j = int((float(robot[0]) - xmin) / (xmax - xmin) * cols)
-    i = int((ymax - float(robot[1])) / (ymax - ymin) * rows)
-    image[min(max(i, 0), rows - 1), min(max(j, 0), cols - 1)] = 3
-    return image
 
 
 register_envs()

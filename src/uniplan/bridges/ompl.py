@@ -48,7 +48,7 @@ OMPL_PLANNERS = ("RRT", "RRTConnect")
 
 def supports(problem: Any) -> bool:
     """Whether OMPL can plan on this problem (continuous problems of any dimension)."""
-    return getattr(problem, "runner", None) in ("uniplan.planar.runner", "uniplan.spatial.runner")
+    return getattr(problem, "runner", None) == "uniplan.continuous.runner"
 
 
 UNIPLAN_PLANS = ("scale-free", "dynamic")
@@ -122,7 +122,7 @@ def run_ompl(
 
     ``problem`` is a continuous problem of dimension d (the space is
     ``RealVectorStateSpace(d)``): OMPL starts at its x_I,
-    checks states with the world's free test (``PlanarWorld.is_free``, int X) and
+    checks states with the world's free test (``ContinuousWorld.is_free``, int X) and
     aims at its goal ball. The goal is OMPL's ``GoalState`` at x_G with
     threshold r (the ball B_r(x_G)); ``seed`` (>= 1) goes to ``RNG.setSeed``.
     """
@@ -166,7 +166,7 @@ def _solve(ob, og, ou, problem, planner: str, seed: int, time_limit: float):
 
 
 def _make_plan(kind: str, source: Any, offset: int):
-    from uniplan.planar import DynamicStepPlan, ScaleFreePlan
+    from uniplan.continuous import DynamicStepPlan, ScaleFreePlan
 
     if kind == "scale-free":
         return ScaleFreePlan(source, offset=offset)
@@ -294,7 +294,7 @@ def compare_worlds(
     time_limit: float = 1.0,
     progress: Any = None,
 ) -> dict[str, Any]:
-    """:func:`compare` on several worlds (specs, paths or ``PlanarWorld``) as one JSON dict.
+    """:func:`compare` on several worlds (specs, paths or ``ContinuousWorld``) as one JSON dict.
 
     ``progress(done, total, label)`` is called after each run.
     """

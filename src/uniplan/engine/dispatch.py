@@ -1,7 +1,7 @@
 """``run`` and ``trials`` for every kind of problem: validate, then hand to its runner.
 
 The problem names its runner module (``problem.runner``, e.g. ``"uniplan.engine.discrete"``
-for :class:`~uniplan.problem.Problem`, ``"uniplan.planar.runner"`` for a planar problem);
+for :class:`~uniplan.problem.Problem`, ``"uniplan.continuous.runner"`` for a continuous one);
 the runner says which plan kinds it executes. So the CLI, the studies and the bridges call
 these two functions for any world and never test the kind themselves.
 """
@@ -85,7 +85,7 @@ def run(problem: Any, plan: Any, max_steps: int = DEFAULT_MAX_STEPS, **options: 
 
     Returns
     -------
-    RunResult or PlanarRunResult
+    RunResult or ContinuousRunResult
         Every result has ``steps`` (None when not reached), ``reached``, ``outcome``,
         ``visited``, ``offset`` and ``max_steps`` (convention 4 of docs/conventions.md).
     """

@@ -13,13 +13,11 @@ __all__ = ["plot_problem_run", "plot_problem_trials", "plot_world_of"]
 
 RUN_FIGURES = {
     "uniplan.engine.discrete": "uniplan.figures.grid:plot_run",
-    "uniplan.planar.runner": "uniplan.figures.planar:plot_planar_run",
-    "uniplan.spatial.runner": "uniplan.figures.spatial:plot_spatial_run",
+    "uniplan.continuous.runner": "uniplan.figures.spatial:plot_spatial_run",
 }
 TRIALS_FIGURES = {
     "uniplan.engine.discrete": "uniplan.figures.steps:plot_steps_hist",
-    "uniplan.planar.runner": "uniplan.figures.steps:plot_steps_hist",
-    "uniplan.spatial.runner": "uniplan.figures.steps:plot_steps_hist",
+    "uniplan.continuous.runner": "uniplan.figures.steps:plot_steps_hist",
 }
 
 
@@ -59,20 +57,13 @@ def _grid_world(world: Any, problem: Any, title: str | None, out: Any) -> None:
     close(plot_world(problem if problem is not None else world, title=title, out=out))
 
 
-def _planar_world(world: Any, problem: Any, title: str | None, out: Any) -> None:
-    from uniplan.figures.planar import plot_world
-
-    problem = problem if problem is not None else world.make_problem()
-    plot_world(world, problem.start, problem.goal, problem.goal_radius, title=title, out=out)
-
-
 def _lattice_world(world: Any, problem: Any, title: str | None, out: Any) -> None:
     from uniplan.figures.lattice import draw_lattice_problem
 
     draw_lattice_problem(world, problem, title=title, out=out)
 
 
-def _spatial_world(world: Any, problem: Any, title: str | None, out: Any) -> None:
+def _continuous_world(world: Any, problem: Any, title: str | None, out: Any) -> None:
     from uniplan.figures.spatial import plot_world_of as draw
 
     draw(world, problem, title, out)
@@ -80,9 +71,8 @@ def _spatial_world(world: Any, problem: Any, title: str | None, out: Any) -> Non
 
 WORLD_FIGURES = {
     "GridWorld": _grid_world,
-    "PlanarWorld": _planar_world,
     "LatticeWorld": _lattice_world,
-    "SpatialWorld": _spatial_world,
+    "ContinuousWorld": _continuous_world,
 }
 
 

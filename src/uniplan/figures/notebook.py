@@ -88,6 +88,12 @@ def _is_grid_run(obj: Any) -> bool:
 def _planar(obj: Any):
     from uniplan.figures.planar import plot_world
 
+    world = obj.world if _is_planar_problem(obj) else obj
+    if getattr(world, "d", 2) != 2:  # a projection (d > 3) or a 3-D view
+        from uniplan.figures.spatial import plot_spatial_world
+
+        problem = obj if _is_planar_problem(obj) else None
+        return plot_spatial_world(world, problem, title=world.name)
     if _is_planar_problem(obj):
         w = obj.world
         title = f"{w.name}: start {_pt(obj.start)}, goal ball r = {obj.goal_radius:g}"

@@ -25,7 +25,8 @@ def draw_world(ax, world, goal=None, goal_radius=None, start=None) -> None:
     style = {"facecolor": "0.55", "edgecolor": "0.3", "lw": 0.5}
     for cx, cy, r in world.discs:
         ax.add_patch(Circle((cx, cy), r, **style))
-    for x0, y0, x1, y1 in world.rects:
+    voxels = world.voxels.boxes() if getattr(world, "voxels", None) is not None else []
+    for x0, y0, x1, y1 in [*world.rects, *voxels]:
         ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, **style))
     for poly in world.polygons:
         ax.add_patch(Polygon(poly, closed=True, **style))

@@ -158,7 +158,7 @@ def plot_spatial_run(problem, result, title=None, out=None, axes=None):
     if problem.d == 2 and axes is None:
         from uniplan.figures.planar import plot_planar_run
 
-        return plot_planar_run(problem.planar, result, title=title, out=out)
+        return plot_planar_run(problem, result, title=title, out=out)
     axes = _check_axes(problem.d, axes)
     fig, ax = _figure(problem.world, axes, problem)
     if len(result.positions) > 1:
@@ -200,7 +200,7 @@ def plot_world_of(world, problem, title, out) -> None:
         from uniplan.figures.planar import plot_world
 
         problem = problem if problem is not None else world.make_problem()
-        plot_world(world.to_planar(), problem.start, problem.goal, problem.goal_radius,
+        plot_world(world, problem.start, problem.goal, problem.goal_radius,
                    title=title, out=out)  # fmt: skip
         return
     problem = problem if problem is not None else world.make_problem()

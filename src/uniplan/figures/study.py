@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["grid_run_png", "ompl_png", "planar_run_png", "png_bytes", "steps_ecdf_png"]
+__all__ = ["grid_run_png", "ompl_png", "continuous_run_png", "png_bytes", "steps_ecdf_png"]
 
 
 def png_bytes(fig, dpi: int = 110) -> bytes:
@@ -38,26 +38,17 @@ def grid_run_png(problem, result, title: str, path_limit: int = 20_000) -> bytes
     return png_bytes(fig)
 
 
-def planar_run_png(problem, result, title: str) -> bytes:
-    """A planar run as in Figure 5e-f, drawn by
-    :func:`uniplan.figures.planar.plot_planar_run` (moves coloured by step size)."""
-    from uniplan.figures.planar import plot_planar_run
-
-    return png_bytes(plot_planar_run(problem, result, title=title))
-
-
-def _spatial_run_png(problem, result, title: str) -> bytes:
+def continuous_run_png(problem, result, title: str) -> bytes:
+    """A continuous run as in Figure 5e-f (moves coloured by step size), drawn by
+    :func:`uniplan.figures.spatial.plot_spatial_run` (the plane: the planar figure)."""
     from uniplan.figures.spatial import plot_spatial_run
 
     return png_bytes(plot_spatial_run(problem, result, title=title))
 
 
 def run_png(problem, result, title: str) -> bytes:
-    """The drawing of one run for any kind of problem (grid or planar)."""
-    draw = {
-        "uniplan.planar.runner": planar_run_png,
-        "uniplan.spatial.runner": _spatial_run_png,
-    }.get(problem.runner, grid_run_png)
+    """The drawing of one run for any kind of problem (grid or continuous)."""
+    draw = {"uniplan.continuous.runner": continuous_run_png}.get(problem.runner, grid_run_png)
     return draw(problem, result, title)
 
 

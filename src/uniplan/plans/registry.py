@@ -31,13 +31,13 @@ __all__ = [
 
 PLAN_CLASSES: dict[str, str] = {
     "rich": "uniplan.plans.rich:RichPlan",
-    "scale-free": "uniplan.planar.plans:ScaleFreePlan",
-    "dynamic": "uniplan.planar.plans:DynamicStepPlan",
-    "fixed": "uniplan.planar.plans:FixedStepPlan",
+    "scale-free": "uniplan.continuous.plans:ScaleFreePlan",
+    "dynamic": "uniplan.continuous.plans:DynamicStepPlan",
+    "fixed": "uniplan.continuous.plans:FixedStepPlan",
     "bump-skip": "uniplan.plans.feedback:BumpSkipPlan",
     "bump-reflect": "uniplan.plans.feedback:BumpReflectPlan",
     "bump-run": "uniplan.plans.feedback:BumpRunPlan",
-    "bump-halve": "uniplan.planar.feedback:BumpHalvePlan",
+    "bump-halve": "uniplan.continuous.plans:BumpHalvePlan",
 }
 """Plan kind -> ``"module:class"`` (imported on first use)."""
 

@@ -51,15 +51,15 @@ S0 = 0.5
 
 def passage_problem(eps: float):
     """The narrow-passage problem of gap width ``eps`` (0 < eps < 1)."""
-    from uniplan.planar.world import PlanarWorld
+    from uniplan.continuous import ContinuousWorld
     from uniplan.problem import make_problem
 
     if not 0 < float(eps) < 1:
         raise InputError(f"eps: expected widths in (0, 1), got {eps!r}")
     lo, hi = GAP_Y - eps / 2, GAP_Y + eps / 2
-    world = PlanarWorld(
+    world = ContinuousWorld(
         bounds=(0.0, 0.0, 1.0, 1.0),
-        rects=((WALL[0], 0.0, WALL[1], lo), (WALL[0], hi, WALL[1], 1.0)),
+        boxes=((WALL[0], 0.0, WALL[1], lo), (WALL[0], hi, WALL[1], 1.0)),
         start=(0.1, 0.5), goal=(0.9, 0.5), goal_radius=0.05, name=f"passage:eps={eps:g}",
     )  # fmt: skip
     return make_problem(world, collision="segment")
@@ -73,7 +73,7 @@ def first_fine_stage(description: str, eps: float) -> int | None:
     2^(k(k+3)/2) stages (phi first reaches k at segment k(k+3)/2): quasi-polynomial in
     1/eps, not a power law.
     """
-    from uniplan.planar.schedules import segment_table
+    from uniplan.continuous.schedules import segment_table
     from uniplan.plans import parse_plan
 
     kind, params = parse_plan(description)

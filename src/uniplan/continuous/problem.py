@@ -1,32 +1,32 @@
-"""SpatialProblem: P = (X, U, f, x_I, X_G) for a d-dimensional continuous world.
+"""ContinuousProblem: P = (X, U, f, x_I, X_G) for a continuous world of dimension d.
 
 X_G = B_r(x_G) ∩ int X (the open goal ball and the free set). The transition is
 f(x, u) = x + u if the move is allowed (convention 8: ``collision="endpoint"`` tests
-x + u only, ``"segment"`` the whole segment), else x. In d = 2 the problem runs on the
-planar engine (:attr:`SpatialProblem.planar`), whose kernels the d-dimensional ones
-equal there (tested).
+x + u only, the paper's model, where the robot may jump over a thin obstacle;
+``"segment"`` the whole segment), else x.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from uniplan._repr import FigureRepr
 from uniplan.errors import InputError
-from uniplan.planar.numbers import check_radius
-from uniplan.spatial.world import SpatialWorld
+from uniplan.continuous.numbers import check_radius
+from uniplan.continuous.world import ContinuousWorld
 
-__all__ = ["COLLISION_MODES", "SpatialProblem"]
+__all__ = ["COLLISION_MODES", "ContinuousProblem"]
 
 COLLISION_MODES = ("endpoint", "segment")
 
 
 @dataclass(frozen=True)
-class SpatialProblem:
-    """A planning instance on a :class:`SpatialWorld`.
+class ContinuousProblem(FigureRepr):
+    """A planning instance on a :class:`~uniplan.continuous.ContinuousWorld`.
 
     Parameters
     ----------
-    world : SpatialWorld
+    world : ContinuousWorld
     start, goal : d coordinates, optional
         x_I and x_G; default the world's (or its corner defaults).
     goal_radius : float, optional
@@ -34,7 +34,7 @@ class SpatialProblem:
     collision : {"endpoint", "segment"}
     """
 
-    world: SpatialWorld
+    world: ContinuousWorld
     start: tuple[float, ...] | None = None
     goal: tuple[float, ...] | None = None
     goal_radius: float | None = None
@@ -42,11 +42,13 @@ class SpatialProblem:
     _cache: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     family = "continuous"
-    runner = "uniplan.spatial.runner"
+    runner = "uniplan.continuous.runner"
 
     def __post_init__(self) -> None:
-        if not isinstance(self.world, SpatialWorld):
-            raise InputError(f"world: expected a SpatialWorld, got {type(self.world).__name__}")
+        if not isinstance(self.world, ContinuousWorld):
+            raise InputError(
+                f"world: expected a ContinuousWorld, got {type(self.world).__name__}"
+            )
         world = self.world
         start = world.require_free(
             world.default_start() if self.start is None else self.start, "start"
@@ -72,7 +74,7 @@ class SpatialProblem:
     def compiled(self):
         """The world's kernel arrays (built once, on first use)."""
         if "geo" not in self._cache:
-            from uniplan.spatial.geometry import compile_world
+            from uniplan.continuous.geometry import compile_world
 
             self._cache["geo"] = compile_world(self.world)
         return self._cache["geo"]
@@ -83,17 +85,6 @@ class SpatialProblem:
         if key not in self._cache:
             self._cache[key] = build()
         return self._cache[key]
-
-    @property
-    def planar(self):
-        """The same problem as a :class:`uniplan.planar.PlanarProblem` (d = 2 only)."""
-        if "planar" not in self._cache:
-            from uniplan.planar import PlanarProblem
-
-            self._cache["planar"] = PlanarProblem(
-                self.world.to_planar(), self.start, self.goal, self.goal_radius, self.collision
-            )
-        return self._cache["planar"]
 
     def in_goal(self, point) -> bool:
         """True if the point is in X_G = B_r(x_G) ∩ int X."""
@@ -109,7 +100,7 @@ class SpatialProblem:
         component meets the goal ball (it warns, never refuses); a fixed step plan's
         lattice through x_I is checked too.
         """
-        from uniplan.spatial.diagnostics import diagnose
+        from uniplan.continuous.diagnostics import diagnose
 
         return diagnose(self, plan)
 

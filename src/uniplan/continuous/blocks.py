@@ -1,12 +1,11 @@
-"""Layout of the block tables of the dynamic step plan (both continuous engines).
+"""Layout of the block tables of the dynamic step plan.
 
 The lattice points p of the box (x_I + p h strictly inside, p_k in [lo_k, hi_k]) are
 grouped into blocks of 2^sh lattice units per axis, sh = M - j: blocks s0 / 2^j wide, so
 that a move of depth e <= j (2^(M - e) lattice units) changes the block index by exactly
-2^(j - e). Each engine classifies the blocks against its own obstacles (private kernels
-``uniplan.planar._blocks`` and ``uniplan.spatial._blocks``); this module only lays them
-out. Digits map to directions as in convention 9: 0 -> -x, 1 -> +x, 2k -> +e_k,
-2k + 1 -> -e_k (in the plane 2 up, 3 down).
+2^(j - e). The private kernels of ``uniplan.continuous._blocks`` classify the blocks
+against the obstacles; this module only lays them out. Digits map to directions as in
+convention 9: 0 -> -x, 1 -> +x, 2k -> +e_k, 2k + 1 -> -e_k (in the plane 2 up, 3 down).
 """
 
 from __future__ import annotations

@@ -3,7 +3,7 @@
 The dynamic plan visits millions of distinct fine-lattice points; a hash set of them
 misses the CPU caches on almost every insertion (~4 M steps/s). Instead the walk records
 its positions (it already can, for trajectories) and this accumulator sorts them in
-batches (both continuous engines use it): repeats of the previous row (blocked moves)
+batches: repeats of the previous row (blocked moves)
 are dropped at once, the points are packed into one int64 key each (relative to the
 smallest coordinates, divided by their common power of two, each coordinate in as many
 bits as its range needs: exact), and a vectorised ``numpy.sort`` brings equal keys
@@ -18,7 +18,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from uniplan.planar import _distinct_kernels as _k
+from uniplan.continuous import _distinct_kernels as _k
 
 __all__ = ["DistinctPoints"]
 

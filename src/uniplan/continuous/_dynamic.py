@@ -1,9 +1,11 @@
-"""Private numba kernels of the dynamic step plan in d dimensions (convention 9).
+"""Private numba kernels of the dynamic step plan and of ``bump-halve`` (conventions 9, 11).
 
-Iteration k reads two base-2d digits: alpha_(2k) picks the direction and the robot moves
-by 2^(M - depth) lattice units; alpha_(2k+1) = 2d - 1 increments the depth (halves the
-step), any other digit decrements it, never below 0 (the step never exceeds s0). Array
-layouts as in :mod:`uniplan.spatial._walks`; the operations mirror the planar kernel.
+Dynamic plan: iteration k reads two base-2d digits: alpha_(2k) picks the direction and
+the robot moves by 2^(M - depth) lattice units; alpha_(2k+1) = 2d - 1 increments the
+depth (halves the step), any other digit decrements it, never below 0 (the step never
+exceeds s0). ``bump-halve``: one digit per step for the direction; a blocked move
+increments the depth, a free one decrements it (never below 0). Array layouts as in
+:mod:`uniplan.continuous._walks`.
 """
 
 from __future__ import annotations
@@ -11,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from uniplan.spatial._blocks import _resolve
-from uniplan.spatial._kernels import _insert, _point_free, _segment_free, grow
-from uniplan.spatial._walks import (
+from uniplan.continuous._blocks import _resolve
+from uniplan.continuous._kernels import _insert, _point_free, _segment_free, grow
+from uniplan.continuous._walks import (
     BUDGET,
     DEPTH,
     REACHED,
@@ -26,7 +28,9 @@ from uniplan.spatial._walks import (
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, work):
+def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, work, per):
+    """Direct-test steps of the dynamic plan (``per`` = 2 digits per step: direction,
+    then size) or of ``bump-halve`` (``per`` = 1: a bump halves, a free move doubles)."""
     x, xc, lo, hi, isc, _ = work
     d = pos.shape[0]
     halve = 2 * d - 1
@@ -35,7 +39,7 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
     _point_of(fp, fs, pos, xc)
     _point_of(fp, fs, pos, x)
     outcome = RUNNING
-    while t + 1 < digits.shape[0] and outcome == RUNNING and count < limit:
+    while t + per - 1 < digits.shape[0] and outcome == RUNNING and count < limit:
         if dep > depth_max:
             outcome = DEPTH
             break
@@ -59,12 +63,15 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
         else:
             x[ax] = xc[ax]
         if record:
-            s = t // 2
+            s = t // per
             for k in range(d):
                 traj[s, k] = pos[k]
             traj[s, d] = dep
-        dep = dep + 1 if digits[t + 1] == halve else max(dep - 1, 0)
-        t += 2
+        if per == 2:
+            dep = dep + 1 if digits[t + 1] == halve else max(dep - 1, 0)
+        else:
+            dep = max(dep - 1, 0) if ok else dep + 1
+        t += per
         if outcome == RUNNING and n >= max_steps:
             outcome = BUDGET
     return t, n, dep, count, outcome
@@ -72,7 +79,7 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
-    """The endpoint-model walk through the block table (:mod:`uniplan.spatial._blocks`);
+    """The endpoint-model walk through the block table (:mod:`uniplan.continuous._blocks`);
     same arguments and results as :func:`_dynamic_steps` without the visited set.
 
     Inlined with a constant ``record``, so that the walk without a trajectory has no
@@ -171,17 +178,18 @@ def walk_dynamic_blocks_recorded(geo, fp, fs, ip, digits, state, pos, traj, bt):
 
 
 @njit(cache=True, nogil=True)
-def walk_dynamic(geo, fp, fs, ip, digits, state, pos, keys, traj):
-    """Advance the dynamic step plan over a chunk of digit pairs by direct tests;
-    returns ``keys`` (:func:`walk_dynamic_blocks` walks through a block table)."""
+def walk_dynamic(geo, fp, fs, ip, digits, state, pos, keys, traj, per):
+    """Advance the dynamic step plan (``per`` = 2) or ``bump-halve`` (``per`` = 1) over a
+    chunk of digits by direct tests; returns ``keys`` (:func:`walk_dynamic_blocks` walks
+    the dynamic plan through a block table)."""
     work = _scratch(pos.shape[0])
     n, dep, count = state[2], state[3], state[6]
     t = 0
     while True:
         t, n, dep, count, outcome = _dynamic_steps(
-            geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, work
+            geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, work, per
         )
-        if outcome != RUNNING or t + 1 >= digits.shape[0]:
+        if outcome != RUNNING or t + per - 1 >= digits.shape[0]:
             break
         keys = grow(keys)
     state[2], state[3], state[6] = n, dep, count

@@ -1,9 +1,8 @@
-"""Private numba walk kernels of the d-dimensional engine (array in, array out, no checks).
+"""Private numba walk kernels of the schedule plans (array in, array out, no checks).
 
 Positions are exact integer lattice coordinates p[d]: the point is x_I + p * h with
 h = s0 * 2^-M, recomputed coordinate by coordinate (x_k = x_I,k + p_k * h) for every
-collision test, never accumulated. The walks mirror :mod:`uniplan.planar._walks`
-operation for operation, so that d = 2 reproduces the planar engine bit for bit.
+collision test, never accumulated.
 
 ``fp`` float64[2, d]: x_I, x_G. ``fs`` float64[2]: h, r^2 (the open goal ball).
 ``ip`` int64[6]: M, max_steps, collision (0 endpoint, 1 segment), record (0/1), count
@@ -20,7 +19,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from uniplan.spatial._kernels import (
+from uniplan.continuous._kernels import (
     _in_goal,
     _insert,
     _point_free,
@@ -29,7 +28,7 @@ from uniplan.spatial._kernels import (
     _sign,
     grow,
 )
-from uniplan.spatial._lazy import attach, cell_point, lazy_steps
+from uniplan.continuous._lazy import attach, cell_point, lazy_steps
 
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
 TABLE_MAX_POINTS = 1 << 22
@@ -272,7 +271,7 @@ def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys,
 
     Stage n (1-based) uses the step 2^(M - e) lattice units, e = seg_exp[k] for the last
     segment k with seg_first[k] <= n, and the direction of its digit. Endpoint model:
-    levels e that have a lazy table (:mod:`uniplan.spatial._lazy`) walk through it; the
+    levels e that have a lazy table (:mod:`uniplan.continuous._lazy`) walk through it; the
     segment model tabulates long segments up front. Returns ``keys``.
     """
     d = pos.shape[0]

@@ -1,4 +1,4 @@
-"""Result objects of planar runs. Studies return :class:`uniplan.engine.TrialSet`."""
+"""The result of one continuous run. Studies return :class:`uniplan.engine.TrialSet`."""
 
 from __future__ import annotations
 
@@ -8,26 +8,23 @@ import numpy as np
 
 from uniplan.engine.results import Outcome, RunCore
 
-__all__ = ["PlanarOutcome", "PlanarRunResult"]
+__all__ = ["ContinuousRunResult"]
 
-PlanarOutcome = Outcome
-"""The outcome of a planar run is the shared :class:`uniplan.engine.Outcome`
-(``DEPTH_LIMIT``: the plan asked for a step finer than s0 * 2^-M)."""
-
-
-#: The walk kernels' outcome codes (planar and d-dimensional kernels share them).
+#: The walk kernels' outcome codes (``DEPTH_LIMIT``: the plan asked for a step finer
+#: than s0 * 2^-M).
 _OUTCOME_CODES = {1: Outcome.REACHED, 2: Outcome.BUDGET_EXHAUSTED, 3: Outcome.DEPTH_LIMIT}
 
 
 @dataclass(frozen=True)
-class PlanarRunResult(RunCore):
-    """One execution of a planar plan until the goal detector fired or the budget ran out.
+class ContinuousRunResult(RunCore):
+    """One execution of a continuous plan until the goal detector fired or the budget ran out.
 
     ``steps`` counts applied actions (blocked ones included; convention 4), None when
     the goal was not reached. ``visited`` is the number of distinct positions occupied,
     start included (-1 when not counted). With ``record_trajectory``: ``positions``
-    (steps + 1, 2) floats, ``lattice`` (steps + 1, 2) int64 lattice coordinates (i, j) of
-    x_I + (i, j) * s0 * 2^-M, and ``step_sizes`` (steps,) the size of each action.
+    (steps + 1, d) floats, ``lattice`` (steps + 1, d) int64 lattice coordinates p of
+    x_I + p * s0 * 2^-M, and ``step_sizes`` (steps,) the size of each action.
+    ``dimension`` is d.
     """
 
     plan: str
@@ -38,6 +35,7 @@ class PlanarRunResult(RunCore):
     positions: np.ndarray | None = field(default=None, repr=False, compare=False)
     lattice: np.ndarray | None = field(default=None, repr=False, compare=False)
     step_sizes: np.ndarray | None = field(default=None, repr=False, compare=False)
+    dimension: int = 2
 
     def summary(self) -> str:
         """One line: steps to X_G and positions visited, or steps taken and why the run stopped."""
@@ -49,14 +47,13 @@ class PlanarRunResult(RunCore):
 
     @classmethod
     def from_state(cls, plan, state, pos, origin, h: float, s0: float, depth: int,
-                   counted: bool, chunks, max_steps: int, record: bool, **extra):  # fmt: skip
+                   counted: bool, chunks, max_steps: int, record: bool):  # fmt: skip
         """The result of a continuous walk from its kernel state (any dimension d).
 
         ``state`` is the walks' int64 state (steps n at 2, outcome code at 5: 1 reached,
         2 budget, 3 depth limit; distinct positions at 6), ``pos`` the final lattice
         position p and ``origin`` x_I (d floats): points are x_I + p * h. ``chunks``: the
-        recorded trajectory rows (p, step exponent) when ``record``. ``extra``: the
-        fields of a subclass.
+        recorded trajectory rows (p, step exponent) when ``record``.
         """
         outcome = _OUTCOME_CODES[int(state[5])]
         reached = outcome is Outcome.REACHED
@@ -83,7 +80,7 @@ class PlanarRunResult(RunCore):
             positions=positions,
             lattice=lattice,
             step_sizes=sizes,
-            **extra,
+            dimension=d,
         )
 
     def to_json(self) -> dict:
@@ -95,4 +92,5 @@ class PlanarRunResult(RunCore):
             "final_position": list(self.final_position),
             "lattice_depth": self.depth,
             "lattice_unit": self.unit,
+            "dimension": self.dimension,
         }

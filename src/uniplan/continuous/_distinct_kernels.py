@@ -1,4 +1,4 @@
-"""Private numba kernels of :mod:`uniplan.planar.distinct` (array in, array out)."""
+"""Private numba kernels of :mod:`uniplan.continuous.distinct` (array in, array out)."""
 
 from __future__ import annotations
 

@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from uniplan.spatial._kernels import _in_goal, _insert, _point_free
+from uniplan.continuous._kernels import _in_goal, _insert, _point_free
 
 KNOWN, FREE, GOAL, SEEN = 1, 2, 4, 8
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uniplan.errors import InputError
-from uniplan.planar.numbers import check_coordinate, check_length
+from uniplan.continuous.numbers import check_coordinate, check_length
 
 __all__ = ["MAX_VOXELS", "VoxelGrid"]
 

@@ -1,7 +1,7 @@
-"""Compile a :class:`SpatialWorld` into flat arrays with a uniform-grid broadphase.
+"""Compile a :class:`ContinuousWorld` into flat arrays with a uniform-grid broadphase.
 
-The box is cut into n_1 x ... x n_d cells (about 16 cells per ball or box, at most 2^20
-cells and 1024 per side); each cell lists the balls and boxes whose closed bounding box
+The box is cut into n_1 x ... x n_d cells (about 16 cells per ball, box or polygon, at
+most 2^20 cells and 1024 per side); each cell lists the obstacles whose closed bounding box
 (a ball: the ball itself) meets the closed cell grown by a tiny margin, so that points
 on cell borders never miss an obstacle. A cell inside one obstacle is marked full.
 Voxels need no broadphase: a point's voxel is found by one division per axis. A point
@@ -16,7 +16,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from uniplan.spatial.world import SpatialWorld
+from uniplan.continuous.world import ContinuousWorld
 
 __all__ = ["CompiledSpace", "compile_world", "free_mask"]
 
@@ -32,17 +32,19 @@ class CompiledSpace(NamedTuple):
     grid: np.ndarray  # float64[2, d]: grid origin, 1 / cell side
     dims: np.ndarray  # int64[2, d]: cells per axis, flat-index strides
     cell_start: np.ndarray  # int64[cells + 1]: CSR ranges into cell_items
-    cell_items: np.ndarray  # int64[...]: obstacle ids (balls, then boxes)
+    cell_items: np.ndarray  # int64[...]: obstacle ids (balls, then boxes, then polygons)
     cell_full: np.ndarray  # uint8[cells]: 1 if the closed cell lies inside one obstacle
     balls: np.ndarray  # float64[nb, d + 1]: centre, radius
     boxes: np.ndarray  # float64[nx, 2d]: lo, hi
     vox: np.ndarray  # uint8[nv]: flat occupancy (C order), empty without voxels
     vgeo: np.ndarray  # float64[2, d]: voxel origin, voxel size
     vdims: np.ndarray  # int64[2, d]: voxels per axis, flat-index strides
+    polys: np.ndarray  # int64[np, 2]: first and end vertex of each polygon (d = 2)
+    pverts: np.ndarray  # float64[nv, 2]: the polygons' vertices
 
 
-def _grid_shape(world: SpatialWorld) -> list[int]:
-    n = len(world.balls) + len(world.boxes)
+def _grid_shape(world: ContinuousWorld) -> list[int]:
+    n = len(world.balls) + len(world.boxes) + len(world.polygons)
     ext = np.asarray(world.extents)
     target = min(_MAX_CELLS, max(1, _CELLS_PER_OBSTACLE * n))
     side = (target / np.prod(ext / ext.max())) ** (1.0 / world.d)  # cells along the longest
@@ -92,7 +94,7 @@ def _box_cells(box, d, cells, margin):
     return idx, np.ones(len(idx), dtype=bool), covers
 
 
-def compile_world(world: SpatialWorld) -> CompiledSpace:
+def compile_world(world: ContinuousWorld) -> CompiledSpace:
     """Build the kernels' arrays and the broadphase grid of a d-dimensional world."""
     d = world.d
     shape = _grid_shape(world)
@@ -103,20 +105,24 @@ def compile_world(world: SpatialWorld) -> CompiledSpace:
     lists: list[list[int]] = [[] for _ in range(math.prod(shape))]
     full = np.zeros(math.prod(shape), dtype=np.uint8)
     obstacles = [("ball", b) for b in world.balls] + [("box", b) for b in world.boxes]
+    obstacles += [("polygon", p) for p in world.polygons]
     for k, (kind, shape_k) in enumerate(obstacles):
         if kind == "ball":
             c, r = np.asarray(shape_k[:-1]), shape_k[-1]
-            cells = _cells_of(c - r, c + r, lo, cell, shape, margin)
+            lo_k, hi_k = c - r, c + r
+        elif kind == "box":
+            lo_k, hi_k = np.asarray(shape_k[:d]), np.asarray(shape_k[d:])
         else:
-            cells = _cells_of(
-                np.asarray(shape_k[:d]), np.asarray(shape_k[d:]), lo, cell, shape, margin
-            )
+            lo_k, hi_k = np.min(shape_k, axis=0), np.max(shape_k, axis=0)
+        cells = _cells_of(lo_k, hi_k, lo, cell, shape, margin)
         if cells is None:
             continue
         if kind == "ball":
             idx, overlaps, covers = _ball_cells(shape_k, cells, margin)
-        else:
+        elif kind == "box":
             idx, overlaps, covers = _box_cells(shape_k, d, cells, margin)
+        else:  # a polygon: every cell of its bounding box lists it, none is full
+            idx, overlaps, covers = cells[0], np.ones(len(cells[0]), bool), np.zeros(0, int)
         flat = idx @ strides
         for c in flat[overlaps]:
             lists[c].append(k)
@@ -133,10 +139,21 @@ def compile_world(world: SpatialWorld) -> CompiledSpace:
         balls=np.asarray(world.balls, dtype=np.float64).reshape(-1, d + 1),
         boxes=np.asarray(world.boxes, dtype=np.float64).reshape(-1, 2 * d),
         **_voxel_arrays(world),
+        **_polygon_arrays(world),
     )
 
 
-def _voxel_arrays(world: SpatialWorld) -> dict:
+def _polygon_arrays(world: ContinuousWorld) -> dict:
+    ends = np.cumsum([0] + [len(p) for p in world.polygons])
+    return {
+        "polys": np.stack([ends[:-1], ends[1:]], axis=1).astype(np.int64).reshape(-1, 2),
+        "pverts": np.asarray(
+            [v for p in world.polygons for v in p], dtype=np.float64
+        ).reshape(-1, 2),
+    }
+
+
+def _voxel_arrays(world: ContinuousWorld) -> dict:
     grid = world.voxels
     d = world.d
     if grid is None:
@@ -154,7 +171,7 @@ def _voxel_arrays(world: SpatialWorld) -> dict:
 
 def free_mask(geo: CompiledSpace, points: np.ndarray) -> np.ndarray:
     """Vectorised point-in-int-X test over the rows of an (n, d) float array (bool)."""
-    from uniplan.spatial._kernels import free_points
+    from uniplan.continuous._kernels import free_points
 
     points = np.ascontiguousarray(points, dtype=np.float64).reshape(-1, geo.box.shape[1])
     return free_points(geo, points).astype(bool)

@@ -1,9 +1,11 @@
-"""Planar plans: the scale-free plan, the dynamic step plan and a fixed step plan.
+"""Continuous plans: scale-free, dynamic step, fixed step and the feedback plan ``bump-halve``.
 
-Every plan reads base-4 digits alpha from a digit source starting at ``offset`` and maps
-digit 0, 1, 2, 3 to left, right, up, down (convention 2, y up). Step sizes are always
-s0 * 2^-e for an integer exponent e >= 0, so positions stay on the exact lattice
-x_I + (i, j) * s0 * 2^-M (see :mod:`uniplan.planar.run`).
+Every plan reads base-2d digits alpha from a digit source starting at ``offset`` and maps
+digit 0 -> -x, 1 -> +x, 2k -> +e_k, 2k + 1 -> -e_k (convention 9; in the plane 0, 1, 2, 3
+are left, right, up, down). Step sizes are always s0 * 2^-e for an integer exponent
+e >= 0, so positions stay on the exact lattice x_I + p * s0 * 2^-M (see
+:mod:`uniplan.continuous.run`). ``walk`` names the kernel family that executes a plan
+(the runner's table).
 
 * :class:`ScaleFreePlan` (paper Section 4.2, convention 6): stage n uses the digit
   alpha_n and the step s0 * 2^-phi(eta_w(n)); proven universal for GCGR regions.
@@ -11,6 +13,8 @@ x_I + (i, j) * s0 * 2^-M (see :mod:`uniplan.planar.run`).
   alpha_(2k) for the direction and alpha_(2k+1) to update the size (0, 1, 2 double it up
   to s0, 3 halves it). One iteration is one step. Not proven universal.
 * :class:`FixedStepPlan`: a rich plan at one resolution, step s.
+* :class:`BumpHalvePlan` (convention 11, docs/feedback.md): one digit per step for the
+  direction; a blocked move halves the step, a free move doubles it (never above s0).
 """
 
 from __future__ import annotations
@@ -21,11 +25,18 @@ from typing import ClassVar
 import numpy as np
 
 from uniplan.checks import check_offset, positive_real_param
-from uniplan.planar.schedules import eta_w, phi, segment_table, validate_w
+from uniplan.continuous.schedules import eta_w, phi, segment_table, validate_w
 from uniplan.plans.registry import describe_plan
 from uniplan.plans.rich import resolve_source, source_name
 
-__all__ = ["DynamicStepPlan", "FixedStepPlan", "PlanarPlan", "ScaleFreePlan", "resolve_source"]
+__all__ = [
+    "BumpHalvePlan",
+    "ContinuousPlan",
+    "DynamicStepPlan",
+    "FixedStepPlan",
+    "ScaleFreePlan",
+    "resolve_source",
+]
 
 
 def _check_length(value, what: str) -> float | None:
@@ -33,8 +44,8 @@ def _check_length(value, what: str) -> float | None:
 
 
 @dataclass(frozen=True)
-class PlanarPlan:
-    """Common part of the planar plans: the digit source, the offset, the unit step s0."""
+class ContinuousPlan:
+    """Common part of the continuous plans: the digit source, the offset, the unit step s0."""
 
     source: object
     offset: int = 0
@@ -42,6 +53,7 @@ class PlanarPlan:
 
     kind = "abstract"
     family = "continuous"
+    walk = "schedule"
     digits_per_step = 1
     parameters: ClassVar[dict] = {"s0": positive_real_param}
 
@@ -53,7 +65,7 @@ class PlanarPlan:
         """s0: the given unit step, else half the width of the world's bounding box."""
         return self.s0 if self.s0 is not None else world.width / 2
 
-    def with_offset(self, offset: int) -> PlanarPlan:
+    def with_offset(self, offset: int) -> ContinuousPlan:
         """The same plan reading its digits from another offset."""
         return replace(self, offset=offset)
 
@@ -73,7 +85,7 @@ class PlanarPlan:
 
 
 @dataclass(frozen=True)
-class ScaleFreePlan(PlanarPlan):
+class ScaleFreePlan(ContinuousPlan):
     """The scale-free plan gamma_{alpha,w}(n) = s0 * 2^-phi(eta_w(n)) * c(alpha_n).
 
     Parameters
@@ -111,7 +123,7 @@ class ScaleFreePlan(PlanarPlan):
 
 
 @dataclass(frozen=True)
-class FixedStepPlan(PlanarPlan):
+class FixedStepPlan(ContinuousPlan):
     """A rich plan at one resolution: every stage n moves s * c(alpha_n).
 
     ``s`` is the step; when omitted it is s0 / 32 (s0 defaulting to half the box width).
@@ -145,8 +157,18 @@ class FixedStepPlan(PlanarPlan):
 
 
 @dataclass(frozen=True)
-class DynamicStepPlan(PlanarPlan):
+class DynamicStepPlan(ContinuousPlan):
     """The dynamic step plan of Section 6 (two digits per step, convention 7)."""
 
     kind = "dynamic"
+    walk = "dynamic"
     digits_per_step = 2
+
+
+@dataclass(frozen=True)
+class BumpHalvePlan(ContinuousPlan):
+    """``bump-halve``: one digit per step for the direction; halve on a bump, double
+    after a free move (never above s0)."""
+
+    kind = "bump-halve"
+    walk = "bump"

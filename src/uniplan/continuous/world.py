@@ -3,8 +3,9 @@
 The state space X of the paper (Section 4, "any finite dimensional state space" in its
 conclusion) is the bounding box minus the closed obstacles; the robot's free set is
 int X: a point is free when it lies strictly inside the box and outside every closed
-obstacle (convention 9 of docs/conventions.md). In d = 2 a world is exactly a
-:class:`uniplan.planar.PlanarWorld` (:meth:`SpatialWorld.to_planar`).
+obstacle (convention 9 of docs/conventions.md). The plane is the case d = 2: its discs,
+rectangles and polygons are 2-D balls, boxes and polygons (``discs`` and ``rects`` are
+the 2-D names). Overlapping or degenerate (zero-radius, zero-width) shapes are accepted.
 """
 
 from __future__ import annotations
@@ -13,11 +14,12 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from uniplan._repr import FigureRepr
 from uniplan.errors import InputError
-from uniplan.planar.numbers import check_coordinate, check_length, check_radius
-from uniplan.spatial.voxels import VoxelGrid
+from uniplan.continuous.numbers import check_coordinate, check_length, check_radius
+from uniplan.continuous.voxels import VoxelGrid
 
-__all__ = ["SpatialWorld", "VoxelGrid"]
+__all__ = ["ContinuousWorld", "VoxelGrid"]
 
 MAX_DIMENSION = 32
 
@@ -61,8 +63,25 @@ def _check_bounds(bounds) -> tuple[int, tuple[float, ...]]:
     return d, values
 
 
+def _point_in_polygon(x: float, y: float, poly) -> bool:
+    """Closed point-in-polygon test (even-odd rule; boundary points count as inside)."""
+    inside = False
+    n = len(poly)
+    for k in range(n):
+        x0, y0 = poly[k]
+        x1, y1 = poly[(k + 1) % n]
+        cross = (x1 - x0) * (y - y0) - (y1 - y0) * (x - x0)
+        if cross == 0 and min(x0, x1) <= x <= max(x0, x1) and min(y0, y1) <= y <= max(y0, y1):
+            return True
+        if (y0 > y) != (y1 > y):
+            x_cross = x0 + (y - y0) * (x1 - x0) / (y1 - y0)
+            if x < x_cross:
+                inside = not inside
+    return inside
+
+
 @dataclass(frozen=True)
-class SpatialWorld:
+class ContinuousWorld(FigureRepr):
     """A compact environment X in R^d: a box minus closed obstacles.
 
     Parameters
@@ -70,9 +89,9 @@ class SpatialWorld:
     bounds : sequence of 2d floats
         ``[lo_1, ..., lo_d, hi_1, ..., hi_d]``; d = len(bounds) / 2 >= 2.
     balls : sequence of (c_1, ..., c_d, r)
-        Closed balls, r > 0.
+        Closed balls, r >= 0 (the discs of a 2-D world).
     boxes : sequence of (lo_1, ..., lo_d, hi_1, ..., hi_d)
-        Closed axis-aligned boxes, lo_k < hi_k.
+        Closed axis-aligned boxes, lo_k <= hi_k (the rectangles of a 2-D world).
     polygons : sequence of sequences of (x, y)
         Closed simple polygons (d = 2 only).
     voxels : VoxelGrid, optional
@@ -93,7 +112,7 @@ class SpatialWorld:
     start: tuple[float, ...] | None = None
     goal: tuple[float, ...] | None = None
     goal_radius: float | None = None
-    name: str = field(default="spatial", compare=False)
+    name: str = field(default="continuous", compare=False)
 
     family = "continuous"
 
@@ -102,12 +121,12 @@ class SpatialWorld:
         object.__setattr__(self, "bounds", bounds)
         balls = _rows(self.balls, d + 1, "balls")
         for k, ball in enumerate(balls):
-            check_length(ball[-1], f"balls[{k}] (radius)")
+            check_length(ball[-1], f"balls[{k}] (radius)", zero=True)
         boxes = _rows(self.boxes, 2 * d, "boxes")
         for k, box in enumerate(boxes):
             for a in range(d):
-                if not box[a] < box[d + a]:
-                    raise InputError(f"boxes[{k}]: expected lo < hi on axis {a}, got {box}")
+                if not box[a] <= box[d + a]:
+                    raise InputError(f"boxes[{k}]: expected lo <= hi on axis {a}, got {box}")
         object.__setattr__(self, "balls", balls)
         object.__setattr__(self, "boxes", boxes)
         self._set_polygons(d)
@@ -127,7 +146,7 @@ class SpatialWorld:
             object.__setattr__(self, "polygons", ())
             return
         if d != 2:
-            raise InputError(f"polygons: only in 2-D worlds, this world has d = {d}")
+            raise InputError(f"polygons: a polygon needs a 2-D world, this world has d = {d}")
         polys = []
         for k, poly in enumerate(self.polygons):
             verts = _rows(poly, 2, f"polygons[{k}]")
@@ -151,7 +170,7 @@ class SpatialWorld:
 
     def info(self) -> dict:
         """A JSON-ready description: name, kind, dimension, the file keys, obstacle counts."""
-        out = {"name": self.name, "kind": "spatial", "dimension": self.d, **self.to_dict()}
+        out = {"name": self.name, "kind": "continuous", "dimension": self.d, **self.to_dict()}
         if self.voxels is not None:
             out["voxels"] = {k: v for k, v in out["voxels"].items() if k != "blocked"}
             out["voxels"]["n_blocked"] = self.voxels.n_blocked
@@ -191,6 +210,21 @@ class SpatialWorld:
         return self.extents[0]
 
     @property
+    def height(self) -> float:
+        """Extent along y."""
+        return self.extents[1]
+
+    @property
+    def discs(self) -> tuple[tuple[float, ...], ...]:
+        """The balls (a 2-D world's discs (cx, cy, r))."""
+        return self.balls
+
+    @property
+    def rects(self) -> tuple[tuple[float, ...], ...]:
+        """The boxes (a 2-D world's rectangles (x0, y0, x1, y1))."""
+        return self.boxes
+
+    @property
     def n_obstacles(self) -> int:
         """Number of balls, boxes, polygons and blocked voxels."""
         nv = 0 if self.voxels is None else self.voxels.n_blocked
@@ -201,22 +235,21 @@ class SpatialWorld:
         return all(lo < x < h for lo, x, h in zip(self.lo, point, self.hi, strict=True))
 
     def obstacle_at(self, point) -> str | None:
-        """Name of the first closed obstacle containing the point ("balls[3]"), else None."""
+        """Name of the first closed obstacle containing the point ("balls[3]"; in 2-D
+        "discs[3]", "rects[0]"), else None."""
         d = self.d
+        names = ("discs", "rects") if d == 2 else ("balls", "boxes")
         for k, ball in enumerate(self.balls):
             if sum((point[a] - ball[a]) * (point[a] - ball[a]) for a in range(d)) <= (
                 ball[d] * ball[d]
             ):
-                return f"balls[{k}]"
+                return f"{names[0]}[{k}]"
         for k, box in enumerate(self.boxes):
             if all(box[a] <= point[a] <= box[d + a] for a in range(d)):
-                return f"boxes[{k}]"
-        if self.polygons:
-            from uniplan.planar.world import _point_in_polygon
-
-            for k, poly in enumerate(self.polygons):
-                if _point_in_polygon(point[0], point[1], poly):
-                    return f"polygons[{k}]"
+                return f"{names[1]}[{k}]"
+        for k, poly in enumerate(self.polygons):
+            if _point_in_polygon(point[0], point[1], poly):
+                return f"polygons[{k}]"
         if self.voxels is not None:
             hit = self.voxels.voxel_at(point)
             if hit is not None:
@@ -231,10 +264,13 @@ class SpatialWorld:
         """Return the point as a tuple if free, else raise InputError naming why."""
         point = _vector(point, self.d, what)
         if not self.inside_box(point):
-            raise InputError(f"{what} {list(point)}: expected a point strictly inside the box")
+            raise InputError(
+                f"{self.name}: {what} {list(point)}: expected a point strictly inside the box "
+                f"{list(self.bounds)}"
+            )
         hit = self.obstacle_at(point)
         if hit is not None:
-            raise InputError(f"{what} {list(point)}: lies inside obstacle {hit}")
+            raise InputError(f"{self.name}: {what} {list(point)}: lies inside obstacle {hit}")
         return point
 
     def default_start(self) -> tuple[float, ...]:
@@ -259,53 +295,30 @@ class SpatialWorld:
         """The file's goal radius, else the smallest extent / 20."""
         return self.goal_radius if self.goal_radius is not None else min(self.extents) / 20
 
-    # -- conversions -----------------------------------------------------------------
-    def to_planar(self):
-        """The same world as a :class:`uniplan.planar.PlanarWorld` (d = 2 only).
-
-        Balls become discs, boxes rectangles (the same [lo_x, lo_y, hi_x, hi_y] layout)
-        and every blocked voxel a closed rectangle, so results are identical.
-        """
-        from uniplan.planar.world import PlanarWorld
-
-        if self.d != 2:
-            raise InputError(f"world: a planar world needs d = 2, this one has d = {self.d}")
-        rects = list(self.boxes)
-        if self.voxels is not None:
-            rects += self.voxels.boxes()
-        return PlanarWorld(
-            self.bounds,
-            discs=self.balls,
-            rects=tuple(rects),
-            polygons=self.polygons,
-            start=self.start,
-            goal=self.goal,
-            goal_radius=self.goal_radius,
-            name=self.name,
-        )
-
+    # -- files -----------------------------------------------------------------------
     @classmethod
-    def from_planar(cls, world) -> SpatialWorld:
-        """A 2-D spatial world from a planar one (zero-radius discs are dropped: no area)."""
-        return cls(
-            world.bounds,
-            balls=tuple(b for b in world.discs if b[2] > 0),
-            boxes=tuple(r for r in world.rects if r[0] < r[2] and r[1] < r[3]),
-            polygons=world.polygons,
-            start=world.start,
-            goal=world.goal,
-            goal_radius=world.goal_radius,
-            name=world.name,
-        )
+    def from_file(cls, path) -> ContinuousWorld:
+        """Load a world from a .json or .toml file (see :mod:`uniplan.continuous.io`)."""
+        from uniplan.continuous.io import read_world_file
+
+        return read_world_file(path)
+
+    def to_file(self, path) -> None:
+        """Save the world as .json or .toml (by the file's suffix)."""
+        from uniplan.continuous.io import write_world_file
+
+        write_world_file(self, path)
 
     def to_dict(self) -> dict:
-        """The world in the file schema of docs/conventions.md (interfaces)."""
+        """The world in the file schema of docs/conventions.md (interfaces; a 2-D world
+        with the planar names ``discs``, ``rects``, ``polygons``)."""
+        names = ("discs", "rects") if self.d == 2 else ("balls", "boxes")
         out: dict = {
             "bounds": list(self.bounds),
-            "balls": [list(b) for b in self.balls],
-            "boxes": [list(b) for b in self.boxes],
+            names[0]: [list(b) for b in self.balls],
+            names[1]: [list(b) for b in self.boxes],
         }
-        if self.polygons:
+        if self.d == 2:
             out["polygons"] = [[list(v) for v in p] for p in self.polygons]
         if self.voxels is not None:
             out["voxels"] = self.voxels.to_dict()
@@ -318,14 +331,14 @@ class SpatialWorld:
 
     def make_problem(self, start=None, goal=None, *, goal_radius=None, collision=None):
         """The planning problem P = (X, U, f, x_I, X_G) on this world."""
-        from uniplan.spatial.problem import SpatialProblem
+        from uniplan.continuous.problem import ContinuousProblem
 
-        return SpatialProblem(
+        return ContinuousProblem(
             self, start, goal, goal_radius=goal_radius, collision=collision or "endpoint"
         )
 
     def points_free(self, points: np.ndarray) -> np.ndarray:
         """Vectorised :meth:`is_free` over (n, d) points, by the engine's kernels (bool)."""
-        from uniplan.spatial.geometry import compile_world, free_mask
+        from uniplan.continuous.geometry import compile_world, free_mask
 
         return free_mask(compile_world(self), np.asarray(points, dtype=np.float64))

@@ -1,11 +1,10 @@
-"""Private numba kernels of the d-dimensional engine: collision tests (no validation).
+"""Private numba kernels of the continuous engine: collision tests (no validation).
 
-``geo`` is the tuple :class:`uniplan.spatial.geometry.CompiledSpace`. Points are float64
-arrays x[d] recomputed from exact integer lattice coordinates by the walks; every
-floating-point operation is done in the order of the planar kernels
-(:mod:`uniplan.planar._kernels`), so that in d = 2 the answers are bit-identical
-(tested). Hot functions are compiled with ``_nrt=False`` (no reference counting) and
-allocate nothing: the caller passes scratch arrays.
+``geo`` is the tuple :class:`uniplan.continuous.geometry.CompiledSpace`. Points are float64
+arrays x[d] recomputed from exact integer lattice coordinates by the walks. Obstacle ids
+of the broadphase lists are balls, then boxes, then polygons (d = 2 only; vertex ranges
+in ``polys``, vertices in ``pverts``). Hot functions are compiled with ``_nrt=False`` (no
+reference counting) and allocate nothing: the caller passes scratch arrays.
 """
 
 from __future__ import annotations
@@ -43,6 +42,65 @@ def _in_box(boxes, k, x):
     for a in range(d):
         hit = hit & (boxes[k, a] <= x[a]) & (x[a] <= boxes[k, d + a])
     return hit
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _on_segment(ax, ay, bx, by, px, py):
+    return (min(ax, bx) <= px) & (px <= max(ax, bx)) & (min(ay, by) <= py) & (py <= max(ay, by))
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _in_polygon(pv, a, b, x, y):
+    """Closed even-odd point-in-polygon test of the polygon pv[a:b]."""
+    # One return at the end: numba inlines early returns from loops badly (10x slower).
+    inside = False
+    on_edge = False
+    for k in range(a, b):
+        x0, y0 = pv[k, 0], pv[k, 1]
+        q = k + 1 if k + 1 < b else a
+        x1, y1 = pv[q, 0], pv[q, 1]
+        cross = (x1 - x0) * (y - y0) - (y1 - y0) * (x - x0)
+        if cross == 0.0 and _on_segment(x0, y0, x1, y1, x, y):
+            on_edge = True
+            break
+        if (y0 > y) != (y1 > y):
+            if x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
+                inside = not inside
+    return inside or on_edge
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _orient(ax, ay, bx, by, cx, cy):
+    v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    return (v > 0.0) - (v < 0.0)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
+    """True if the closed segments ab and cd share a point."""
+    o1 = _orient(ax, ay, bx, by, cx, cy)
+    o2 = _orient(ax, ay, bx, by, dx, dy)
+    o3 = _orient(cx, cy, dx, dy, ax, ay)
+    o4 = _orient(cx, cy, dx, dy, bx, by)
+    meets = (o1 != o2) and (o3 != o4)
+    meets = meets or (o1 == 0 and _on_segment(ax, ay, bx, by, cx, cy))
+    meets = meets or (o2 == 0 and _on_segment(ax, ay, bx, by, dx, dy))
+    meets = meets or (o3 == 0 and _on_segment(cx, cy, dx, dy, ax, ay))
+    return meets or (o4 == 0 and _on_segment(cx, cy, dx, dy, bx, by))
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _polygon_meets(polys, pv, q, lo, hi):
+    """True if polygon q meets the closed axis-aligned segment lo-hi (its end points)."""
+    a, b = polys[q, 0], polys[q, 1]
+    meets = _in_polygon(pv, a, b, lo[0], lo[1]) or _in_polygon(pv, a, b, hi[0], hi[1])
+    if not meets:
+        for v in range(a, b):
+            w = v + 1 if v + 1 < b else a
+            if _segments_meet(lo[0], lo[1], hi[0], hi[1], pv[v, 0], pv[v, 1], pv[w, 0], pv[w, 1]):
+                meets = True
+                break
+    return meets
 
 
 @njit(cache=True, nogil=True, _nrt=False)
@@ -92,7 +150,7 @@ def _point_free(geo, x, scratch):
 
     ``scratch`` is int64[3, d] working space (voxel index counters).
     """
-    box, grid, dims, cs, ci, cf, balls, boxes, vox, vgeo, vdims = geo
+    box, grid, dims, cs, ci, cf, balls, boxes, vox, vgeo, vdims, polys, pv = geo
     d = x.shape[0]
     free = True
     for k in range(d):
@@ -103,9 +161,15 @@ def _point_free(geo, x, scratch):
             free = False
         else:
             nb = balls.shape[0]
+            nx = nb + boxes.shape[0]
             for t in range(cs[c], cs[c + 1]):
                 q = ci[t]
-                hit = _in_ball(balls, q, x) if q < nb else _in_box(boxes, q - nb, x)
+                if q < nb:
+                    hit = _in_ball(balls, q, x)
+                elif q < nx:
+                    hit = _in_box(boxes, q - nb, x)
+                else:
+                    hit = _in_polygon(pv, polys[q - nx, 0], polys[q - nx, 1], x[0], x[1])
                 if hit:
                     free = False
                     break
@@ -137,7 +201,8 @@ def _box_meets(boxes, k, lo, hi):
 @njit(cache=True, nogil=True, _nrt=False)
 def _cells_meet(geo, lo, hi, first, last, cur):
     """True if a full cell or a listed obstacle of the cells over [lo, hi] meets it."""
-    _box, grid, dims, cs, ci, cf, balls, boxes, _vox, _vgeo, _vdims = geo
+    grid, dims, cs, ci, cf = geo[1], geo[2], geo[3], geo[4], geo[5]
+    balls, boxes, polys, pv = geo[6], geo[7], geo[11], geo[12]
     d = lo.shape[0]
     for k in range(d):
         a = np.int64(np.floor((lo[k] - grid[0, k]) * grid[1, k]))
@@ -146,6 +211,7 @@ def _cells_meet(geo, lo, hi, first, last, cur):
         last[k] = min(max(b, 0), dims[0, k] - 1)
         cur[k] = first[k]
     nb = balls.shape[0]
+    nx = nb + boxes.shape[0]
     hit = False
     done = False
     while not done:
@@ -157,9 +223,12 @@ def _cells_meet(geo, lo, hi, first, last, cur):
         else:
             for t in range(cs[c], cs[c + 1]):
                 q = ci[t]
-                meets = (
-                    _ball_meets(balls, q, lo, hi) if q < nb else _box_meets(boxes, q - nb, lo, hi)
-                )
+                if q < nb:
+                    meets = _ball_meets(balls, q, lo, hi)
+                elif q < nx:
+                    meets = _box_meets(boxes, q - nb, lo, hi)
+                else:
+                    meets = _polygon_meets(polys, pv, q - nx, lo, hi)
                 if meets:
                     hit = True
                     break

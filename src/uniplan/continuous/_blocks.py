@@ -2,11 +2,11 @@
 
 The lattice points p of the box are grouped into blocks of S = 2^sh lattice units per
 axis (block b_k = p_k >> sh). Before a run, every block is classified as BLOCKED (it
-lies robustly inside one ball or box), FREE (no ball, box, blocked voxel, full
+lies robustly inside one ball or box), FREE (no ball, box, polygon, blocked voxel, full
 broadphase cell or goal ball meets the block grown by a margin far above the rounding
 of any point test) or MIXED, each obstacle marking the blocks around it. A move into a
 FREE or BLOCKED block is then decided by one table lookup, a move into a MIXED block by
-exactly the direct point test (:func:`uniplan.spatial._kernels._point_free`), so the
+exactly the direct point test (:func:`uniplan.continuous._kernels._point_free`), so the
 results are those of the direct path bit for bit (tested). Whether a point is strictly
 inside the box is decided exactly by integer bounds lb (the first and last p_k whose
 float coordinate x_I,k + p_k h lies strictly inside), found by bisection on the very
@@ -33,7 +33,7 @@ import math
 import numpy as np
 from numba import njit
 
-from uniplan.spatial._kernels import _box_meets, _in_goal, _point_free, _voxels_meet
+from uniplan.continuous._kernels import _box_meets, _in_goal, _point_free, _voxels_meet
 
 BLOCKED, FREE, MIXED = 0, 1, 2
 _HIGH = np.int64(1) << 60
@@ -122,7 +122,8 @@ def _cell_class(geo, c, lo, hi):
 @njit(cache=True, nogil=True, _nrt=False)
 def _item_class(geo, fp, fs, kind, q, lo, hi, margin, isc):
     """Class of [lo, hi] against item q of kind 0 ball, 1 box, 2 full cell, 3 the voxels,
-    4 the goal ball (which only makes a block MIXED)."""
+    4 the goal ball (which only makes a block MIXED), 5 a polygon (every block over its
+    bounding box is MIXED)."""
     d = lo.shape[0]
     if kind == 0:
         return _sphere_class(geo[6], q, geo[6][q, d], lo, hi, margin)
@@ -130,6 +131,8 @@ def _item_class(geo, fp, fs, kind, q, lo, hi, margin, isc):
         return _box_class(geo[7], q, lo, hi)
     if kind == 2:
         return _cell_class(geo, q, lo, hi)
+    if kind == 5:
+        return MIXED
     if kind == 3:
         meets = _voxels_meet(geo[8], geo[9], geo[10], lo, hi, isc[0], isc[1], isc[2])
         return MIXED if meets else FREE
@@ -196,9 +199,9 @@ def _flat_box(r, strides, origin, size, a, b):
 
 @njit(cache=True, nogil=True)
 def classify_blocks(geo, fp, fs, geom, margin):
-    """The table of ``geom``: every block FREE, then marked by every ball, box, full
-    broadphase cell and blocked voxel, and by the goal ball."""
-    _box, grid, dims, _cs, _ci, cf, balls, boxes, vox, vgeo, vdims = geo
+    """The table of ``geom``: every block FREE, then marked by every ball, box, polygon,
+    full broadphase cell and blocked voxel, and by the goal ball."""
+    _box, grid, dims, _cs, _ci, cf, balls, boxes, vox, vgeo, vdims, polys, pv = geo
     d = fp.shape[1]
     blocks = np.int64(1)
     for k in range(d):
@@ -217,6 +220,11 @@ def classify_blocks(geo, fp, fs, geom, margin):
         for k in range(d):
             a[k], b[k] = boxes[q, k], boxes[q, d + k]
         _mark(geo, fp, fs, geom, tab, 1, q, a, b, margin, work)
+    for q in range(polys.shape[0]):
+        v0, v1 = polys[q, 0], polys[q, 1]
+        a[0], b[0] = pv[v0:v1, 0].min(), pv[v0:v1, 0].max()
+        a[1], b[1] = pv[v0:v1, 1].min(), pv[v0:v1, 1].max()
+        _mark(geo, fp, fs, geom, tab, 5, q, a, b, margin, work)
     for c in range(cf.shape[0]):
         if cf[c]:
             _flat_box(c, dims[1], grid[0], 1.0 / grid[1], a, b)

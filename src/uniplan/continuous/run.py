@@ -1,0 +1,257 @@
+"""Runs and trials of the continuous plans, in any dimension d >= 2.
+
+Every position is x_I + p * h with h = s0 * 2^-M, p in Z^d (int64) and the lattice depth
+M = 50 - ceil(log2(max extent / s0)) (49 for the default s0 = W/2 on a cube), so
+|p_k| < 2^50 and the float point x_I + p * h used for collision tests is a function of
+p alone: no rounding error accumulates over a run. A plan that asks for a step finer
+than s0 * 2^-M stops with the outcome ``DEPTH_LIMIT`` (the scale-free plan with w = 1
+needs depth M only after more than 2^(M(M+1)/2) stages; the dynamic plan after M
+consecutive halvings).
+
+Digits are read in base 2d, in chunks (4096 steps at first, doubling to 2^22), so memory
+stays bounded however long the run. Trials run on a pool of threads (the kernels release
+the GIL); each trial is independent, so results do not depend on the thread count.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections.abc import Callable
+
+import numpy as np
+
+from uniplan.checks import check_max_steps
+from uniplan.continuous import _blocks, _dynamic, _lazy, _walks, blocks
+from uniplan.continuous._kernels import insert, new_visit_set
+from uniplan.continuous.distinct import DistinctPoints
+from uniplan.continuous.plans import ContinuousPlan, resolve_source
+from uniplan.continuous.problem import ContinuousProblem
+from uniplan.continuous.results import ContinuousRunResult
+from uniplan.errors import InputError
+from uniplan.limits import DEFAULT_MAX_STEPS
+
+__all__ = ["lattice_depth", "run_continuous", "trials_at"]
+
+_FIRST_CHUNK = 1 << 12
+_MAX_CHUNK = 1 << 22
+_COUNTING_CHUNK = 1 << 18  # steps per chunk when positions are recorded for counting
+_LATTICE_BITS = 50
+
+
+def lattice_depth(world, s0: float) -> int:
+    """Finest depth M such that x_I + p * s0 * 2^-M keeps every |p_k| < 2^50."""
+    ratio = max(world.extents) / s0
+    depth = _LATTICE_BITS - max(0, math.ceil(math.log2(ratio)))
+    if depth < 0:
+        raise InputError(f"s0 = {s0}: too small for a world of size {ratio * s0} (ratio > 2^50)")
+    return depth
+
+
+def _check(problem, plan) -> None:
+    if not isinstance(problem, ContinuousProblem):
+        raise InputError(f"problem: expected a ContinuousProblem, got {type(problem).__name__}")
+    if not isinstance(plan, ContinuousPlan):
+        raise InputError(f"plan: expected a continuous plan, got {type(plan).__name__}")
+
+
+class _Setup:
+    """Arrays shared by all runs of one (problem, plan kind, budget)."""
+
+    def __init__(self, problem, plan, max_steps, record, count_visited, tables):
+        world = problem.world
+        self.d = world.d
+        self.walk = plan.walk
+        self.s0 = plan.unit_step(world)
+        self.depth = lattice_depth(world, self.s0)
+        self.h = math.ldexp(self.s0, -self.depth)
+        r = problem.goal_radius
+        self.fp = np.array([problem.start, problem.goal], dtype=np.float64)
+        self.fs = np.array([self.h, r * r], dtype=np.float64)
+        mode = 0 if problem.collision == "endpoint" else 1
+        self.ip = np.array(
+            [self.depth, max_steps, mode, int(record), int(count_visited), int(tables)],
+            dtype=np.int64,
+        )
+        if self.walk == "schedule":
+            self.seg_first, self.seg_exp = plan.schedule(max_steps)
+        self.geo = problem.compiled
+        self.start_in_goal = problem.in_goal(problem.start)
+        lazy = tables and mode == 0 and self.walk == "schedule"
+        self.levels = _lazy.table_levels(
+            self.geo.box, problem.start, self.s0,
+            self.depth if lazy and self.d <= _walks.TABLE_MAX_DIMENSION else -1,
+            _walks.TABLE_MAX_POINTS,
+        )  # fmt: skip
+        # the dynamic plan's block table (endpoint model only; direct tests otherwise)
+        self.blocks = blocks.no_block_table(self.d)
+        if self.walk == "dynamic" and tables and mode == 0:
+            self.blocks = blocks.problem_block_table(
+                problem, s0=self.s0, depth=self.depth, d=self.d, max_steps=max_steps,
+                bounds=lambda: _blocks.lattice_bounds(self.fp, self.fs, self.geo.box),
+                classify=lambda geom: _blocks.classify_blocks(
+                    self.geo, self.fp, self.fs, geom,
+                    blocks.classification_margin(self.geo.box, self.fp[0]),
+                ),
+            )  # fmt: skip
+
+
+def _walk_schedule(setup, ip, digits, state, pos, keys, traj, lt):
+    return _walks.walk_schedule(
+        setup.geo, setup.fp, setup.fs, ip, digits, setup.seg_first, setup.seg_exp,
+        state, pos, keys, traj, lt,
+    )  # fmt: skip
+
+
+def _walk_dynamic(setup, ip, digits, state, pos, keys, traj, lt):
+    if lt[0].size:  # the block table (the runs never count visits in this kernel)
+        walk = _dynamic.walk_dynamic_blocks_recorded if ip[3] else _dynamic.walk_dynamic_blocks
+        walk(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, traj, lt)
+        return keys
+    return _dynamic.walk_dynamic(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 2)
+
+
+def _walk_bump(setup, ip, digits, state, pos, keys, traj, lt):
+    return _dynamic.walk_dynamic(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 1)
+
+
+#: plan.walk -> the chunk walker (every plan kind of :data:`runner.PLAN_KINDS` names one).
+WALKS: dict[str, Callable] = {
+    "schedule": _walk_schedule,
+    "dynamic": _walk_dynamic,
+    "bump": _walk_bump,
+}
+
+
+def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
+    """Walk the plan chunk by chunk; returns the run state, position and trajectory chunks.
+
+    The dynamic plan counts distinct positions by recording them and sorting
+    (:class:`DistinctPoints`) rather than in the kernel's hash set (cache misses).
+    """
+    d = setup.d
+    state = np.zeros(8, dtype=np.int64)
+    pos = np.zeros(d, dtype=np.int64)
+    keys = new_visit_set(1024, d)
+    state[6] = insert(keys, 0, pos)  # the start is visited
+    ip = setup.ip
+    distinct = None
+    if setup.walk == "dynamic" and setup.ip[4]:
+        distinct = DistinctPoints((0,) * d)
+        ip = setup.ip.copy()
+        ip[3], ip[4] = 1, 0  # record positions, no hash set
+    chunks: list[np.ndarray] = []
+    if setup.start_in_goal:
+        state[5] = _walks.REACHED
+    chunk = _FIRST_CHUNK
+    walk = WALKS[setup.walk]
+    lt = _lazy.new_table(setup.levels) if setup.walk == "schedule" else setup.blocks
+    while state[5] == _walks.RUNNING:
+        n_steps = int(min(chunk, max_steps - state[2]))
+        first = plan.offset + int(state[7])
+        digits = np.ascontiguousarray(
+            source.digits(first, n_steps * plan.digits_per_step, base=2 * d), dtype=np.uint8
+        )
+        if digits.size < plan.digits_per_step:
+            raise InputError(f"digit source: no digits at position {first}")
+        traj = np.empty((n_steps if record or distinct else 0, d + 1), dtype=np.int64)
+        before = int(state[2])
+        keys = walk(setup, ip, digits, state, pos, keys, traj, lt)
+        taken = traj[: int(state[2]) - before]
+        if record:
+            chunks.append(taken)
+        if distinct is not None:
+            distinct.add(taken[:, :d])
+        chunk = min(2 * chunk, _MAX_CHUNK if distinct is None else _COUNTING_CHUNK)
+    if distinct is not None:
+        state[6] = distinct.count
+    return state, pos, chunks
+
+
+def run_continuous(
+    problem: ContinuousProblem,
+    plan: ContinuousPlan,
+    max_steps: int | None = DEFAULT_MAX_STEPS,
+    record_trajectory: bool = False,
+    count_visited: bool = True,
+    tables: bool = True,
+) -> ContinuousRunResult:
+    """Execute a plan from x_I until x enters X_G = B_r(x_G) ∩ int X.
+
+    Parameters
+    ----------
+    problem : ContinuousProblem
+    plan : ScaleFreePlan, DynamicStepPlan, FixedStepPlan or BumpHalvePlan
+        Its digits are read in base 2d.
+    max_steps : int
+        Budget of actions (default 10^7); the run stops with ``BUDGET_EXHAUSTED``.
+    record_trajectory : bool
+        Keep positions, lattice coordinates and step sizes of every step.
+    count_visited : bool
+        Count distinct positions.
+    tables : bool
+        Walk schedule plans through tables of their coset lattices (same results):
+        filled lazily and kept across segments in the endpoint model, filled up front
+        for long segments in the segment model; the dynamic plan (endpoint model)
+        through the problem's block table. ``False`` tests every step directly.
+    """
+    _check(problem, plan)
+    max_steps = DEFAULT_MAX_STEPS if max_steps is None else check_max_steps(max_steps)
+    setup = _Setup(problem, plan, max_steps, record_trajectory, count_visited, tables)
+    source = resolve_source(plan.source)
+    state, pos, chunks = _execute(setup, plan, source, max_steps, record_trajectory)
+    return ContinuousRunResult.from_state(
+        plan, state, pos, setup.fp[0], setup.h, setup.s0, setup.depth, bool(setup.ip[4]),
+        chunks, max_steps, record_trajectory,
+    )  # fmt: skip
+
+
+class LockedSource:
+    """Serialise digit reads: digit sources are not promised to be thread-safe."""
+
+    def __init__(self, source) -> None:
+        self._source = source
+        self._lock = threading.Lock()
+        self.name = getattr(source, "name", str(source))
+
+    def digits(self, offset: int, count: int, base: int = 4):
+        with self._lock:
+            return self._source.digits(offset, count, base=base)
+
+
+def trials_at(
+    problem: ContinuousProblem,
+    plan: ContinuousPlan,
+    *,
+    offsets: np.ndarray,
+    spacing: int | None,
+    max_steps: int,
+    threads: int | None = None,
+    progress: Callable[[int, int], None] | None = None,
+    coalesce: str = "auto",
+    count_visited: bool = True,
+    tables: bool = True,
+):
+    """Trials at the given (validated) offsets; the runner's ``trials``.
+
+    Returns a :class:`uniplan.engine.TrialSet` (steps -1 where not reached) whose
+    ``extra`` holds the plan parameters and the problem. Exact coalescing does not apply
+    (``coalesce`` is "auto" or "off", checked by :func:`uniplan.engine.trials`). Ctrl-C
+    raises :class:`uniplan.engine.TrialsInterrupted` carrying the finished prefix.
+    """
+    from uniplan.engine.driver import run_trial_pool
+
+    _check(problem, plan)
+    setup = _Setup(problem, plan, max_steps, False, count_visited, tables)
+    source = LockedSource(resolve_source(plan.source))
+
+    def one(offset: int) -> tuple[int, bool, int]:
+        state, _, _ = _execute(setup, plan.with_offset(offset), source, max_steps, False)
+        reached = bool(state[5] == _walks.REACHED)
+        return int(state[2]) if reached else -1, reached, int(state[6]) if count_visited else -1
+
+    return run_trial_pool(
+        one, np.asarray(offsets, dtype=np.int64), threads=threads, progress=progress,
+        world=problem.world.name, source=source.name, spacing=spacing, max_steps=max_steps,
+        extra={**plan.params(), **problem.to_json()},
+    )  # fmt: skip
