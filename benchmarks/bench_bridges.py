@@ -87,10 +87,10 @@ def bench_grid_env(quick: bool) -> None:
 
 def bench_ompl(quick: bool) -> None:
     from uniplan.bridges.ompl import compare, summarise
-    from uniplan.planar import load_planar_world
+    from uniplan.continuous import load_continuous_world
 
     n = 10 if quick else 50
-    world = load_planar_world("discs:n=20:seed=1")
+    world = load_continuous_world("discs:n=20:seed=1")
     rows = summarise(compare(world, n=n, collisions=("endpoint",)))
     ref = next(r for r in rows if r.method == "dynamic (endpoint)")
     print(f"\nOMPL vs uniplan on discs:n=20:seed=1, n = {n} runs each (median wall time)")

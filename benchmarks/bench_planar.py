@@ -1,7 +1,7 @@
-"""Planar engine throughput (steps/s) with 20 and 1000 disc obstacles.
+"""Continuous engine throughput (steps/s) in the plane, with 20 and 1000 disc obstacles.
 
 References measured in the same run: a pure-Python loop (exact lattice, point test by
-``PlanarWorld.is_free``) and a shapely-based loop (the same walk, collision by
+``ContinuousWorld.is_free``) and a shapely-based loop (the same walk, collision by
 ``shapely.contains_xy`` on the prepared union of the obstacles). The goal ball is put
 off the lattice with a tiny radius, so every run spends its whole budget.
 
@@ -16,14 +16,14 @@ import time
 
 import numpy as np
 
-from uniplan.planar import (
+from uniplan.continuous import (
+    ContinuousProblem,
     DynamicStepPlan,
     FixedStepPlan,
-    PlanarProblem,
     ScaleFreePlan,
     lattice_depth,
-    load_planar_world,
-    run_planar,
+    load_continuous_world,
+    run_continuous,
 )
 
 WORLDS = {
@@ -99,22 +99,24 @@ def engine_rates(problem, steps: int, source) -> dict:
     out = {}
     for name, plan in plans.items():
         n = steps if name != "dynamic" else steps // 10
-        run_planar(problem, plan, 1000)  # compile / warm the cache
+        run_continuous(problem, plan, 1000)  # compile / warm the cache
         for visited in (False, True):
             key = f"{name}{' +visited' if visited else ''}"
             out[key] = rate(
-                lambda p=plan, n=n, v=visited: run_planar(problem, p, n, count_visited=v), n
+                lambda p=plan, n=n, v=visited: run_continuous(problem, p, n, count_visited=v), n
             )
         out[f"{name} no tables"] = rate(
-            lambda p=plan: run_planar(problem, p, steps // 10, count_visited=False, tables=False),
+            lambda p=plan: run_continuous(
+                problem, p, steps // 10, count_visited=False, tables=False
+            ),
             steps // 10,
         )
-    seg = PlanarProblem(
+    seg = ContinuousProblem(
         problem.world, problem.start, problem.goal, problem.goal_radius, collision="segment"
     )
-    run_planar(seg, plans["scale-free"], 1000)
+    run_continuous(seg, plans["scale-free"], 1000)
     out["scale-free segment"] = rate(
-        lambda: run_planar(seg, plans["scale-free"], steps, count_visited=False), steps
+        lambda: run_continuous(seg, plans["scale-free"], steps, count_visited=False), steps
     )
     return out
 
@@ -126,8 +128,8 @@ def main() -> None:
     args = parser.parse_args()
     source = MemorySource(2 * args.steps + 16)
     for label, spec in WORLDS.items():
-        world = load_planar_world(spec)
-        problem = PlanarProblem(world, goal=(0.9 + 1e-7, 0.1 + 3e-7), goal_radius=1e-12)
+        world = load_continuous_world(spec)
+        problem = ContinuousProblem(world, goal=(0.9 + 1e-7, 0.1 + 3e-7), goal_radius=1e-12)
         depth = lattice_depth(world, world.width / 2)
         refs = references(problem, args.ref_steps)
         eng = engine_rates(problem, args.steps, source)

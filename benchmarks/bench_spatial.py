@@ -1,10 +1,10 @@
-"""d-dimensional engine throughput (steps/s), with a pure-Python loop measured in the same run.
+"""Continuous engine throughput in d dimensions (steps/s), beside a pure-Python loop.
 
 Worlds: 3-D ball fields of 100 and 1000 balls (``balls:d=3:...``) and the 2-D 20-disc
 world of ``bench_planar.py``. Plans: scale-free (w = 1), dynamic, fixed (s0/32); the goal
 ball is put off the lattice with a tiny radius so every run spends its whole budget;
 pre-drawn digits, so digit generation is not timed; best of 3; one thread. The reference
-is a fixed-step walk in pure Python on the exact lattice testing ``SpatialWorld.is_free``.
+is a fixed-step walk in pure Python on the exact lattice testing ``ContinuousWorld.is_free``.
 Every rate is printed twice: by the wall clock and by this process's CPU time (on a
 shared machine the CPU time is the steadier figure; both drift with load). The last
 lines give dynamic / scale-free in each world (the issue's goal: >= 0.5). The dynamic
@@ -23,10 +23,9 @@ import time
 
 import numpy as np
 
-from uniplan.planar import DynamicStepPlan, FixedStepPlan, ScaleFreePlan
-from uniplan.planar import run as planar_run
-from uniplan.spatial import run as spatial
-from uniplan.spatial.io import load_spatial_world
+from uniplan.continuous import DynamicStepPlan, FixedStepPlan, ScaleFreePlan
+from uniplan.continuous import run as engine
+from uniplan.continuous.io import load_continuous_world
 
 WORLDS = {
     "3-D, 100 balls": "balls:d=3:n=100:r=0.03..0.06:seed=1",
@@ -79,10 +78,6 @@ def table_time(problem, plan, steps: int) -> tuple[float, float]:
     and step size, then shared by its runs and trials), and its blocks: the setup of a
     run on a fresh copy of the problem, whose geometry is compiled beforehand."""
     fresh = problem.world.make_problem(problem.start, problem.goal, goal_radius=problem.goal_radius)
-    if problem.d == 2:  # run_spatial runs the planar engine
-        fresh, engine = fresh.planar, planar_run
-    else:
-        engine = spatial
     fresh.compiled  # noqa: B018 (compile the world outside the timing)
     t = time.perf_counter()
     setup = engine._Setup(fresh, plan, steps, False, False, True)
@@ -98,9 +93,9 @@ def rates(problem, steps: int, source) -> dict:
     out = {}
     for name, plan in plans.items():
         n = steps if name != "dynamic" else steps // 4
-        spatial.run_spatial(problem, plan, 1000)  # compile / warm
+        engine.run_continuous(problem, plan, 1000)  # compile / warm
         out[name] = rate(
-            lambda p=plan, n=n: spatial.run_spatial(problem, p, n, count_visited=False), n
+            lambda p=plan, n=n: engine.run_continuous(problem, p, n, count_visited=False), n
         )
     out["dynamic: block table"] = table_time(problem, plans["dynamic"], steps // 4)
     seg = problem.world.make_problem(
@@ -108,9 +103,9 @@ def rates(problem, steps: int, source) -> dict:
     )
     for name in ("scale-free", "dynamic"):
         n = steps if name != "dynamic" else steps // 4
-        spatial.run_spatial(seg, plans[name], 1000)
+        engine.run_continuous(seg, plans[name], 1000)
         out[f"{name} segment"] = rate(
-            lambda p=plans[name], n=n: spatial.run_spatial(seg, p, n, count_visited=False), n
+            lambda p=plans[name], n=n: engine.run_continuous(seg, p, n, count_visited=False), n
         )
     return out
 
@@ -123,7 +118,7 @@ def main() -> None:
     ratios = {}
     print(f"load average at start: {os.getloadavg()}")
     for label, spec in WORLDS.items():
-        world = load_spatial_world(spec)
+        world = load_continuous_world(spec)
         d = world.d
         goal = tuple(g + 1e-7 * (k + 1) for k, g in enumerate(world.goal))
         problem = world.make_problem(goal=goal, goal_radius=1e-12)

@@ -1,7 +1,7 @@
 """Slow, obviously correct pure-Python references for the planar engine.
 
 Each function follows the paper's definitions literally: the schedules by brute force,
-the plans stage by stage, collision by testing the point (``PlanarWorld.is_free``) or, in
+the plans stage by stage, collision by testing the point (``ContinuousWorld.is_free``) or, in
 the segment model, with shapely's geometry. Positions are exact integers (i, j) on the
 lattice x_I + (i, j) * h; the float point is x_I + i * h, as in the engine.
 """

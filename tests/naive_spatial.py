@@ -22,7 +22,7 @@ def direction(a: int, d: int) -> tuple[int, ...]:
 
 
 class ExactWorld:
-    """A SpatialWorld's obstacles as exact closed sets."""
+    """A ContinuousWorld's obstacles as exact closed sets."""
 
     def __init__(self, world) -> None:
         self.d = d = world.d

@@ -17,7 +17,7 @@ LAYERS = (
     ("worlds", "plans"),
     ("problem", "loading"),
     ("engine",),
-    ("planar", "spatial"),
+    ("continuous",),
     ("analysis",),
     ("figures",),
     ("study", "bridges"),
@@ -83,7 +83,9 @@ def test_no_cross_package_private_imports():
 
 
 def test_consumers_never_test_the_world_kind():
-    kind_tests = re.compile(r"is_planar|isinstance\([^)]*(PlanarWorld|PlanarProblem|GridWorld)")
+    kind_tests = re.compile(
+        r"is_planar|isinstance\([^)]*(ContinuousWorld|ContinuousProblem|GridWorld)"
+    )
     names = ("cli/run_cmd.py", "cli/world_cmd.py", "study/tasks.py", "study/reproduce.py",
              "study/execute.py", "study/ompl_section.py")  # fmt: skip
     consumers = [SRC / name for name in names]

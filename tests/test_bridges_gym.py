@@ -97,17 +97,17 @@ def test_planar_env_passes_check_env(collision):
 
 
 def test_planar_env_lattice_and_blocking():
-    from uniplan.planar import PlanarWorld
+    from uniplan.continuous import ContinuousWorld
 
-    world = PlanarWorld(
+    world = ContinuousWorld(
         (0, 0, 1, 1),
-        rects=[(0.45, 0.0, 0.55, 0.8)],
+        boxes=[(0.45, 0.0, 0.55, 0.8)],
         start=(0.25, 0.5),
         goal=(0.75, 0.5),
         goal_radius=0.1,
     )
-    end = gym_env.PlanarEnv(world, n_scales=3)  # s0 = 0.5, sizes 0.5, 0.25, 0.125
-    seg = gym_env.PlanarEnv(world, n_scales=3, collision="segment")
+    end = gym_env.ContinuousEnv(world, n_scales=3)  # s0 = 0.5, sizes 0.5, 0.25, 0.125
+    seg = gym_env.ContinuousEnv(world, n_scales=3, collision="segment")
     for env in (end, seg):
         env.reset()
     # right by s0 = 0.5: the endpoint (0.75, 0.5) is free and in the goal ball, but the
@@ -125,14 +125,14 @@ def test_segment_test_matches_shapely():
     shapely = pytest.importorskip("shapely")
     from shapely.geometry import LineString, Point, Polygon, box
 
-    from uniplan.planar import PlanarWorld
-    from uniplan.planar.collision import segment_free
-    from uniplan.planar.geometry import compile_world
+    from uniplan.continuous import ContinuousWorld
+    from uniplan.continuous.collision import segment_free
+    from uniplan.continuous.geometry import compile_world
 
-    world = PlanarWorld(
+    world = ContinuousWorld(
         (0, 0, 1, 1),
-        discs=[(0.3, 0.3, 0.1)],
-        rects=[(0.6, 0.1, 0.8, 0.3)],
+        balls=[(0.3, 0.3, 0.1)],
+        boxes=[(0.6, 0.1, 0.8, 0.3)],
         polygons=[[(0.2, 0.6), (0.5, 0.9), (0.4, 0.6)]],
         goal=(0.9, 0.9),
         goal_radius=0.05,
@@ -165,11 +165,11 @@ def test_segment_test_matches_shapely():
 
 def test_planar_env_bad_input():
     with pytest.raises(InputError, match="n_scales"):
-        gym_env.PlanarEnv("discs:n=4:seed=1", n_scales=0)
+        gym_env.ContinuousEnv("discs:n=4:seed=1", n_scales=0)
     with pytest.raises(InputError, match="collision"):
-        gym_env.PlanarEnv("discs:n=4:seed=1", collision="sweep")
-    with pytest.raises(InputError, match="planar world"):
-        gym_env.PlanarEnv(GridWorld.from_text(TEXT))
+        gym_env.ContinuousEnv("discs:n=4:seed=1", collision="sweep")
+    with pytest.raises(InputError, match="continuous world"):
+        gym_env.ContinuousEnv(GridWorld.from_text(TEXT))
 
 
 @pytest.mark.filterwarnings("ignore::UserWarning")
@@ -183,7 +183,7 @@ def test_grid_env_n_dimensional_world():
 
 
 def test_policy_solves_the_planar_env():
-    env = gym_env.PlanarEnv("discs:n=4:seed=1", n_scales=5)
+    env = gym_env.ContinuousEnv("discs:n=4:seed=1", n_scales=5)
     results = [
         run_episode(env, UniversalPlanPolicy.for_env(env, "pi", offset=o), max_steps=200_000)
         for o in (0, 100_000)
@@ -193,14 +193,19 @@ def test_policy_solves_the_planar_env():
 
 @pytest.mark.parametrize("collision", ["endpoint", "segment"])
 def test_planar_env_matches_the_planar_engine(collision):
-    """One scale of Planar-v0 driven by the policy = FixedStepPlan in uniplan.planar."""
-    from uniplan.planar import FixedStepPlan, PlanarProblem, load_planar_world, run_planar
+    """One scale of Planar-v0 driven by the policy = FixedStepPlan in uniplan.continuous."""
+    from uniplan.continuous import (
+        ContinuousProblem,
+        FixedStepPlan,
+        load_continuous_world,
+        run_continuous,
+    )
 
-    world = load_planar_world("discs:n=20:seed=1")
-    env = gym_env.PlanarEnv(world, n_scales=1, s0=1 / 32, collision=collision)
+    world = load_continuous_world("discs:n=20:seed=1")
+    env = gym_env.ContinuousEnv(world, n_scales=1, s0=1 / 32, collision=collision)
     for offset in (0, 777):
-        expected = run_planar(
-            PlanarProblem(world, collision=collision),
+        expected = run_continuous(
+            ContinuousProblem(world, collision=collision),
             FixedStepPlan("pi", offset=offset, s=1 / 32),
             200_000,
         )
@@ -212,8 +217,8 @@ def test_planar_env_matches_the_planar_engine(collision):
 
 MIXED = {
     "bounds": (0, 0, 1, 1),
-    "discs": [(0.3, 0.3, 0.1), (0.7, 0.75, 0.08)],
-    "rects": [(0.6, 0.1, 0.8, 0.3), (0.45, 0.4, 0.5, 0.9)],
+    "balls": [(0.3, 0.3, 0.1), (0.7, 0.75, 0.08)],
+    "boxes": [(0.6, 0.1, 0.8, 0.3), (0.45, 0.4, 0.5, 0.9)],
     "polygons": [[(0.2, 0.6), (0.35, 0.9), (0.4, 0.6)], [(0.05, 0.05), (0.2, 0.1), (0.1, 0.25)]],
     "start": (0.1, 0.5),
     "goal": (0.9, 0.9),
@@ -223,14 +228,14 @@ MIXED = {
 
 @pytest.mark.parametrize("collision", ["endpoint", "segment"])
 def test_planar_env_matches_the_engine_with_rects_and_polygons(collision):
-    """Every obstacle kind: Planar-v0 and run_planar take the same moves to the goal."""
-    from uniplan.planar import FixedStepPlan, PlanarProblem, PlanarWorld, run_planar
+    """Every obstacle kind: Planar-v0 and run_continuous take the same moves to the goal."""
+    from uniplan.continuous import ContinuousProblem, ContinuousWorld, FixedStepPlan, run_continuous
 
-    world = PlanarWorld(**MIXED)
-    env = gym_env.PlanarEnv(world, n_scales=1, s0=1 / 64, collision=collision)
-    problem = PlanarProblem(world, collision=collision)
+    world = ContinuousWorld(**MIXED)
+    env = gym_env.ContinuousEnv(world, n_scales=1, s0=1 / 64, collision=collision)
+    problem = ContinuousProblem(world, collision=collision)
     for offset in (0, 4242):
-        expected = run_planar(problem, FixedStepPlan("pi", offset=offset, s=1 / 64), 300_000)
+        expected = run_continuous(problem, FixedStepPlan("pi", offset=offset, s=1 / 64), 300_000)
         episode = run_episode(
             env, UniversalPlanPolicy.for_env(env, "pi", offset=offset), max_steps=300_000
         )
@@ -238,11 +243,11 @@ def test_planar_env_matches_the_engine_with_rects_and_polygons(collision):
 
 
 def test_planar_env_problem_is_the_episode_problem():
-    from uniplan.planar import PlanarProblem, PlanarWorld
+    from uniplan.continuous import ContinuousProblem, ContinuousWorld
 
-    world = PlanarWorld(**{**MIXED, "start": None})
-    env = gym_env.PlanarEnv(world, n_scales=3, collision="segment")
-    assert isinstance(env.problem, PlanarProblem) and env.problem.collision == "segment"
+    world = ContinuousWorld(**{**MIXED, "start": None})
+    env = gym_env.ContinuousEnv(world, n_scales=3, collision="segment")
+    assert isinstance(env.problem, ContinuousProblem) and env.problem.collision == "segment"
     _, info = env.reset(seed=1)
     assert env.problem.start == info["position"] and not env.problem.in_goal(info["position"])
     env.reset(options={"start": (0.1, 0.5)})
@@ -252,11 +257,11 @@ def test_planar_env_problem_is_the_episode_problem():
 
 
 def test_collision_tests_are_the_worlds():
-    from uniplan.planar import PlanarProblem, PlanarWorld
-    from uniplan.planar.collision import move_allowed, point_free, segment_free
+    from uniplan.continuous import ContinuousProblem, ContinuousWorld
+    from uniplan.continuous.collision import move_allowed, point_free, segment_free
 
-    world = PlanarWorld(**MIXED)
-    problem = PlanarProblem(world, collision="segment")
+    world = ContinuousWorld(**MIXED)
+    problem = ContinuousProblem(world, collision="segment")
     rng = np.random.default_rng(0)
     for point in rng.uniform(-0.05, 1.05, size=(2000, 2)).tolist():
         assert point_free(problem, point) == world.is_free(tuple(point))
@@ -267,7 +272,7 @@ def test_collision_tests_are_the_worlds():
         segment_free(problem, a, (0.2, 0.6))
     with pytest.raises(InputError, match="collision"):
         move_allowed(problem, a, b, "sweep")
-    with pytest.raises(InputError, match="PlanarProblem"):
+    with pytest.raises(InputError, match="ContinuousProblem"):
         point_free(world, a)
     with pytest.raises(InputError, match="point"):
         point_free(problem, (0.1,))

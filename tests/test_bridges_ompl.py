@@ -7,16 +7,16 @@ import pytest
 pytest.importorskip("ompl")
 
 from uniplan.bridges.ompl import compare, compare_worlds, run_ompl, run_uniplan, summarise
+from uniplan.continuous import ContinuousProblem, load_continuous_world
 from uniplan.errors import InputError
-from uniplan.planar import PlanarProblem, load_planar_world
 
 WORLD = "discs:n=4:seed=1"
 
 
 @pytest.mark.parametrize("planner", ["RRT", "RRTConnect"])
 def test_ompl_runs_are_seeded_and_counted(planner):
-    world = load_planar_world(WORLD)
-    problem = PlanarProblem(world)
+    world = load_continuous_world(WORLD)
+    problem = ContinuousProblem(world)
     start = world.default_start()
     a = run_ompl(problem, planner, seed=3)
     b = run_ompl(problem, planner, seed=3)
@@ -27,8 +27,8 @@ def test_ompl_runs_are_seeded_and_counted(planner):
 
 
 def test_uniplan_run_and_summary():
-    world = load_planar_world(WORLD)
-    problem = PlanarProblem(world, collision="segment")
+    world = load_continuous_world(WORLD)
+    problem = ContinuousProblem(world, collision="segment")
     run = run_uniplan(problem, "dynamic", "pi", offset=0, max_steps=100_000)
     assert run.solved and run.checks >= 1 and run.path_length > 0
     assert run.method == "dynamic (segment)"
@@ -37,7 +37,7 @@ def test_uniplan_run_and_summary():
 
 
 def test_compare_all_methods():
-    world = load_planar_world(WORLD)
+    world = load_continuous_world(WORLD)
     runs = compare(world, n=2, collisions=("endpoint",))
     methods = {r.method for r in runs}
     assert methods == {"RRT", "RRTConnect", "scale-free (endpoint)", "dynamic (endpoint)"}
@@ -46,19 +46,19 @@ def test_compare_all_methods():
 
 
 def test_bad_input():
-    problem = PlanarProblem(load_planar_world(WORLD), start=(0.05, 0.95))
+    problem = ContinuousProblem(load_continuous_world(WORLD), start=(0.05, 0.95))
     with pytest.raises(InputError, match="planner"):
         run_ompl(problem, "PRM")
     with pytest.raises(InputError, match="seed"):
         run_ompl(problem, seed=0)
     with pytest.raises(InputError, match="plan"):
-        run_uniplan(PlanarProblem(load_planar_world(WORLD)), "spiral")
+        run_uniplan(ContinuousProblem(load_continuous_world(WORLD)), "spiral")
 
 
 def test_markdown_table():
     from uniplan.bridges.ompl import markdown_table
 
-    table = compare_worlds([load_planar_world(WORLD)], n=1, max_steps=50_000)
+    table = compare_worlds([load_continuous_world(WORLD)], n=1, max_steps=50_000)
     text = markdown_table(table)
     assert "| RRTConnect | 100% |" in text and text.count("\n|") >= 8
 
@@ -67,5 +67,5 @@ def test_ompl_log_level_is_restored():
     from ompl import util as ou
 
     before = ou.getLogLevel()
-    run_ompl(PlanarProblem(load_planar_world(WORLD), start=(0.05, 0.95)), seed=2)
+    run_ompl(ContinuousProblem(load_continuous_world(WORLD), start=(0.05, 0.95)), seed=2)
     assert ou.getLogLevel() == before

@@ -104,7 +104,7 @@ def test_bad_text_map_names_file_and_line(tmp_path):
 
 def test_info_of_a_planar_world():
     info = _json(runner.invoke(app, ["world", "info", "discs:n=3:seed=1", "--json"]))
-    assert info["kind"] == "planar" and len(info["discs"]) == 3 and info["n_obstacles"] == 3
+    assert info["kind"] == "continuous" and len(info["discs"]) == 3 and info["n_obstacles"] == 3
     assert (info["start"], info["goal"], info["goal_radius"]) == ([0.05, 0.95], [0.9, 0.1], 0.05)
     moved = ["world", "info", "discs:n=3:seed=1", "--start", "0.2,0.3", "--goal", "0.6,0.4"]
     info = _json(runner.invoke(app, [*moved, "--json"]))
@@ -124,4 +124,4 @@ def test_show_a_planar_world(tmp_path):
     assert (np.abs(pixels.astype(int) - [214, 39, 40]).sum(axis=2) < 60).any()  # start: red
     bad = runner.invoke(app, ["world", "show", "discs:n=5:seed=1", "--start", "5,5"])
     assert bad.exit_code == 2  # the error names the world (issue 14 D14), then the start
-    assert bad.stderr.startswith("error: discs:n=5:seed=1: start (5.0, 5.0)")
+    assert bad.stderr.startswith("error: discs:n=5:seed=1: start [5.0, 5.0]")

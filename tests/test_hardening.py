@@ -18,23 +18,23 @@ def _one_line(exc: BaseException) -> str:
 
 @pytest.mark.parametrize("suffix", [".json", ".toml"])
 def test_d5_planar_file_with_non_utf8_bytes(tmp_path, suffix):
-    from uniplan.planar import load_planar_world
+    from uniplan.continuous import load_continuous_world
 
     path = tmp_path / f"w{suffix}"
     body = b'{"bounds": [0, 0, 1, 1], "x": "\xff"}' if suffix == ".json" else b"#\xff\n"
     path.write_bytes(body)
-    with pytest.raises(MapFormatError, match=r"w\.(json|toml): not a UTF-8 text file") as info:
-        load_planar_world(str(path))
+    with pytest.raises(MapFormatError, match=r"w\.(json|toml): not UTF-8 text") as info:
+        load_continuous_world(str(path))
     _one_line(info.value)
 
 
 def test_d5_planar_json_with_a_5000_digit_integer(tmp_path):
-    from uniplan.planar import load_planar_world
+    from uniplan.continuous import load_continuous_world
 
     path = tmp_path / "w.json"
     path.write_text('{"bounds": [0, 0, 1, ' + "9" * 5000 + "]}")
     with pytest.raises(UniplanError, match=r"w\.json: malformed json") as info:
-        load_planar_world(str(path))
+        load_continuous_world(str(path))
     _one_line(info.value)
 
 

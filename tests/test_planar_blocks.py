@@ -1,4 +1,4 @@
-"""The planar dynamic plan's block table (uniplan.planar._blocks): sound classes, exact
+"""The planar dynamic plan's block table (uniplan.continuous._blocks): sound classes, exact
 bounds, and walks equal to the direct tests bit for bit."""
 
 from __future__ import annotations
@@ -6,9 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uniplan.planar import DynamicStepPlan, PlanarWorld, _blocks, run_planar
-from uniplan.planar import run as planar
-from uniplan.planar._kernels import free_points
+from uniplan.continuous import ContinuousWorld, DynamicStepPlan, _blocks, run_continuous
+from uniplan.continuous import run as planar
+from uniplan.continuous._kernels import free_points
 
 
 class ArraySource:
@@ -33,10 +33,10 @@ def random_world(seed, n=15):
         r = rng.uniform(0.02, 0.15) if discs else 0.3
         if min(np.hypot(*(c - np.asarray(p))) for p in (start, goal)) > r + 0.05:
             discs.append((*c, r))
-    return PlanarWorld(
+    return ContinuousWorld(
         (0.0, 0.0, 2.0, 1.0),
-        discs=tuple(discs),
-        rects=((0.9, 0.0, 1.0, 0.3), (0.4, 0.4, 0.4 + 1e-3, 0.6)),
+        balls=tuple(discs),
+        boxes=((0.9, 0.0, 1.0, 0.3), (0.4, 0.4, 0.4 + 1e-3, 0.6)),
         polygons=(((1.2, 0.7), (1.5, 0.75), (1.3, 0.95)),),
         start=start, goal=goal, goal_radius=0.04,
     )  # fmt: skip
@@ -64,7 +64,7 @@ def test_free_and_blocked_classes_agree_with_the_point_test(seed):
         q[1500:, 1] = rng.choice([y0, y1], 1500) + rng.normal(0, 1e-6, 1500)
         pts.append(q)
     xs = np.concatenate(pts)
-    h, x_i = setup.fp[2], setup.fp[:2]
+    h, x_i = setup.fs[0], setup.fp[0]
     p = np.round((xs - x_i) / h).astype(np.int64)
     x, y = x_i[0] + p[:, 0] * h, x_i[1] + p[:, 1] * h  # the kernels' own point of p
     inside = (p[:, 0] >= lb[0]) & (p[:, 0] <= lb[1]) & (p[:, 1] >= lb[2]) & (p[:, 1] <= lb[3])
@@ -72,8 +72,8 @@ def test_free_and_blocked_classes_agree_with_the_point_test(seed):
     block = ((p[inside] >> sh) - geom[1]) @ geom[2]
     cls = np.full(p.shape[0], -1)
     cls[inside] = (tab[block >> 5] >> ((block & 31) * 2).astype(np.uint64)) & np.uint64(3)
-    free = free_points(setup.geo, x, y).astype(bool)
-    goal = (x - setup.fp[3]) ** 2 + (y - setup.fp[4]) ** 2 < setup.fp[5]
+    free = free_points(setup.geo, np.c_[x, y]).astype(bool)
+    goal = (x - setup.fp[1, 0]) ** 2 + (y - setup.fp[1, 1]) ** 2 < setup.fs[1]
     assert np.array_equal(inside, (x > 0) & (x < 2) & (y > 0) & (y < 1))
     for value in (_blocks.FREE, _blocks.BLOCKED, _blocks.MIXED):
         assert (cls == value).sum() > 100
@@ -92,7 +92,7 @@ def test_walk_through_the_table_equals_the_direct_tests(seed, budget):
         digits[1:81:2] = 3  # a run of halvings: steps finer than a block
         plan = DynamicStepPlan(ArraySource(digits))
         a, b = (
-            run_planar(problem, plan, min(budget, 60_000), record_trajectory=True, tables=t)
+            run_continuous(problem, plan, min(budget, 60_000), record_trajectory=True, tables=t)
             for t in (True, False)
         )
         assert (a.outcome, a.steps, a.visited, a.final_position) == (
@@ -119,7 +119,8 @@ def test_unrecorded_walk_and_depth_limit_equal_the_direct_tests():
     for digits in (rng.integers(0, 4, 200_002, dtype=np.uint8), np.tile([1, 3], 500)):
         plan = DynamicStepPlan(ArraySource(digits))
         a, b = (
-            run_planar(problem, plan, 100_000, count_visited=False, tables=t) for t in (True, False)
+            run_continuous(problem, plan, 100_000, count_visited=False, tables=t)
+            for t in (True, False)
         )
         assert (a.outcome, a.steps_taken, a.final_position) == (
             b.outcome, b.steps_taken, b.final_position,

@@ -44,8 +44,13 @@ def test_run_json(plan):
 
 
 def test_run_matches_library():
+    from uniplan.continuous import (
+        ContinuousProblem,
+        ScaleFreePlan,
+        load_continuous_world,
+        run_continuous,
+    )
     from uniplan.digits import get_source
-    from uniplan.planar import PlanarProblem, ScaleFreePlan, load_planar_world, run_planar
 
     _, out = invoke_json(
         "run",
@@ -62,8 +67,8 @@ def test_run_matches_library():
         "--goal-radius",
         "0.08",
     )
-    problem = PlanarProblem(load_planar_world(WORLD), start=(0.1, 0.9), goal_radius=0.08)
-    lib = run_planar(problem, ScaleFreePlan(get_source("pi"), offset=1000))
+    problem = ContinuousProblem(load_continuous_world(WORLD), start=(0.1, 0.9), goal_radius=0.08)
+    lib = run_continuous(problem, ScaleFreePlan(get_source("pi"), offset=1000))
     assert out["steps"] == lib.steps and out["visited"] == lib.visited
 
 

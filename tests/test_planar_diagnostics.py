@@ -4,22 +4,22 @@ from __future__ import annotations
 
 import pytest
 
-from uniplan.errors import InputError
-from uniplan.planar import (
-    PlanarProblem,
-    PlanarWorld,
+from uniplan.continuous import (
+    ContinuousProblem,
+    ContinuousWorld,
     connectivity_report,
     grid_connected,
     sufficient_depth,
     x_grid,
 )
+from uniplan.errors import InputError
 
 
 def slit_world():
     """A thick wall x in [0.3, 0.7] with a slit y in (0.5, 0.56), 0.06 wide."""
-    return PlanarWorld(
+    return ContinuousWorld(
         (0, 0, 1, 1),
-        rects=((0.3, 0.0, 0.7, 0.5), (0.3, 0.56, 0.7, 1.0)),
+        boxes=((0.3, 0.0, 0.7, 0.5), (0.3, 0.56, 0.7, 1.0)),
         start=(0.1, 0.2),
         goal=(0.8, 0.53),
         goal_radius=0.02,
@@ -27,7 +27,7 @@ def slit_world():
 
 
 def test_empty_box_grid_counts():
-    world = PlanarWorld((0, 0, 1, 1))
+    world = ContinuousWorld((0, 0, 1, 1))
     g = x_grid(world, (0.5, 0.5), 2)  # spacing 0.5 / 4 = 0.125: 7 x 7 interior points
     assert g.spacing == 0.125
     assert int(g.free.sum()) == 49 and g.connected
@@ -45,9 +45,9 @@ def test_slit_needs_fine_grid():
 
 
 def test_two_rooms_never_connected():
-    world = PlanarWorld((0, 0, 1, 1), rects=((0.45, 0.0, 0.55, 1.0),), start=(0.2, 0.5))
+    world = ContinuousWorld((0, 0, 1, 1), boxes=((0.45, 0.0, 0.55, 1.0),), start=(0.2, 0.5))
     assert not grid_connected(world, world.start, 6)
-    problem = PlanarProblem(world, goal=(0.8, 0.5), goal_radius=0.05)
+    problem = ContinuousProblem(world, goal=(0.8, 0.5), goal_radius=0.05)
     report = connectivity_report(problem)
     assert report["reachable"] is False and report["components"] == 2
 
@@ -64,6 +64,6 @@ def test_sufficient_depth():
 
 def test_bad_m():
     with pytest.raises(InputError):
-        x_grid(PlanarWorld((0, 0, 1, 1)), (0.5, 0.5), -1)
+        x_grid(ContinuousWorld((0, 0, 1, 1)), (0.5, 0.5), -1)
     with pytest.raises(InputError, match="2\\^24"):
-        x_grid(PlanarWorld((0, 0, 1, 1)), (0.5, 0.5), 14)
+        x_grid(ContinuousWorld((0, 0, 1, 1)), (0.5, 0.5), 14)

@@ -6,19 +6,18 @@ import numpy as np
 import pytest
 
 from naive_planar import naive_run
-from uniplan.errors import InputError
-from uniplan.planar import (
+from uniplan.continuous import (
+    ContinuousProblem,
+    ContinuousWorld,
     DynamicStepPlan,
     FixedStepPlan,
-    PlanarOutcome,
-    PlanarProblem,
-    PlanarWorld,
     ScaleFreePlan,
     lattice_depth,
-    planar_trials,
-    random_discs,
-    run_planar,
+    random_balls,
+    run_continuous,
 )
+from uniplan.engine import Outcome, trials
+from uniplan.errors import InputError
 
 
 class ArraySource:
@@ -41,11 +40,11 @@ def random_source(n, seed):
 
 def mixed_world(seed):
     """Discs, a rectangle and a triangle in a 2 x 1 box (non-square on purpose)."""
-    base = random_discs(6, (0.05, 0.15), seed=seed, bounds=(0, 0, 2, 1))
-    return PlanarWorld(
+    base = random_balls(2, 6, (0.05, 0.15), seed=seed, bounds=(0, 0, 2, 1))
+    return ContinuousWorld(
         base.bounds,
-        discs=base.discs,
-        rects=((0.9, 0.35, 1.0, 0.7),),
+        balls=base.discs,
+        boxes=((0.9, 0.35, 1.0, 0.7),),
         polygons=(((1.3, 0.3), (1.6, 0.35), (1.45, 0.6)),),
         start=base.start,
         goal=base.goal,
@@ -66,7 +65,7 @@ def make_plan(kind, source):
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_kernel_matches_naive(kind, collision, seed):
     world = mixed_world(seed)
-    problem = PlanarProblem(world, collision=collision)
+    problem = ContinuousProblem(world, collision=collision)
     source = random_source(6000, seed)
     plan = make_plan(kind, source)
     max_steps = 1500
@@ -74,7 +73,7 @@ def test_kernel_matches_naive(kind, collision, seed):
     depth = lattice_depth(world, s0)
     traj, reached, visited = naive_run(problem, kind, source.values, s0, depth, max_steps)
     for tables in (True, False):
-        result = run_planar(problem, plan, max_steps, record_trajectory=True, tables=tables)
+        result = run_continuous(problem, plan, max_steps, record_trajectory=True, tables=tables)
         assert result.reached == reached
         assert result.visited == visited
         assert result.steps_taken == len(traj)
@@ -85,10 +84,10 @@ def test_kernel_matches_naive(kind, collision, seed):
 
 
 def test_positions_are_exact_lattice_points():
-    world = random_discs(20, (0.03, 0.08), seed=1)
-    problem = PlanarProblem(world)
+    world = random_balls(2, 20, (0.03, 0.08), seed=1)
+    problem = ContinuousProblem(world)
     plan = ScaleFreePlan(random_source(20000, 5))
-    result = run_planar(problem, plan, 20000, record_trajectory=True)
+    result = run_continuous(problem, plan, 20000, record_trajectory=True)
     h = np.ldexp(plan.unit_step(world), -result.depth)
     expected = np.asarray(problem.start) + result.lattice * h
     np.testing.assert_array_equal(result.positions, expected)
@@ -100,9 +99,9 @@ def test_positions_are_exact_lattice_points():
 
 def thin_wall_world():
     # a wall of width 0.01 at x = 0.5; the start 0.25 left of it, step 0.5 jumps it
-    return PlanarWorld(
+    return ContinuousWorld(
         (0, 0, 1, 1),
-        rects=((0.495, 0.0, 0.505, 1.0),),
+        boxes=((0.495, 0.0, 0.505, 1.0),),
         start=(0.25, 0.5),
         goal=(0.75, 0.5),
         goal_radius=0.05,
@@ -113,57 +112,59 @@ def test_endpoint_jumps_thin_wall_segment_does_not():
     world = thin_wall_world()
     source = ArraySource([1] * 50)  # always "right"
     plan = FixedStepPlan(source, s=0.5)
-    jump = run_planar(PlanarProblem(world, collision="endpoint"), plan, 10)
+    jump = run_continuous(ContinuousProblem(world, collision="endpoint"), plan, 10)
     assert jump.reached and jump.steps == 1
-    blocked = run_planar(PlanarProblem(world, collision="segment"), plan, 10)
+    blocked = run_continuous(ContinuousProblem(world, collision="segment"), plan, 10)
     assert not blocked.reached
-    assert blocked.outcome is PlanarOutcome.BUDGET_EXHAUSTED
+    assert blocked.outcome is Outcome.BUDGET_EXHAUSTED
     assert blocked.visited == 1 and blocked.final_position == (0.25, 0.5)
 
 
 def test_blocked_moves_count_and_border_stays():
-    world = PlanarWorld((0, 0, 1, 1), start=(0.25, 0.25), goal=(0.75, 0.75), goal_radius=0.1)
+    world = ContinuousWorld((0, 0, 1, 1), start=(0.25, 0.25), goal=(0.75, 0.75), goal_radius=0.1)
     # left (blocked by the border), right, up: 3 steps, 3 positions
     plan = FixedStepPlan(ArraySource([0, 1, 2, 0, 0]), s=0.5)
-    result = run_planar(PlanarProblem(world), plan, 5, record_trajectory=True)
+    result = run_continuous(ContinuousProblem(world), plan, 5, record_trajectory=True)
     assert result.reached and result.steps == 3 and result.visited == 3
     np.testing.assert_array_equal(result.positions[-1], [0.75, 0.75])
 
 
 def test_start_in_goal_is_zero_steps():
-    world = PlanarWorld((0, 0, 1, 1), start=(0.5, 0.5), goal=(0.52, 0.5), goal_radius=0.05)
-    result = run_planar(PlanarProblem(world), ScaleFreePlan(ArraySource([])), 10)
+    world = ContinuousWorld((0, 0, 1, 1), start=(0.5, 0.5), goal=(0.52, 0.5), goal_radius=0.05)
+    result = run_continuous(ContinuousProblem(world), ScaleFreePlan(ArraySource([])), 10)
     assert result.reached and result.steps == 0 and result.visited == 1
 
 
 def test_dynamic_plan_reads_two_digits_per_step():
-    world = PlanarWorld((0, 0, 4, 4), start=(1, 1), goal=(3.9, 3.9), goal_radius=0.01)
+    world = ContinuousWorld((0, 0, 4, 4), start=(1, 1), goal=(3.9, 3.9), goal_radius=0.01)
     # s0 = 2: right (2 -> x=3), then halve (3); up 1 (y=2); digit 0 doubles back to 2
     source = ArraySource([1, 3, 2, 0, 0, 1, 0, 0])
-    result = run_planar(PlanarProblem(world), DynamicStepPlan(source), 3, record_trajectory=True)
+    result = run_continuous(
+        ContinuousProblem(world), DynamicStepPlan(source), 3, record_trajectory=True
+    )
     np.testing.assert_array_equal(result.step_sizes, [2.0, 1.0, 2.0])
     np.testing.assert_array_equal(result.positions, [[1, 1], [3, 1], [3, 2], [1, 2]])
 
 
 def test_depth_limit_outcome():
-    world = PlanarWorld((0, 0, 1, 1), start=(0.5, 0.5), goal=(0.9, 0.9), goal_radius=0.01)
+    world = ContinuousWorld((0, 0, 1, 1), start=(0.5, 0.5), goal=(0.9, 0.9), goal_radius=0.01)
     plan = DynamicStepPlan(ArraySource([0, 3] * 200))  # keeps halving the step
-    result = run_planar(PlanarProblem(world), plan, 200)
-    assert result.outcome is PlanarOutcome.DEPTH_LIMIT
+    result = run_continuous(ContinuousProblem(world), plan, 200)
+    assert result.outcome is Outcome.DEPTH_LIMIT
     assert result.steps_taken == result.depth + 1
 
 
 def test_trials_deterministic_and_offsets():
-    world = random_discs(20, (0.03, 0.08), seed=1)
-    problem = PlanarProblem(world)
+    world = random_balls(2, 20, (0.03, 0.08), seed=1)
+    problem = ContinuousProblem(world)
     source = random_source(400_000, 9)
     for plan in (ScaleFreePlan(source), DynamicStepPlan(source)):
-        one = planar_trials(problem, plan, n=12, spacing=1000, max_steps=20000, threads=1)
-        two = planar_trials(problem, plan, n=12, spacing=1000, max_steps=20000, threads=2)
+        one = trials(problem, plan, n=12, spacing=1000, max_steps=20000, threads=1)
+        two = trials(problem, plan, n=12, spacing=1000, max_steps=20000, threads=2)
         np.testing.assert_array_equal(one.offsets, np.arange(12) * 1000)
         np.testing.assert_array_equal(one.steps, two.steps)
         np.testing.assert_array_equal(one.visited, two.visited)
-        single = run_planar(problem, plan.with_offset(3000), 20000)
+        single = run_continuous(problem, plan.with_offset(3000), 20000)
         assert single.steps == (one.steps[3] if one.reached[3] else None)
         out = one.to_json()
         assert set(out["trials"][0]) == {"offset", "steps", "reached", "visited"}
@@ -180,15 +181,15 @@ def test_trials_deterministic_and_offsets():
     ],
 )
 def test_problem_errors(kwargs, match):
-    world = PlanarWorld((0, 0, 1, 1), discs=((0.5, 0.5, 0.1),))
+    world = ContinuousWorld((0, 0, 1, 1), balls=((0.5, 0.5, 0.1),))
     with pytest.raises(InputError, match=match):
-        PlanarProblem(world, **kwargs)
+        ContinuousProblem(world, **kwargs)
 
 
 def test_start_inside_obstacle():
-    world = PlanarWorld((0, 0, 1, 1), discs=((0.5, 0.5, 0.1),))
+    world = ContinuousWorld((0, 0, 1, 1), balls=((0.5, 0.5, 0.1),))
     with pytest.raises(InputError, match=r"discs\[0\]"):
-        PlanarProblem(world, start=(0.5, 0.52))
+        ContinuousProblem(world, start=(0.5, 0.52))
 
 
 @pytest.mark.parametrize("bad", [{"w": 0}, {"w": -2}, {"s0": 0}, {"s0": -1.0}, {"offset": -1}])
@@ -198,15 +199,15 @@ def test_plan_errors(bad):
 
 
 def test_budget_error():
-    world = PlanarWorld((0, 0, 1, 1))
+    world = ContinuousWorld((0, 0, 1, 1))
     with pytest.raises(InputError, match="max_steps"):
-        run_planar(PlanarProblem(world), FixedStepPlan(ArraySource([])), 0)
+        run_continuous(ContinuousProblem(world), FixedStepPlan(ArraySource([])), 0)
 
 
 def test_trials_interrupted_keeps_finished_prefix():
     from uniplan.engine import TrialsInterrupted
 
-    world = random_discs(20, (0.03, 0.08), seed=1)
+    world = random_balls(2, 20, (0.03, 0.08), seed=1)
     source = random_source(200_000, 3)
     calls = []
 
@@ -216,8 +217,8 @@ def test_trials_interrupted_keeps_finished_prefix():
             raise KeyboardInterrupt
 
     with pytest.raises(TrialsInterrupted) as info:
-        planar_trials(
-            PlanarProblem(world),
+        trials(
+            ContinuousProblem(world),
             DynamicStepPlan(source),
             n=10,
             spacing=1000,
@@ -231,14 +232,14 @@ def test_trials_interrupted_keeps_finished_prefix():
 
 
 def test_s0_too_small_for_lattice():
-    world = PlanarWorld((0, 0, 1, 1))
+    world = ContinuousWorld((0, 0, 1, 1))
     with pytest.raises(InputError, match="s0"):
-        run_planar(PlanarProblem(world), ScaleFreePlan(ArraySource([0] * 10), s0=1e-17), 5)
+        run_continuous(ContinuousProblem(world), ScaleFreePlan(ArraySource([0] * 10), s0=1e-17), 5)
 
 
 @pytest.mark.parametrize("scale", [1, 1 << 40], ids=["small", "needs-shift"])
 def test_distinct_points_count_matches_a_set(scale, monkeypatch):
-    from uniplan.planar import distinct as _distinct
+    from uniplan.continuous import distinct as _distinct
 
     monkeypatch.setattr(_distinct, "_MIN_BATCH", 64)  # many flushes
     rng = np.random.default_rng(3)
@@ -252,7 +253,7 @@ def test_distinct_points_count_matches_a_set(scale, monkeypatch):
 
 
 def test_distinct_points_unpackable_coordinates_use_the_exact_fallback():
-    from uniplan.planar.distinct import DistinctPoints
+    from uniplan.continuous.distinct import DistinctPoints
 
     acc = DistinctPoints()
     big = 1 << 49
@@ -263,7 +264,7 @@ def test_distinct_points_unpackable_coordinates_use_the_exact_fallback():
 
 @pytest.mark.parametrize("d", [3, 5])
 def test_distinct_points_in_d_dimensions_match_a_set(d, monkeypatch):
-    from uniplan.planar import distinct
+    from uniplan.continuous import distinct
 
     monkeypatch.setattr(distinct, "_MIN_BATCH", 64)
     rng = np.random.default_rng(d)
@@ -280,15 +281,19 @@ def test_distinct_points_in_d_dimensions_match_a_set(d, monkeypatch):
 
 def test_visited_set_spreads_multiples_of_large_powers_of_two():
     """Coarse lattice points (multiples of 2^40) must not pile into a few slots."""
-    from uniplan.planar import _kernels
+    from uniplan.continuous import _kernels
 
-    keys, count = _kernels.new_visit_set(1024), 0
+    keys, count = _kernels.new_visit_set(1024, 2), 0
     points = [(a << 40, b << 40) for a in range(-32, 32) for b in range(-32, 32)]
-    for i, j in points:
-        keys, count = _kernels.visit(keys, count, i, j)
+    for p in points:
+        if 2 * (count + 1) > keys.shape[0]:
+            keys = _kernels.grow(keys)
+        count = _kernels.insert(keys, count, np.array(p, dtype=np.int64))
     assert count == len(points)
     mask = keys.shape[0] - 1
-    home = [_kernels._slot(_kernels.new_visit_set(keys.shape[0]), i, j) for i, j in points]
-    where = [_kernels._slot(keys, i, j) for i, j in points]
+    empty = _kernels.new_visit_set(keys.shape[0], 2)
+    rows = [np.array(p, dtype=np.int64) for p in points]
+    home = [_kernels._slot(empty, p) for p in rows]
+    where = [_kernels._slot(keys, p) for p in rows]
     probes = [(w - h) & mask for w, h in zip(where, home, strict=True)]
     assert np.mean(probes) < 4

@@ -6,9 +6,15 @@ import numpy as np
 import pytest
 
 from naive_feedback import naive_bump_halve
+from uniplan.continuous import (
+    ContinuousProblem,
+    ContinuousWorld,
+    lattice_depth,
+    random_balls,
+    run_continuous,
+)
+from uniplan.continuous.plans import BumpHalvePlan
 from uniplan.errors import InputError
-from uniplan.planar import PlanarProblem, PlanarWorld, lattice_depth, random_discs
-from uniplan.planar.feedback import BumpHalvePlan, run_feedback, trials_feedback
 
 
 class ArraySource:
@@ -22,9 +28,9 @@ class ArraySource:
 
 
 def _world(seed):
-    base = random_discs(6, (0.05, 0.15), seed=seed, bounds=(0, 0, 2, 1))
-    return PlanarWorld(
-        base.bounds, discs=base.discs, rects=((0.9, 0.35, 1.0, 0.7),),
+    base = random_balls(2, 6, (0.05, 0.15), seed=seed, bounds=(0, 0, 2, 1))
+    return ContinuousWorld(
+        base.bounds, balls=base.discs, boxes=((0.9, 0.35, 1.0, 0.7),),
         start=base.start, goal=base.goal, goal_radius=base.goal_radius,
     )  # fmt: skip
 
@@ -32,13 +38,13 @@ def _world(seed):
 @pytest.mark.parametrize("collision", ["endpoint", "segment"])
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_bump_halve_matches_naive(collision, seed):
-    problem = PlanarProblem(_world(seed), collision=collision)
+    problem = ContinuousProblem(_world(seed), collision=collision)
     source = ArraySource(np.random.default_rng(seed).integers(0, 4, 8000))
     plan = BumpHalvePlan(source)
     s0 = plan.unit_step(problem.world)
     depth = lattice_depth(problem.world, s0)
     traj, reached, visited, _ = naive_bump_halve(problem, source.values, s0, depth, 3000)
-    result = run_feedback(problem, plan, 3000, record_trajectory=True)
+    result = run_continuous(problem, plan, 3000, record_trajectory=True)
     assert result.reached == reached
     assert result.visited == visited
     assert result.steps_taken == len(traj)
@@ -50,42 +56,44 @@ def test_bump_halve_matches_naive(collision, seed):
 def test_depth_limit_against_a_wall():
     """Always left: the robot closes in on the box's left side with ever finer steps
     (each bump halves the step) until d passes the lattice depth M."""
-    problem = PlanarProblem(random_discs(20, (0.03, 0.08), seed=1))
+    problem = ContinuousProblem(random_balls(2, 20, (0.03, 0.08), seed=1))
     source = ArraySource(np.zeros(5000, np.uint8))
     plan = BumpHalvePlan(source)
     s0 = plan.unit_step(problem.world)
     depth = lattice_depth(problem.world, s0)
     traj, _, _, outcome = naive_bump_halve(problem, source.values, s0, depth, 5000)
-    result = run_feedback(problem, plan, 5000)
+    result = run_continuous(problem, plan, 5000)
     assert outcome == "depth" and result.outcome.value == "depth_limit"
     assert result.steps_taken == len(traj)
 
 
 def test_trials_do_not_depend_on_threads():
-    problem = PlanarProblem(random_discs(20, (0.03, 0.08), seed=1))
+    from uniplan.engine import trials
+
+    problem = ContinuousProblem(random_balls(2, 20, (0.03, 0.08), seed=1))
     source = ArraySource(np.random.default_rng(4).integers(0, 4, 400_000))
     plan = BumpHalvePlan(source)
-    one = trials_feedback(problem, plan, n=6, spacing=50_000, max_steps=40_000, threads=1)
-    two = trials_feedback(problem, plan, n=6, spacing=50_000, max_steps=40_000, threads=2)
+    one = trials(problem, plan, n=6, spacing=50_000, max_steps=40_000, threads=1)
+    two = trials(problem, plan, n=6, spacing=50_000, max_steps=40_000, threads=2)
     assert one.steps.tolist() == two.steps.tolist()
     assert one.visited.tolist() == two.visited.tolist()
     for k in range(6):
-        single = run_feedback(problem, plan.with_offset(50_000 * k), 40_000)
+        single = run_continuous(problem, plan.with_offset(50_000 * k), 40_000)
         assert one.steps[k] == (single.steps if single.reached else -1)
     with pytest.raises(InputError, match="merge"):
-        trials_feedback(problem, plan, n=2, coalesce="merge")
+        trials(problem, plan, n=2, coalesce="merge")
 
 
 def test_bump_halve_through_the_one_interface():
     from uniplan.engine import run, trials
     from uniplan.plans import make_plan
 
-    problem = PlanarProblem(random_discs(20, (0.03, 0.08), seed=1))
+    problem = ContinuousProblem(random_balls(2, 20, (0.03, 0.08), seed=1))
     source = ArraySource(np.random.default_rng(4).integers(0, 4, 100_000))
     plan = make_plan("bump-halve:s0=0.5", source)
     assert plan.family == "continuous" and plan.description == "bump-halve:s0=0.5"
     one = run(problem, plan, 20_000)
-    assert one.steps == run_feedback(problem, BumpHalvePlan(source, s0=0.5), 20_000).steps
+    assert one.steps == run_continuous(problem, BumpHalvePlan(source, s0=0.5), 20_000).steps
     study = trials(problem, plan, n=2, spacing=40_000, max_steps=20_000)
     assert study.spacing == 40_000 and study.extra["plan"] == "bump-halve"
     with pytest.raises(InputError, match="continuous"):

@@ -5,14 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uniplan.planar import (
+from uniplan.continuous import (
+    ContinuousProblem,
+    ContinuousWorld,
     DynamicStepPlan,
-    PlanarProblem,
-    PlanarWorld,
     ScaleFreePlan,
-    planar_trials,
-    run_planar,
+    run_continuous,
 )
+from uniplan.engine import trials
 
 
 class Digits:
@@ -26,36 +26,34 @@ class Digits:
 
 
 def problem():
-    world = PlanarWorld(
+    world = ContinuousWorld(
         (0, 0, 1, 1),
-        discs=((0.5, 0.5, 0.15),),
-        rects=((0.1, 0.1, 0.2, 0.3),),
+        balls=((0.5, 0.5, 0.15),),
+        boxes=((0.1, 0.1, 0.2, 0.3),),
         polygons=(((0.7, 0.7), (0.9, 0.7), (0.8, 0.9)),),
     )
-    return PlanarProblem(world)
+    return ContinuousProblem(world)
 
 
 def test_plot_run(tmp_path):
     import uniplan.figures.planar as figures
 
-    result = run_planar(problem(), ScaleFreePlan(Digits(1)), 50_000, record_trajectory=True)
+    result = run_continuous(problem(), ScaleFreePlan(Digits(1)), 50_000, record_trajectory=True)
     out = tmp_path / "run.png"
     fig = figures.plot_planar_run(problem(), result, title="t", out=out)
     assert out.stat().st_size > 0 and fig is not None
     with pytest.raises(ValueError, match="record_trajectory"):
-        figures.plot_planar_run(problem(), run_planar(problem(), ScaleFreePlan(Digits(1)), 10))
+        figures.plot_planar_run(problem(), run_continuous(problem(), ScaleFreePlan(Digits(1)), 10))
 
 
 def test_plot_histogram(tmp_path):
     import uniplan.figures.planar as figures
 
     sets = {
-        "scale-free": planar_trials(
+        "scale-free": trials(
             problem(), ScaleFreePlan(Digits(2)), n=8, spacing=1000, max_steps=50_000
         ),
-        "dynamic": planar_trials(
-            problem(), DynamicStepPlan(Digits(2)), n=8, spacing=1000, max_steps=3
-        ),
+        "dynamic": trials(problem(), DynamicStepPlan(Digits(2)), n=8, spacing=1000, max_steps=3),
     }
     out = tmp_path / "hist.png"
     figures.plot_trial_histogram(sets, out=out)

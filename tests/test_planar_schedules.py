@@ -5,8 +5,8 @@ from __future__ import annotations
 import pytest
 
 from naive_planar import naive_beta, naive_eta, naive_L, naive_phi
+from uniplan.continuous import L_w, beta, eta_w, phi, segment_table
 from uniplan.errors import InputError
-from uniplan.planar import L_w, beta, eta_w, phi, segment_table
 
 
 def test_paper_examples():

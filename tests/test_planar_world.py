@@ -7,15 +7,15 @@ import math
 
 import pytest
 
+from uniplan.continuous import ContinuousWorld, load_continuous_world, random_balls
 from uniplan.errors import InputError, MapFormatError, SpecError
-from uniplan.planar import PlanarWorld, load_planar_world, random_discs
 
 
 def sample_world():
-    return PlanarWorld(
+    return ContinuousWorld(
         (0.0, 0.0, 2.0, 1.0),
-        discs=((0.5, 0.5, 0.1), (0.1 + 0.2, 0.7, 1 / 3 * 0.1)),
-        rects=((1.0, 0.2, 1.2, 0.8),),
+        balls=((0.5, 0.5, 0.1), (0.1 + 0.2, 0.7, 1 / 3 * 0.1)),
+        boxes=((1.0, 0.2, 1.2, 0.8),),
         polygons=(((1.4, 0.1), (1.8, 0.1), (1.6, 0.4)),),
         start=(0.05, 0.95),
         goal=(1.9, 0.9),
@@ -28,9 +28,9 @@ def test_round_trip(tmp_path, suffix):
     world = sample_world()
     path = tmp_path / f"w{suffix}"
     world.to_file(path)
-    back = PlanarWorld.from_file(path)
+    back = ContinuousWorld.from_file(path)
     assert back == world  # floats round-trip exactly
-    assert load_planar_world(str(path)) == world
+    assert load_continuous_world(str(path)) == world
 
 
 def test_point_tests():
@@ -62,25 +62,25 @@ def test_malformed_file_names_key(tmp_path, data, key):
     path = tmp_path / "bad.json"
     path.write_text(json.dumps(data))
     with pytest.raises(MapFormatError, match=key.replace("[", r"\[").replace("]", r"\]")):
-        load_planar_world(path)
+        load_continuous_world(path)
 
 
 def test_not_json(tmp_path):
     path = tmp_path / "bad.json"
     path.write_text("{bounds: ")
     with pytest.raises(MapFormatError, match="malformed json"):
-        load_planar_world(path)
+        load_continuous_world(path)
     path = tmp_path / "bad.toml"
     path.write_text("bounds = [0, 0,")
     with pytest.raises(MapFormatError, match="malformed toml"):
-        load_planar_world(path)
+        load_continuous_world(path)
 
 
 @pytest.mark.parametrize(
     ("data", "match"),
     [
         ({"bounds": [0, 0, 1, 1], "discs": [[0.5, 0.5, -0.1]]}, "radius"),
-        ({"bounds": [1, 0, 0, 1]}, "xmin < xmax"),
+        ({"bounds": [1, 0, 0, 1]}, "lo < hi"),
         ({"bounds": [0, 0, 1, 1], "start": [2, 0.5]}, "start"),
         ({"bounds": [0, 0, 1, 1], "discs": [[0.5, 0.5, 0.2]], "start": [0.5, 0.5]}, "discs"),
         ({"bounds": [0, 0, 1, 1], "goal_radius": 0}, "goal_radius"),
@@ -90,21 +90,21 @@ def test_bad_values(tmp_path, data, match):
     path = tmp_path / "w.json"
     path.write_text(json.dumps(data))
     with pytest.raises(InputError, match=match) as info:
-        load_planar_world(path)
+        load_continuous_world(path)
     assert "\n" not in str(info.value) and str(path) in str(info.value)
 
 
 def test_overlapping_and_degenerate_shapes_accepted():
-    world = PlanarWorld(
+    world = ContinuousWorld(
         (0, 0, 1, 1),
-        discs=((0.5, 0.5, 0.2), (0.55, 0.5, 0.2), (0.1, 0.1, 0.0)),
-        rects=((0.2, 0.2, 0.2, 0.6),),
+        balls=((0.5, 0.5, 0.2), (0.55, 0.5, 0.2), (0.1, 0.1, 0.0)),
+        boxes=((0.2, 0.2, 0.2, 0.6),),
     )
     assert not world.is_free((0.2, 0.4))  # zero-width rect still blocks its segment
 
 
 def test_spec_defaults():
-    world = load_planar_world("discs:n=20:r=0.03..0.08:seed=1")
+    world = load_continuous_world("discs:n=20:r=0.03..0.08:seed=1")
     assert world.bounds == (0.0, 0.0, 1.0, 1.0)
     assert len(world.discs) == 20
     assert world.start == (0.05, 0.95) and world.goal == (0.9, 0.1)
@@ -112,11 +112,13 @@ def test_spec_defaults():
     for cx, cy, r in world.discs:
         assert 0.03 <= r <= 0.08
         assert math.dist((cx, cy), world.goal) > r + world.goal_radius
-    assert load_planar_world("discs:n=20:r=0.03..0.08:seed=1") == world  # seeded
+    assert load_continuous_world("discs:n=20:r=0.03..0.08:seed=1") == world  # seeded
 
 
 def test_spec_options():
-    world = load_planar_world("discs:n=5:size=4x2:seed=3:start=0.5,0.5:goal=3,1:goal_radius=0.2")
+    world = load_continuous_world(
+        "discs:n=5:size=4x2:seed=3:start=0.5,0.5:goal=3,1:goal_radius=0.2"
+    )
     assert world.bounds == (0.0, 0.0, 4.0, 2.0)
     assert world.start == (0.5, 0.5) and world.goal == (3.0, 1.0) and world.goal_radius == 0.2
 
@@ -126,16 +128,16 @@ def test_spec_options():
 )
 def test_spec_errors(spec):
     with pytest.raises(InputError):
-        load_planar_world(spec)
+        load_continuous_world(spec)
 
 
 def test_unknown_suffix():
     with pytest.raises(SpecError):
-        load_planar_world("world.yaml")
+        load_continuous_world("world.yaml")
 
 
 def test_random_discs_keep_start_free():
-    world = random_discs(200, (0.02, 0.05), seed=4)
+    world = random_balls(2, 200, (0.02, 0.05), seed=4)
     assert world.is_free(world.start) and world.is_free(world.goal)
 
 
@@ -143,4 +145,4 @@ def test_load_world_delegates():
     from uniplan.loading import load_world
 
     world = load_world("discs:n=4:seed=2")
-    assert isinstance(world, PlanarWorld) and len(world.discs) == 4
+    assert isinstance(world, ContinuousWorld) and len(world.discs) == 4

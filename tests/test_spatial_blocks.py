@@ -1,4 +1,4 @@
-"""The dynamic plan's block table (uniplan.spatial._blocks): sound classes, exact bounds,
+"""The dynamic plan's block table (uniplan.continuous._blocks): sound classes, exact bounds,
 and walks equal to the direct tests bit for bit."""
 
 from __future__ import annotations
@@ -6,10 +6,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from uniplan.planar import DynamicStepPlan, blocks
-from uniplan.spatial import SpatialWorld, VoxelGrid, _blocks
-from uniplan.spatial import run as spatial
-from uniplan.spatial._kernels import free_points
+from uniplan.continuous import ContinuousWorld, DynamicStepPlan, VoxelGrid, _blocks, blocks
+from uniplan.continuous import run as spatial
+from uniplan.continuous._kernels import free_points
 
 
 class ArraySource:
@@ -43,7 +42,7 @@ def random_world(d, seed, n=12, voxels=False):
         occ = rng.random((5,) * d) < 0.2
         occ[(0,) * d] = occ[(4,) * d] = False
         grid = VoxelGrid(occ, origin=(0.2,) * d, size=0.13)
-    return SpatialWorld(
+    return ContinuousWorld(
         tuple(lo) + tuple(hi), balls=tuple(balls), boxes=tuple(boxes), voxels=grid,
         start=start, goal=goal, goal_radius=0.05,
     )  # fmt: skip
@@ -143,8 +142,8 @@ def test_walk_through_the_table_equals_the_direct_tests(d, seed, voxels, budget)
         digits[: 2 * 40 : 2] = 2 * d - 1  # a run of halvings: steps finer than a block
         plan = DynamicStepPlan(ArraySource(digits, 2 * d))
         runs = [
-            spatial.run_spatial(problem, plan, min(budget, steps), record_trajectory=True,
-                                tables=tables, engine="spatial")
+            spatial.run_continuous(problem, plan, min(budget, steps), record_trajectory=True,
+                                tables=tables)
             for tables in (True, False)
         ]  # fmt: skip
         a, b = runs
@@ -172,7 +171,7 @@ def test_trials_through_the_table_equal_the_direct_trials():
 def test_unrecorded_walk_depth_limit_and_obstacles_outside_the_box():
     """The walk without trajectory nor visited set, the depth limit inside the table's
     walk, and a ball wholly outside the box (it marks no block)."""
-    world = SpatialWorld(
+    world = ContinuousWorld(
         (0, 0, 0, 1, 1, 1), balls=((2.0, 2.0, 2.0, 0.1), (0.5, 0.5, 0.5, 0.2)),
         start=(0.1, 0.1, 0.1), goal=(0.9, 0.9, 0.9), goal_radius=1e-9,
     )  # fmt: skip
@@ -181,7 +180,7 @@ def test_unrecorded_walk_depth_limit_and_obstacles_outside_the_box():
     for digits in (rng.integers(0, 6, 200_002, dtype=np.uint8), np.tile([1, 5], 500)):
         plan = DynamicStepPlan(ArraySource(digits, 6))
         a, b = (
-            spatial.run_spatial(problem, plan, 100_000, count_visited=False, tables=t)
+            spatial.run_continuous(problem, plan, 100_000, count_visited=False, tables=t)
             for t in (True, False)
         )
         assert (a.outcome, a.steps_taken, a.final_position) == (

@@ -1,28 +1,9 @@
-"""d-dimensional discretization diagnostics: equal to the planar ones in 2-D, walls in 3-D."""
+"""Discretization diagnostics in d dimensions: walls in 3-D."""
 
 from __future__ import annotations
 
-import numpy as np
-
-from uniplan.planar import random_discs
-from uniplan.planar.diagnostics import sufficient_depth as planar_depth
-from uniplan.planar.diagnostics import x_grid as planar_grid
-from uniplan.spatial import SpatialWorld
-from uniplan.spatial.diagnostics import connectivity_report, sufficient_depth, x_grid
-
-
-def test_two_dimensional_grid_equals_the_planar_grid():
-    planar = random_discs(20, (0.03, 0.08), seed=1)
-    world = SpatialWorld.from_planar(planar)
-    for m in (2, 4, 6):
-        a = planar_grid(planar, planar.start, m)
-        b = x_grid(world, world.start, m)
-        np.testing.assert_array_equal(a.free.T, b.free)
-        assert a.n_components == b.n_components
-        assert a.start_reaches_goal(planar.goal, 0.05) == b.start_reaches_goal(world.goal, 0.05)
-    ours = sufficient_depth(world, [world.start], world.goal, 0.05, m_max=6)
-    theirs = planar_depth(planar, [planar.start], planar.goal, 0.05, m_max=6)
-    assert ours["depth"] == theirs["depth"]
+from uniplan.continuous import ContinuousWorld
+from uniplan.continuous.diagnostics import connectivity_report, sufficient_depth, x_grid
 
 
 def wall_world(gap: bool):
@@ -34,7 +15,7 @@ def wall_world(gap: bool):
             (0.5, 0.4, 0.0, 0.55, 0.6, 0.4),
             (0.5, 0.4, 0.6, 0.55, 0.6, 1.0),
         ]
-    return SpatialWorld((0, 0, 0, 1, 1, 1), boxes=tuple(boxes), start=(0.25, 0.5, 0.5),
+    return ContinuousWorld((0, 0, 0, 1, 1, 1), boxes=tuple(boxes), start=(0.25, 0.5, 0.5),
                         goal=(0.75, 0.5, 0.5), goal_radius=0.05)  # fmt: skip
 
 

@@ -71,10 +71,10 @@ def test_gymnasium_environment_in_three_dimensions():
     import gymnasium as gym
     import numpy as np
 
-    import uniplan.bridges.gym_spatial  # noqa: F401  (registers uniplan/Spatial-v0)
-    from uniplan.spatial import SpatialWorld
+    import uniplan.bridges.gym_env  # noqa: F401  (registers uniplan/Spatial-v0)
+    from uniplan.continuous import ContinuousWorld
 
-    world = SpatialWorld((0, 0, 0, 4, 4, 4), boxes=((2.5, 0, 0, 3.5, 4, 4),), start=(1, 1, 1),
+    world = ContinuousWorld((0, 0, 0, 4, 4, 4), boxes=((2.5, 0, 0, 3.5, 4, 4),), start=(1, 1, 1),
                          goal=(1, 1, 3), goal_radius=0.1)  # fmt: skip
     env = gym.make("uniplan/Spatial-v0", world=world, n_scales=2)
     obs, _ = env.reset()
@@ -92,12 +92,12 @@ def test_spatial_env_renders_the_slice_through_the_robot():
     import numpy as np
     import pytest
 
-    import uniplan.bridges.gym_spatial  # registers uniplan/Spatial-v0
+    import uniplan.bridges.gym_env  # registers uniplan/Spatial-v0
+    from uniplan.continuous import ContinuousWorld
     from uniplan.errors import InputError
-    from uniplan.spatial import SpatialWorld
 
     # a slab x in [2.5, 3.5] and a ball around (1, 3, 1) of radius 0.5; goal at (1, 1, 3)
-    world = SpatialWorld((0, 0, 0, 4, 4, 4), boxes=((2.5, 0, 0, 3.5, 4, 4),),
+    world = ContinuousWorld((0, 0, 0, 4, 4, 4), boxes=((2.5, 0, 0, 3.5, 4, 4),),
                          balls=((1, 3, 1, 0.5),), start=(1, 1, 1), goal=(1, 1, 3),
                          goal_radius=0.5)  # fmt: skip
     env = gym.make("uniplan/Spatial-v0", world=world, n_scales=2, render_mode="ansi").unwrapped
@@ -120,6 +120,6 @@ def test_spatial_env_renders_the_slice_through_the_robot():
     assert (image[50, 72] == [40, 40, 40]).all()  # the slab: dark
     for bad in ((0, 0), (0, 3), (0,), "xy"):
         with pytest.raises(InputError, match="render_axes"):
-            uniplan.bridges.gym_spatial.SpatialEnv(world, render_axes=bad)
+            uniplan.bridges.gym_env.ContinuousEnv(world, render_axes=bad)
     with pytest.raises(InputError, match="render_mode"):
-        uniplan.bridges.gym_spatial.SpatialEnv(world, render_mode="human")
+        uniplan.bridges.gym_env.ContinuousEnv(world, render_mode="human")

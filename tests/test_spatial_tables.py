@@ -1,4 +1,4 @@
-"""Lazily filled lattice tables of the d-dimensional engine (uniplan.spatial._lazy).
+"""Lazily filled lattice tables of the d-dimensional engine (uniplan.continuous._lazy).
 
 The tables change only the speed: every run must equal the direct path (tables=False)
 and, on small cases, the exact rational reference, in every step, position and count.
@@ -11,27 +11,26 @@ import pytest
 
 from naive_spatial import naive_run
 from test_spatial_engine import mixed_world, random_source
-from uniplan.planar import FixedStepPlan, ScaleFreePlan
-from uniplan.spatial import _lazy, _walks
-from uniplan.spatial import run as spatial
-from uniplan.spatial.io import random_balls
+from uniplan.continuous import FixedStepPlan, ScaleFreePlan, _lazy, _walks
+from uniplan.continuous import run as spatial
+from uniplan.continuous.io import random_balls
 
 
 def same_runs(problem, plan, max_steps):
-    run = spatial.run_spatial
-    a = run(problem, plan, max_steps, record_trajectory=True, engine="spatial")
-    b = run(problem, plan, max_steps, record_trajectory=True, tables=False, engine="spatial")
+    run = spatial.run_continuous
+    a = run(problem, plan, max_steps, record_trajectory=True)
+    b = run(problem, plan, max_steps, record_trajectory=True, tables=False)
     assert a.to_json() == b.to_json()
     np.testing.assert_array_equal(a.lattice, b.lattice)
     np.testing.assert_array_equal(a.step_sizes, b.step_sizes)
-    c = run(problem, plan, max_steps, engine="spatial")
+    c = run(problem, plan, max_steps)
     assert (c.visited, c.steps_taken, c.final_position) == (
         a.visited,
         a.steps_taken,
         a.final_position,
     )
     if problem.d == 2:
-        assert run(problem, plan, max_steps, engine="planar").to_json() == a.to_json()
+        assert run(problem, plan, max_steps).to_json() == a.to_json()
     return a
 
 
@@ -61,7 +60,7 @@ def test_few_levels_tabulated_match_the_exact_reference(monkeypatch, d, seed, si
     levels = spatial._Setup(problem, plan, 10, False, True, True).levels
     assert levels.shape[0] == (1 if side == 8 else 3)
     traj, reached, visited = naive_run(problem, "scale-free", source.values, s0, depth, 2000, w=0.5)
-    result = spatial.run_spatial(problem, plan, 2000, record_trajectory=True, engine="spatial")
+    result = spatial.run_continuous(problem, plan, 2000, record_trajectory=True)
     assert (result.reached, result.visited, result.steps_taken) == (reached, visited, len(traj))
     expected = np.array([(0,) * d] + [t[:d] for t in traj], dtype=np.int64)
     np.testing.assert_array_equal(result.lattice, expected)

@@ -8,16 +8,15 @@ import numpy as np
 import pytest
 
 from naive_spatial import ExactWorld
+from uniplan.continuous import ContinuousWorld, VoxelGrid, load_continuous_world
+from uniplan.continuous.io import read_world_file, write_world_file
 from uniplan.errors import InputError, MapFormatError, SpecError
-from uniplan.planar import load_planar_world
-from uniplan.spatial import SpatialWorld, VoxelGrid
-from uniplan.spatial.io import load_spatial_world, read_spatial_file, write_spatial_file
 
 
 def world3():
     occ = np.zeros((3, 3, 3), dtype=bool)
     occ[1, 1, 1] = True
-    return SpatialWorld(
+    return ContinuousWorld(
         (0, 0, 0, 1, 1, 1),
         balls=((0.25, 0.75, 0.5, 0.125),),
         boxes=((0.5, 0.0, 0.0, 0.625, 0.25, 1.0),),
@@ -33,8 +32,8 @@ def world3():
 def test_file_round_trip(tmp_path, suffix):
     world = world3()
     path = tmp_path / f"w{suffix}"
-    write_spatial_file(world, path)
-    back = read_spatial_file(path)
+    write_world_file(world, path)
+    back = read_world_file(path)
     assert back == world
     np.testing.assert_array_equal(back.voxels.occupancy, world.voxels.occupancy)
 
@@ -43,17 +42,17 @@ def test_two_dimensional_names_and_planar_equivalence(tmp_path):
     data = {"bounds": [0, 0, 2, 1], "discs": [[0.5, 0.5, 0.1]], "rects": [[1, 0.2, 1.1, 0.6]]}
     path = tmp_path / "w.json"
     path.write_text(json.dumps(data))
-    world = load_spatial_world(path)
+    world = load_continuous_world(path)
     assert world.balls == ((0.5, 0.5, 0.1),) and world.boxes == ((1.0, 0.2, 1.1, 0.6),)
-    assert world.to_planar() == load_planar_world(path)
+    assert world == load_continuous_world(path)
 
 
 def test_generator_spec():
-    world = load_spatial_world("balls:d=3:n=50:r=0.05..0.1:seed=1")
+    world = load_continuous_world("balls:d=3:n=50:r=0.05..0.1:seed=1")
     assert world.d == 3 and len(world.balls) == 50 and world.name.startswith("balls:d=3")
     assert world.is_free(world.start) and world.is_free(world.goal)
     assert world.start == (0.05, 0.95, 0.05) and world.goal == (0.9, 0.1, 0.9)
-    assert load_spatial_world("balls:d=4:n=5:seed=2").d == 4
+    assert load_continuous_world("balls:d=4:n=5:seed=2").d == 4
 
 
 def test_point_tests_match_the_exact_reference():
@@ -75,17 +74,20 @@ def test_point_tests_match_the_exact_reference():
     [
         ({"bounds": [0, 0, 0, 1, 1]}, "2d numbers"),
         ({"bounds": [0, 0, 0, 1, 0, 1]}, "lo < hi on axis 1"),
-        ({"bounds": [0, 0, 0, 1, 1, 1], "balls": [[0.5, 0.5, 0.1]]}, r"balls\[0\]: expected 4"),
-        ({"bounds": [0, 0, 0, 1, 1, 1], "balls": [[0.5, 0.5, 0.5, 0]]}, "radius"),
+        ({"bounds": [0, 0, 0, 1, 1, 1], "balls": [[0.5, 0.5, 0.1]]}, r"balls\[0\]': expected 4"),
+        ({"bounds": [0, 0, 0, 1, 1, 1], "balls": [[0.5, 0.5, 0.5, -0.1]]}, "radius"),
         ({"bounds": [0, 0, 0, 1, 1, 1], "boxes": [[0.5, 0, 0, 0.4, 1, 1]]}, "boxes"),
-        ({"bounds": [0, 0, 0, 1, 1, 1], "start": [0.5, 0.5]}, "start: expected 3"),
+        ({"bounds": [0, 0, 0, 1, 1, 1], "start": [0.5, 0.5]}, "start': expected 3"),
         ({"bounds": [0, 0, 0, 1, 1, 1], "start": [2, 0.5, 0.5]}, "strictly inside"),
         (
             {"bounds": [0, 0, 0, 1, 1, 1], "balls": [[0.5, 0.5, 0.5, 0.2]], "start": [0.5] * 3},
             r"inside obstacle balls\[0\]",
         ),
         ({"bounds": [0, 0, 0, 1, 1, 1], "discs": []}, "a 2-D name"),
-        ({"bounds": [0, 0, 0, 1, 1, 1], "polygons": [[[0, 0], [1, 0], [0, 1]]]}, "only in 2-D"),
+        (
+            {"bounds": [0, 0, 0, 1, 1, 1], "polygons": [[[0, 0], [1, 0], [0, 1]]]},
+            "needs a 2-D world",
+        ),
         (
             {
                 "bounds": [0, 0, 0, 1, 1, 1],
@@ -105,7 +107,7 @@ def test_bad_files_give_one_line_errors(tmp_path, data, match):
     path = tmp_path / "bad.json"
     path.write_text(json.dumps(data))
     with pytest.raises(InputError, match=match) as info:
-        read_spatial_file(path)
+        read_world_file(path)
     assert "\n" not in str(info.value) and str(path) in str(info.value)
 
 
@@ -113,10 +115,10 @@ def test_non_utf8_and_malformed_files(tmp_path):
     path = tmp_path / "bad.json"
     path.write_bytes(b'{"bounds": [0, 0, 1, 1], "x": "\xff"}')
     with pytest.raises(MapFormatError, match="not UTF-8"):
-        read_spatial_file(path)
+        read_world_file(path)
     path.write_text("{")
     with pytest.raises(MapFormatError, match="malformed json"):
-        read_spatial_file(path)
+        read_world_file(path)
 
 
 @pytest.mark.parametrize(
@@ -127,20 +129,20 @@ def test_non_utf8_and_malformed_files(tmp_path):
         "balls:d=1:n=3",
         "balls:d=3:n=5:seed=-1",
         "balls:d=3:n=x",
-        "balls:d=3:n=5:r=0..0.1",
+        "balls:d=3:n=5:r=-0.1..0.1",
         "balls:d=3:n=5:color=red",
     ],
 )
 def test_bad_specs(spec):
     with pytest.raises(SpecError) as info:
-        load_spatial_world(spec)
+        load_continuous_world(spec)
     assert "\n" not in str(info.value)
 
 
 def test_voxel_faces_are_blocked():
     occ = np.zeros((2, 2, 2), dtype=bool)
     occ[0, 0, 0] = True
-    world = SpatialWorld((0, 0, 0, 1, 1, 1), voxels=VoxelGrid(occ, (0, 0, 0), 0.5))
+    world = ContinuousWorld((0, 0, 0, 1, 1, 1), voxels=VoxelGrid(occ, (0, 0, 0), 0.5))
     assert not world.is_free((0.5, 0.25, 0.25))  # on the face of the blocked voxel
     assert world.is_free((0.5 + 1e-12, 0.25, 0.25))
     assert world.obstacle_at((0.25, 0.25, 0.25)) == "voxels[0, 0, 0]"

@@ -55,15 +55,15 @@ def test_unknown_kind_names_the_kind():
 
 
 def test_planar_specs_and_files_are_delegated(tmp_path):
-    import uniplan.planar as planar
+    import uniplan.continuous as planar
 
-    if not hasattr(planar, "load_planar_world"):
-        pytest.skip("uniplan.planar.load_planar_world not available")
+    if not hasattr(planar, "load_continuous_world"):
+        pytest.skip("uniplan.continuous.load_continuous_world not available")
     world = load_world("discs:n=3:seed=1")
-    assert type(world).__name__ == "PlanarWorld"
+    assert type(world).__name__ == "ContinuousWorld"
     path = tmp_path / "w.json"
     world.to_file(path)
-    assert type(load_world(str(path))).__name__ == "PlanarWorld"
+    assert type(load_world(str(path))).__name__ == "ContinuousWorld"
 
 
 def test_files_by_suffix(tmp_path, movingai_dir):

@@ -233,9 +233,7 @@ class ContinuousEnv(gym.Env):
 
         self.world = _load(world)
         if not isinstance(self.world, ContinuousWorld):
-            raise InputError(
-                f"world: expected a continuous world, got {type(self.world).__name__}"
-            )
+            raise InputError(f"world: expected a continuous world, got {type(self.world).__name__}")
         start = start if start is not None else self.world.start
         goal = self.world.require_free(
             goal if goal is not None else self.world.default_goal(), "goal"

@@ -33,7 +33,14 @@ import math
 import numpy as np
 from numba import njit
 
-from uniplan.continuous._kernels import _box_meets, _in_goal, _point_free, _voxels_meet
+from uniplan.continuous._kernels import (
+    _box_meets,
+    _flat_index,
+    _in_goal,
+    _next_index,
+    _point_free,
+    _voxels_meet,
+)
 
 BLOCKED, FREE, MIXED = 0, 1, 2
 _HIGH = np.int64(1) << 60
@@ -154,23 +161,14 @@ def _mark(geo, fp, fs, geom, tab, kind, q, a, b, margin, work):
             return
         cur[k] = first[k]
     while True:
-        block = 0
-        for k in range(d):
-            block += (cur[k] - geom[1, k]) * geom[2, k]
+        block = _flat_index(cur, geom[2]) - _flat_index(geom[1], geom[2])
         old = _get(tab, block)
         if old != BLOCKED:
             _block_box(fp, fs, geom, cur, margin, lo, hi)
             v = _item_class(geo, fp, fs, kind, q, lo, hi, margin, isc)
             if v == BLOCKED or (v == MIXED and old == FREE):
                 _set(tab, block, v)
-        k = d - 1
-        while k >= 0:
-            cur[k] += 1
-            if cur[k] <= last[k]:
-                break
-            cur[k] = first[k]
-            k -= 1
-        if k < 0:
+        if not _next_index(cur, first, last):
             return
 
 

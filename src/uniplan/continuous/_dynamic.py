@@ -14,7 +14,7 @@ import numpy as np
 from numba import njit
 
 from uniplan.continuous._blocks import _resolve
-from uniplan.continuous._kernels import _insert, _point_free, _segment_free, grow
+from uniplan.continuous._kernels import _insert, _record, _try_move, grow
 from uniplan.continuous._walks import (
     BUDGET,
     DEPTH,
@@ -44,29 +44,15 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
             outcome = DEPTH
             break
         step = np.int64(1) << (depth_max - dep)
-        a = digits[t]
-        ax = a >> 1
-        np_ax = pos[ax] + _sign(a) * step
-        x[ax] = fp[0, ax] + np_ax * fs[0]
-        if mode == 0:
-            ok = _point_free(geo, x, isc)
-        else:
-            ok = _segment_free(geo, xc, x, lo, hi, isc)
+        ok = _try_move(geo, fp, fs, mode, pos, digits[t], step, x, xc, lo, hi, isc)
         n += 1
         if ok:
-            pos[ax] = np_ax
-            xc[ax] = x[ax]
             if count_visited:
                 count = _insert(keys, count, pos)
             if _in_goal(fp, fs, x):
                 outcome = REACHED
-        else:
-            x[ax] = xc[ax]
         if record:
-            s = t // per
-            for k in range(d):
-                traj[s, k] = pos[k]
-            traj[s, d] = dep
+            _record(traj, t // per, pos, dep)
         if per == 2:
             dep = dep + 1 if digits[t + 1] == halve else max(dep - 1, 0)
         else:
@@ -78,9 +64,9 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
+def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record):
     """The endpoint-model walk through the block table (:mod:`uniplan.continuous._blocks`);
-    same arguments and results as :func:`_dynamic_steps` without the visited set.
+    the results of :func:`_dynamic_steps` without the visited set, written to ``state``.
 
     Inlined with a constant ``record``, so that the walk without a trajectory has no
     trace of it. Array indices are uint64 (known >= 0): numba then skips its
@@ -90,6 +76,7 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
     tab, tbl, lb, geom = bt
     d = pos.shape[0]
     depth_max, max_steps = ip[0], ip[1]
+    n, dep = state[2], state[3]
     sh, j = geom[0, 0], geom[0, 1]
     halve = 2 * d - 1
     width = 4 * d
@@ -132,9 +119,7 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
         pos[ax] += st & m
         c += dc & m
         if record:
-            for k in range(d):
-                traj[it, k] = pos[k]
-            traj[it, d] = dep
+            _record(traj, it, pos, dep)
         dep = max(dep + 2 * np.int64(digits[np.uint64(2 * it + 1)] == halve) - 1, 0)
         it += 1
         if outcome == REACHED:
@@ -142,25 +127,18 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
     n += it
     if outcome == RUNNING and n >= max_steps:
         outcome = BUDGET
-    return 2 * it, n, dep, outcome
+    state[2], state[3], state[5] = n, dep, outcome
+    state[7] += 2 * it
 
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
-    t, n, dep, outcome = _block_steps(
-        geo, fp, fs, ip, digits, pos, state[2], state[3], traj, work, bt, False
-    )
-    state[2], state[3], state[5] = n, dep, outcome
-    state[7] += t
+    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, False)
 
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _block_walk_recorded(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
-    t, n, dep, outcome = _block_steps(
-        geo, fp, fs, ip, digits, pos, state[2], state[3], traj, work, bt, True
-    )
-    state[2], state[3], state[5] = n, dep, outcome
-    state[7] += t
+    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, True)
 
 
 @njit(cache=True, nogil=True)

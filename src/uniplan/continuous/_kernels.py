@@ -16,6 +16,15 @@ _EMPTY = np.iinfo(np.int64).min
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _flat_index(cur, strides):
+    """The flat (C order) index of the multi-index ``cur``."""
+    c = 0
+    for k in range(cur.shape[0]):
+        c += cur[k] * strides[k]
+    return c
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _cell_index(grid, dims, x):
     c = 0
     for k in range(x.shape[0]):
@@ -103,6 +112,37 @@ def _polygon_meets(polys, pv, q, lo, hi):
     return meets
 
 
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _next_index(cur, first, last):
+    """Step the index ``cur`` through the box [first, last] (last axis fastest); False
+    once it has passed the last index (``cur`` is then back at ``first``)."""
+    k = cur.shape[0] - 1
+    while k >= 0:
+        cur[k] += 1
+        if cur[k] <= last[k]:
+            break
+        cur[k] = first[k]
+        k -= 1
+    return k >= 0
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _unflatten(r, stride, base, p):
+    """p_k = base[0, k] + (i_k + base[1, k]) * base[2, k] for the multi-index i of flat
+    index r (a point of a coset table: position, first index, step per axis)."""
+    for k in range(p.shape[0]):
+        p[k] = base[0, k] + ((r // stride[k]) + base[1, k]) * base[2, k]
+        r = r % stride[k]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _record(traj, s, p, e):
+    """Row s of a trajectory: the lattice position p and the step exponent e."""
+    for k in range(p.shape[0]):
+        traj[s, k] = p[k]
+    traj[s, p.shape[0]] = e
+
+
 @njit(cache=True, nogil=True, _nrt=False)
 def _voxel_range(vgeo, vdims, k, a, b):
     """First and last voxel index on axis k whose closed interval meets [a, b]."""
@@ -127,20 +167,10 @@ def _voxels_meet(vox, vgeo, vdims, lo, hi, first, last, cur):
         cur[k] = first[k]
     hit = False
     while not empty:
-        flat = 0
-        for k in range(d):
-            flat += cur[k] * vdims[1, k]
-        if vox[flat]:
+        if vox[_flat_index(cur, vdims[1])]:
             hit = True
             break
-        k = d - 1
-        while k >= 0:
-            cur[k] += 1
-            if cur[k] <= last[k]:
-                break
-            cur[k] = first[k]
-            k -= 1
-        empty = k < 0
+        empty = not _next_index(cur, first, last)
     return hit
 
 
@@ -215,9 +245,7 @@ def _cells_meet(geo, lo, hi, first, last, cur):
     hit = False
     done = False
     while not done:
-        c = 0
-        for k in range(d):
-            c += cur[k] * dims[1, k]
+        c = _flat_index(cur, dims[1])
         if cf[c]:
             hit = True
         else:
@@ -232,16 +260,7 @@ def _cells_meet(geo, lo, hi, first, last, cur):
                 if meets:
                     hit = True
                     break
-        if hit:
-            break
-        k = d - 1
-        while k >= 0:
-            cur[k] += 1
-            if cur[k] <= last[k]:
-                break
-            cur[k] = first[k]
-            k -= 1
-        done = k < 0
+        done = hit or not _next_index(cur, first, last)
     return hit
 
 
@@ -293,6 +312,26 @@ def segment_free(geo, x0, x1):
 def _sign(a):
     """+1 or -1: digit 0 -> -x, 1 -> +x, 2k -> +e_k, 2k + 1 -> -e_k (branch free)."""
     return np.int64(1) - 2 * ((np.int64(a) & 1) ^ np.int64(a < 2))
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _try_move(geo, fp, fs, mode, pos, a, step, x, xc, lo, hi, isc):
+    """Move ``pos`` by ``step`` lattice units in the direction of digit a if f allows it
+    (collision ``mode`` 0 endpoint, 1 segment); x and xc, the candidate and the current
+    float points, stay in step with pos. True if the robot moved."""
+    ax = a >> 1
+    np_ax = pos[ax] + _sign(a) * step
+    x[ax] = fp[0, ax] + np_ax * fs[0]
+    if mode == 0:
+        ok = _point_free(geo, x, isc)
+    else:
+        ok = _segment_free(geo, xc, x, lo, hi, isc)
+    if ok:
+        pos[ax] = np_ax
+        xc[ax] = x[ax]
+    else:
+        x[ax] = xc[ax]
+    return ok
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")

@@ -25,7 +25,7 @@ import math
 import numpy as np
 from numba import njit
 
-from uniplan.continuous._kernels import _in_goal, _insert, _point_free
+from uniplan.continuous._kernels import _in_goal, _insert, _point_free, _record
 
 KNOWN, FREE, GOAL, SEEN = 1, 2, 4, 8
 
@@ -113,9 +113,7 @@ def lazy_steps(geo, fp, fs, ip, digits, t0, t1, idx, delta, step, e, keys, count
             reached = (v & GOAL) != 0
         if record:
             cell_point(lt, e, idx - off, step, p)
-            for k in range(d):
-                traj[t, k] = p[k]
-            traj[t, d] = e
+            _record(traj, t, p, e)
         t += 1
         if reached:
             break

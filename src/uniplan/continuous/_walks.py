@@ -20,12 +20,16 @@ import numpy as np
 from numba import njit
 
 from uniplan.continuous._kernels import (
+    _flat_index,
     _in_goal,
     _insert,
     _point_free,
     _point_of,
+    _record,
     _segment_free,
     _sign,
+    _try_move,
+    _unflatten,
     grow,
 )
 from uniplan.continuous._lazy import attach, cell_point, lazy_steps
@@ -53,7 +57,6 @@ def _scratch(d):
 def _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
     """Stages t0..t1-1 with direct collision tests; stops early when ``keys`` must grow."""
     x, xc, lo, hi, isc, _ = work
-    d = pos.shape[0]
     mode, record, count_visited = ip[2], ip[3], ip[4]
     limit = keys.shape[0] // 2 - 1
     _point_of(fp, fs, pos, xc)
@@ -61,26 +64,12 @@ def _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, tr
     reached = False
     t = t0
     while t < t1 and count < limit:
-        a = digits[t]
-        ax = a >> 1
-        np_ax = pos[ax] + _sign(a) * step
-        x[ax] = fp[0, ax] + np_ax * fs[0]
-        if mode == 0:
-            ok = _point_free(geo, x, isc)
-        else:
-            ok = _segment_free(geo, xc, x, lo, hi, isc)
-        if ok:
-            pos[ax] = np_ax
-            xc[ax] = x[ax]
+        if _try_move(geo, fp, fs, mode, pos, digits[t], step, x, xc, lo, hi, isc):
             if count_visited:
                 count = _insert(keys, count, pos)
             reached = _in_goal(fp, fs, x)
-        else:
-            x[ax] = xc[ax]
         if record:
-            for k in range(d):
-                traj[t, k] = pos[k]
-            traj[t, d] = e
+            _record(traj, t, pos, e)
         t += 1
         if reached:
             break
@@ -176,15 +165,10 @@ def _fill_table(geo, fp, fs, mode, pos, step, first, size, stride, tab, work):
 
 
 @njit(cache=True, nogil=True)
-def _visit_table(tab_seen, pos, step, first, size, stride, keys, count):
-    d = pos.shape[0]
-    p = np.empty(d, dtype=np.int64)
+def _visit_table(tab_seen, stride, base, p, keys, count):
     for c in range(tab_seen.shape[0]):
         if tab_seen[c]:
-            r = c
-            for k in range(d):
-                p[k] = pos[k] + ((r // stride[k]) + first[k]) * step
-                r = r % stride[k]
+            _unflatten(c, stride, base, p)
             if 2 * (count + 1) > keys.shape[0]:
                 keys = grow(keys)
             count = _insert(keys, count, p)
@@ -193,11 +177,11 @@ def _visit_table(tab_seen, pos, step, first, size, stride, keys, count):
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _table_steps(
-    tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, traj_base, traj, e
+    tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e, p
 ):
     reached = False
     t = t0
-    while t < t1:
+    while t < t1 and not reached:
         a = digits[t]
         nxt = idx + delta[a]
         if mode == 0:
@@ -212,16 +196,9 @@ def _table_steps(
                 seen[idx] = 1
             reached = (tab[idx] & _GOAL) != 0
         if record:
-            r = idx
-            for k in range(stride.shape[0]):
-                traj[t, k] = (
-                    traj_base[0, k] + ((r // stride[k]) + traj_base[1, k]) * traj_base[2, k]
-                )
-                r = r % stride[k]
-            traj[t, stride.shape[0]] = e
+            _unflatten(idx, stride, base, p)
+            _record(traj, t, p, e)
         t += 1
-        if reached:
-            break
     return t, idx, reached
 
 
@@ -237,21 +214,17 @@ def _table_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj
     delta = np.empty(2 * d, dtype=np.int64)
     for a in range(2 * d):
         delta[a] = _sign(a) * stride[a >> 1]
-    idx = 0
-    for k in range(d):
-        idx += -first[k] * stride[k]
+    idx = -_flat_index(first, stride)
     base = np.empty((3, d), dtype=np.int64)
     base[0, :] = pos
     base[1, :] = first
     base[2, :] = step
+    p = work[5]
     t, idx, reached = _table_steps(
-        tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e
+        tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e, p
     )
-    keys, count = _visit_table(seen, pos, step, first, size, stride, keys, count)
-    r = idx
-    for k in range(d):
-        pos[k] = pos[k] + ((r // stride[k]) + first[k]) * step
-        r = r % stride[k]
+    keys, count = _visit_table(seen, stride, base, p, keys, count)
+    _unflatten(idx, stride, base, pos)
     return t, reached, keys, count
 
 

@@ -21,9 +21,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from uniplan.checks import check_int
-from uniplan.errors import InputError
 from uniplan.continuous.geometry import compile_world, free_mask
 from uniplan.continuous.world import ContinuousWorld
+from uniplan.errors import InputError
 
 __all__ = [
     "GridDiscretization",

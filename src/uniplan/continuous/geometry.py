@@ -147,9 +147,9 @@ def _polygon_arrays(world: ContinuousWorld) -> dict:
     ends = np.cumsum([0] + [len(p) for p in world.polygons])
     return {
         "polys": np.stack([ends[:-1], ends[1:]], axis=1).astype(np.int64).reshape(-1, 2),
-        "pverts": np.asarray(
-            [v for p in world.polygons for v in p], dtype=np.float64
-        ).reshape(-1, 2),
+        "pverts": np.asarray([v for p in world.polygons for v in p], dtype=np.float64).reshape(
+            -1, 2
+        ),
     }
 
 

@@ -78,7 +78,9 @@ def _numbers(value, where: str, key: str, width: int | None = None) -> list:
                 "for the lattice (|x| <= 2^500)"
             )
         if not math.isfinite(v):
-            raise MapFormatError(f"{where}, key {key!r}: expected finite numbers, got {_cut(value)}")
+            raise MapFormatError(
+                f"{where}, key {key!r}: expected finite numbers, got {_cut(value)}"
+            )
     return value
 
 
@@ -213,18 +215,9 @@ def write_world_file(world: ContinuousWorld, path) -> None:
     path.write_text(text, encoding="utf-8")
 
 
-def random_balls(
-    d: int,
-    n: int,
-    r_range=(0.05, 0.1),
-    seed: int = 0,
-    bounds=None,
-    start=None,
-    goal=None,
-    goal_radius=None,
-    clearance=None,
-    name=None,
-) -> ContinuousWorld:
+def random_balls(d: int, n: int, r_range=(0.05, 0.1), seed: int = 0, bounds=None,
+                 start=None, goal=None, goal_radius=None, clearance=None,
+                 name=None) -> ContinuousWorld:  # fmt: skip
     """n random balls in the box ``bounds`` (the unit cube by default), start and goal free.
 
     Centres are uniform in the box and radii uniform in r_range (numpy PCG64 with the

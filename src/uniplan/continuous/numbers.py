@@ -16,7 +16,14 @@ import math
 
 from uniplan.errors import InputError
 
-__all__ = ["MAX_COORDINATE", "MIN_LENGTH", "check_coordinate", "check_length", "check_radius"]
+__all__ = [
+    "MAX_COORDINATE",
+    "MIN_LENGTH",
+    "check_coordinate",
+    "check_length",
+    "check_radius",
+    "check_vector",
+]
 
 MAX_COORDINATE = 2.0**500  # about 3.3e150
 MIN_LENGTH = 2.0**-500  # about 3.1e-151
@@ -49,6 +56,17 @@ def check_coordinate(value, what: str) -> float:
     if abs(out) > MAX_COORDINATE:
         raise InputError(f"{what}: {out!r} is too large for the lattice (|x| <= 2^500)")
     return out
+
+
+def check_vector(value, d: int, what: str) -> tuple[float, ...]:
+    """d coordinates (each as :func:`check_coordinate`), else InputError naming ``what``."""
+    try:
+        items = tuple(value)
+    except TypeError:
+        raise InputError(f"{what}: expected {d} coordinates, got {value!r}") from None
+    if len(items) != d:
+        raise InputError(f"{what}: expected {d} coordinates, got {len(items)}")
+    return tuple(check_coordinate(v, what) for v in items)
 
 
 def check_length(value, what: str, *, zero: bool = False) -> float:

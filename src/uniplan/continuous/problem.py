@@ -11,9 +11,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from uniplan._repr import FigureRepr
-from uniplan.errors import InputError
 from uniplan.continuous.numbers import check_radius
 from uniplan.continuous.world import ContinuousWorld
+from uniplan.errors import InputError
 
 __all__ = ["COLLISION_MODES", "ContinuousProblem"]
 
@@ -46,9 +46,7 @@ class ContinuousProblem(FigureRepr):
 
     def __post_init__(self) -> None:
         if not isinstance(self.world, ContinuousWorld):
-            raise InputError(
-                f"world: expected a ContinuousWorld, got {type(self.world).__name__}"
-            )
+            raise InputError(f"world: expected a ContinuousWorld, got {type(self.world).__name__}")
         world = self.world
         start = world.require_free(
             world.default_start() if self.start is None else self.start, "start"

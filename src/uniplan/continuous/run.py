@@ -108,11 +108,15 @@ def _walk_dynamic(setup, ip, digits, state, pos, keys, traj, lt):
         walk = _dynamic.walk_dynamic_blocks_recorded if ip[3] else _dynamic.walk_dynamic_blocks
         walk(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, traj, lt)
         return keys
-    return _dynamic.walk_dynamic(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 2)
+    return _dynamic.walk_dynamic(
+        setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 2
+    )
 
 
 def _walk_bump(setup, ip, digits, state, pos, keys, traj, lt):
-    return _dynamic.walk_dynamic(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 1)
+    return _dynamic.walk_dynamic(
+        setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 1
+    )
 
 
 #: plan.walk -> the chunk walker (every plan kind of :data:`runner.PLAN_KINDS` names one).

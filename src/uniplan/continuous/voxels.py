@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from uniplan.continuous.numbers import check_coordinate, check_length, check_vector
 from uniplan.errors import InputError
-from uniplan.continuous.numbers import check_coordinate, check_length
 
 __all__ = ["MAX_VOXELS", "VoxelGrid"]
 
@@ -49,11 +49,11 @@ class VoxelGrid:
         occ = np.ascontiguousarray(occ.astype(bool))
         occ.setflags(write=False)
         d = occ.ndim
-        origin = _vector(self.origin, d, "voxels.origin")
+        origin = check_vector(self.origin, d, "voxels.origin")
         size = self.size
         if isinstance(size, int | float | np.floating | np.integer):
             size = (size,) * d
-        size = _vector(size, d, "voxels.size")
+        size = check_vector(size, d, "voxels.size")
         size = tuple(check_length(s, "voxels.size") for s in size)
         for k in range(d):
             check_coordinate(origin[k] + occ.shape[k] * size[k], "voxels (upper corner)")
@@ -139,13 +139,3 @@ class VoxelGrid:
             "shape": list(self.occupancy.shape),
             "blocked": [[int(v) for v in ix] for ix in np.argwhere(self.occupancy)],
         }
-
-
-def _vector(value, d: int, what: str) -> tuple[float, ...]:
-    try:
-        items = tuple(value)
-    except TypeError:
-        raise InputError(f"{what}: expected {d} numbers, got {value!r}") from None
-    if len(items) != d:
-        raise InputError(f"{what}: expected {d} numbers, got {len(items)}")
-    return tuple(check_coordinate(v, what) for v in items)

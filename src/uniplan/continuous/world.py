@@ -15,23 +15,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from uniplan._repr import FigureRepr
-from uniplan.errors import InputError
-from uniplan.continuous.numbers import check_coordinate, check_length, check_radius
+from uniplan.continuous.numbers import check_coordinate, check_length, check_radius, check_vector
 from uniplan.continuous.voxels import VoxelGrid
+from uniplan.errors import InputError
 
 __all__ = ["ContinuousWorld", "VoxelGrid"]
 
 MAX_DIMENSION = 32
-
-
-def _vector(value, d: int, what: str) -> tuple[float, ...]:
-    try:
-        items = tuple(value)
-    except TypeError:
-        raise InputError(f"{what}: expected {d} coordinates, got {value!r}") from None
-    if len(items) != d:
-        raise InputError(f"{what}: expected {d} coordinates, got {len(items)}")
-    return tuple(check_coordinate(v, what) for v in items)
 
 
 def _rows(items, width: int, what: str) -> tuple[tuple[float, ...], ...]:
@@ -39,7 +29,7 @@ def _rows(items, width: int, what: str) -> tuple[tuple[float, ...], ...]:
         items = tuple(items)
     except TypeError:
         raise InputError(f"{what}: expected a list of obstacles, got {items!r}") from None
-    return tuple(_vector(item, width, f"{what}[{k}]") for k, item in enumerate(items))
+    return tuple(check_vector(item, width, f"{what}[{k}]") for k, item in enumerate(items))
 
 
 def _check_bounds(bounds) -> tuple[int, tuple[float, ...]]:
@@ -54,7 +44,7 @@ def _check_bounds(bounds) -> tuple[int, tuple[float, ...]]:
     d = len(values) // 2
     if d > MAX_DIMENSION:
         raise InputError(f"bounds: dimension {d} exceeds the limit {MAX_DIMENSION}")
-    values = _vector(values, 2 * d, "bounds")
+    values = check_vector(values, 2 * d, "bounds")
     for k in range(d):
         lo, hi = values[k], values[d + k]
         if not lo < hi:
@@ -262,7 +252,7 @@ class ContinuousWorld(FigureRepr):
 
     def require_free(self, point, what: str) -> tuple[float, ...]:
         """Return the point as a tuple if free, else raise InputError naming why."""
-        point = _vector(point, self.d, what)
+        point = check_vector(point, self.d, what)
         if not self.inside_box(point):
             raise InputError(
                 f"{self.name}: {what} {list(point)}: expected a point strictly inside the box "

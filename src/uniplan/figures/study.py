@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["grid_run_png", "ompl_png", "continuous_run_png", "png_bytes", "steps_ecdf_png"]
+__all__ = ["continuous_run_png", "grid_run_png", "ompl_png", "png_bytes", "steps_ecdf_png"]
 
 
 def png_bytes(fig, dpi: int = 110) -> bytes:
