@@ -36,6 +36,9 @@ from uniplan.continuous._lazy import attach, cell_point, lazy_steps
 
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
 TABLE_MAX_POINTS = 1 << 22
+#: Up to this many points a long segment's table is filled up front even where a lazy
+#: table exists (it stays in the CPU caches; larger ones are filled lazily, on use).
+TABLE_CACHED_POINTS = 1 << 17
 TABLE_MAX_DIMENSION = 14  # uint16 cells: free, goal and one edge bit per axis
 _FREE, _GOAL = 1, 2
 
@@ -243,9 +246,10 @@ def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys,
     """Advance a one-digit-per-step plan (scale-free or fixed) over a digit chunk.
 
     Stage n (1-based) uses the step 2^(M - e) lattice units, e = seg_exp[k] for the last
-    segment k with seg_first[k] <= n, and the direction of its digit. Endpoint model:
-    levels e that have a lazy table (:mod:`uniplan.continuous._lazy`) walk through it; the
-    segment model tabulates long segments up front. Returns ``keys``.
+    segment k with seg_first[k] <= n, and the direction of its digit. A long segment
+    whose coset table is small is tabulated up front; otherwise, in the endpoint model,
+    levels e that have a lazy table (:mod:`uniplan.continuous._lazy`) walk through it.
+    Every path gives the direct tests' results. Returns ``keys``.
     """
     d = pos.shape[0]
     work = _scratch(d)
@@ -266,13 +270,15 @@ def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys,
         span = min(min(last, max_steps) - n, digits.shape[0] - t)
         step = np.int64(1) << (depth_max - e)
         pts = _table_points(geo, fs, d, step)
-        if use_tables and ip[2] == 0 and e < lt[1].shape[0]:
-            t1, hit, keys, count = _lazy_span(
-                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, lt
-            )
-        elif use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span:
+        lazy = use_tables and ip[2] == 0 and e < lt[1].shape[0]
+        front = use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span
+        if front and (pts <= TABLE_CACHED_POINTS or not lazy):
             t1, hit, keys, count = _table_span(
                 geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work
+            )
+        elif lazy:
+            t1, hit, keys, count = _lazy_span(
+                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, lt
             )
         else:
             t1, hit, keys, count = _direct_span(
