@@ -104,7 +104,7 @@ def test_trials_table_and_figure(tmp_path):
     ("args", "message"),
     [
         (["run", "--world", WORLD, "--max-steps", "0"], "max_steps"),
-        (["run", "--world", WORLD, "--plan", "dynamic"], "applies to continuous worlds, and"),
+        (["run", "--world", WORLD, "--plan", "dynamic"], "needs a continuous world; "),
         (["run", "--world", WORLD, "--plan", "nosuch"], "plan: expected one of rich"),
         (["trials", "--world", WORLD, "--coalesce", "sweep"], "--coalesce"),
         (["trials", "--world", WORLD, "--coalesce", "none"], "--coalesce"),

@@ -225,7 +225,7 @@ def test_fixed_step_lattice_missing_goal_warns():
     [
         (["--plan", "dynamic", "--w", "2"], "w: does not apply to a dynamic plan"),
         (["--plan", "fixed", "--w", "0.5"], "w: does not apply to a fixed plan"),
-        (["--plan", "rich"], "plan 'rich': applies to discrete worlds"),
+        (["--plan", "rich"], "plan 'rich': needs a discrete world"),
         (["--plan", "scale-free:w=2", "--w", "3"], "w: given twice"),
         (["--max-steps", str(10**20)], "2^63"),
     ],

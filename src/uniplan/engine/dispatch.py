@@ -50,7 +50,7 @@ def check_plan(problem: Any, plan: Any, runner: ModuleType | None = None) -> Non
             return  # any object with actions(start, count, n_actions) is a discrete plan
         raise InputError(f"plan: expected a uniplan plan (make_plan), got {type(plan).__name__}")
     raise InputError(
-        f"plan {kind!r}: applies to {getattr(plan, 'family', 'other')} worlds, and "
+        f"plan {kind!r}: needs a {getattr(plan, 'family', 'other')} world; "
         f"{world_label(problem)} is {problem.family} (its plans: {', '.join(runner.PLAN_KINDS)})"
     )
 
