@@ -35,6 +35,8 @@ __all__ = [
 ]
 
 MAX_GRID_POINTS = 1 << 24
+#: Most coordinates (points x d) of one grid: its points array stays below 256 MiB.
+MAX_GRID_COORDINATES = 1 << 25
 _REPORT_POINTS = {2: 1 << 20}  # about 1024 points per side in the plane
 _REPORT_POINTS_ANY = 1 << 21
 
@@ -93,8 +95,12 @@ def x_grid(world: ContinuousWorld, start, m: int, s0: float | None = None) -> Gr
     first = [math.floor((lo - x) / spacing) for lo, x in zip(world.lo, start, strict=True)]
     last = [math.ceil((hi - x) / spacing) for hi, x in zip(world.hi, start, strict=True)]
     shape = tuple(b - a + 1 for a, b in zip(first, last, strict=True))
-    if math.prod(shape) > MAX_GRID_POINTS:
-        raise InputError(f"m = {m}: grid of {math.prod(shape):,} points exceeds 2^24")
+    size = math.prod(shape)
+    if size > MAX_GRID_POINTS or size * world.d > MAX_GRID_COORDINATES:
+        raise InputError(
+            f"m = {m}: a grid of {size:,} points in {world.d}-D is too large to build "
+            "(at most 2^24 points and 2^25 coordinates)"
+        )
     axes = [x + (np.arange(n) + a) * spacing for x, n, a in zip(start, shape, first, strict=True)]
     pts = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, world.d)
     free = free_mask(compile_world(world), pts).reshape(shape)
@@ -147,14 +153,17 @@ def connectivity_report(problem, m: int | None = None) -> dict:
 
     ``m`` defaults to the finest depth whose grid has at most about 2^21 points (2^20,
     about 1024 per side, in the plane). Returns ``{"m", "spacing", "reachable",
-    "components"}``.
+    "components"}`` (None where even the coarsest grid is too large to build).
     """
     world = problem.world
     if m is None:
         per_axis = _REPORT_POINTS.get(world.d, _REPORT_POINTS_ANY) ** (1 / world.d)
         side = max(world.extents) / (world.width / 2)
         m = max(0, math.floor(math.log2(per_axis / side)))
-    g = x_grid(world, problem.start, m)
+    try:
+        g = x_grid(world, problem.start, m)
+    except InputError:  # even the coarsest grid is too large (high d): not checked
+        return {"m": m, "spacing": None, "reachable": None, "components": None}
     return {
         "m": m,
         "spacing": g.spacing,
@@ -168,7 +177,7 @@ def diagnose(problem, plan=None) -> dict:
     fill's reachability warning and, for the fixed step plan, its lattice's."""
     report = connectivity_report(problem)
     warnings = []
-    if not report["reachable"]:
+    if report["reachable"] is False:
         warnings.append(
             "the goal ball looks unreachable from the start (flood fill of the grid with "
             f"spacing {report['spacing']:.3g}); the run may never end"

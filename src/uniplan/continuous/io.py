@@ -108,7 +108,10 @@ def _voxels(spec, where: str) -> VoxelGrid:
     origin = _numbers(spec["origin"], where, "voxels.origin")
     try:
         if "occupancy" in spec:
-            occ = np.asarray(spec["occupancy"])
+            try:
+                occ = np.asarray(spec["occupancy"])
+            except ValueError:  # a ragged nested list
+                occ = np.asarray(None, dtype=object)
             if occ.dtype == object or not np.isin(occ, (0, 1)).all():
                 raise MapFormatError(
                     f"{where}, key 'voxels.occupancy': expected a nested 0/1 array"
@@ -268,9 +271,13 @@ def parse_world_spec(spec: str) -> dict:
     allowed = _SPEC_KEYS[prefix]
     opts: dict = {"d": 2, "r_range": (0.03, 0.08)} if prefix == "discs" else {}
     size = None
+    seen: set[str] = set()
     for key, value in _checks.spec_items(spec, prefix):
         if key not in allowed:
             raise SpecError(f"spec {spec!r}: unknown key {key!r} (expected {', '.join(allowed)})")
+        if key in seen:
+            raise SpecError(f"spec {spec!r}: key {key!r} given twice")
+        seen.add(key)
         if key in ("d", "n", "seed"):
             # n: no 64-bit bound here, the generator names its own limit
             opts[key] = _checks.spec_int(value, key, spec, high=None if key == "n" else 2**63 - 1)

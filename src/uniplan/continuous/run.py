@@ -41,10 +41,11 @@ _LATTICE_BITS = 50
 
 def lattice_depth(world, s0: float) -> int:
     """Finest depth M such that x_I + p * s0 * 2^-M keeps every |p_k| < 2^50."""
-    ratio = max(world.extents) / s0
-    depth = _LATTICE_BITS - max(0, math.ceil(math.log2(ratio)))
+    extent = max(world.extents)
+    bits = math.log2(extent) - math.log2(s0)  # no overflow for a subnormal s0
+    depth = _LATTICE_BITS - max(0, math.ceil(bits))
     if depth < 0:
-        raise InputError(f"s0 = {s0}: too small for a world of size {ratio * s0} (ratio > 2^50)")
+        raise InputError(f"s0 = {s0}: too small for a world of size {extent} (ratio > 2^50)")
     return depth
 
 
