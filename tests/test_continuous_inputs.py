@@ -22,7 +22,7 @@ def test_n4_ragged_voxel_occupancy_is_a_format_error(tmp_path):
     path = tmp_path / "ragged.json"
     voxels = {"origin": [0, 0, 0], "size": 0.1, "occupancy": [[[0, 1], [1]], [[0, 0], [0, 0]]]}
     path.write_text(json.dumps({"bounds": [0, 0, 0, 1, 1, 1], "voxels": voxels}))
-    with pytest.raises(MapFormatError, match="voxels.occupancy"):
+    with pytest.raises(MapFormatError, match=r"voxels\.occupancy"):
         load_continuous_world(str(path))
 
 
@@ -34,7 +34,7 @@ def test_n5_a_twelve_dimensional_problem_diagnoses_without_a_huge_grid():
 
 def test_n6_balls_has_the_same_cap_on_n_as_discs():
     for spec in ("balls:d=3:n=100000000", "discs:n=100000000"):
-        with pytest.raises(SpecError, match="0..100,000"):
+        with pytest.raises(SpecError, match=r"0\.\.100,000"):
             load_continuous_world(spec)
 
 
