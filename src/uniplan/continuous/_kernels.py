@@ -264,7 +264,7 @@ def _cells_meet(geo, lo, hi, first, last, cur):
     return hit
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _segment_free(geo, x0, x1, lo, hi, scratch):
     """True if the whole axis-aligned move from free x0 to x1 stays free.
 
