@@ -1,9 +1,8 @@
-"""Private numba walk kernels of the d-dimensional engine (array in, array out, no checks).
+"""Private numba walk kernels of the schedule plans (array in, array out, no checks).
 
 Positions are exact integer lattice coordinates p[d]: the point is x_I + p * h with
 h = s0 * 2^-M, recomputed coordinate by coordinate (x_k = x_I,k + p_k * h) for every
-collision test, never accumulated. The walks mirror :mod:`uniplan.planar._walks`
-operation for operation, so that d = 2 reproduces the planar engine bit for bit.
+collision test, never accumulated.
 
 ``fp`` float64[2, d]: x_I, x_G. ``fs`` float64[2]: h, r^2 (the open goal ball).
 ``ip`` int64[6]: M, max_steps, collision (0 endpoint, 1 segment), record (0/1), count
@@ -20,19 +19,26 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from uniplan.spatial._kernels import (
+from uniplan.continuous._kernels import (
+    _flat_index,
     _in_goal,
     _insert,
     _point_free,
     _point_of,
+    _record,
     _segment_free,
     _sign,
+    _try_move,
+    _unflatten,
     grow,
 )
-from uniplan.spatial._lazy import attach, cell_point, lazy_steps
+from uniplan.continuous._lazy import attach, cell_point, lazy_steps
 
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
 TABLE_MAX_POINTS = 1 << 22
+#: Up to this many points a long segment's table is filled up front even where a lazy
+#: table exists (it stays in the CPU caches; larger ones are filled lazily, on use).
+TABLE_CACHED_POINTS = 1 << 17
 TABLE_MAX_DIMENSION = 14  # uint16 cells: free, goal and one edge bit per axis
 _FREE, _GOAL = 1, 2
 
@@ -54,7 +60,6 @@ def _scratch(d):
 def _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
     """Stages t0..t1-1 with direct collision tests; stops early when ``keys`` must grow."""
     x, xc, lo, hi, isc, _ = work
-    d = pos.shape[0]
     mode, record, count_visited = ip[2], ip[3], ip[4]
     limit = keys.shape[0] // 2 - 1
     _point_of(fp, fs, pos, xc)
@@ -62,26 +67,12 @@ def _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, tr
     reached = False
     t = t0
     while t < t1 and count < limit:
-        a = digits[t]
-        ax = a >> 1
-        np_ax = pos[ax] + _sign(a) * step
-        x[ax] = fp[0, ax] + np_ax * fs[0]
-        if mode == 0:
-            ok = _point_free(geo, x, isc)
-        else:
-            ok = _segment_free(geo, xc, x, lo, hi, isc)
-        if ok:
-            pos[ax] = np_ax
-            xc[ax] = x[ax]
+        if _try_move(geo, fp, fs, mode, pos, digits[t], step, x, xc, lo, hi, isc):
             if count_visited:
                 count = _insert(keys, count, pos)
             reached = _in_goal(fp, fs, x)
-        else:
-            x[ax] = xc[ax]
         if record:
-            for k in range(d):
-                traj[t, k] = pos[k]
-            traj[t, d] = e
+            _record(traj, t, pos, e)
         t += 1
         if reached:
             break
@@ -177,15 +168,10 @@ def _fill_table(geo, fp, fs, mode, pos, step, first, size, stride, tab, work):
 
 
 @njit(cache=True, nogil=True)
-def _visit_table(tab_seen, pos, step, first, size, stride, keys, count):
-    d = pos.shape[0]
-    p = np.empty(d, dtype=np.int64)
+def _visit_table(tab_seen, stride, base, p, keys, count):
     for c in range(tab_seen.shape[0]):
         if tab_seen[c]:
-            r = c
-            for k in range(d):
-                p[k] = pos[k] + ((r // stride[k]) + first[k]) * step
-                r = r % stride[k]
+            _unflatten(c, stride, base, p)
             if 2 * (count + 1) > keys.shape[0]:
                 keys = grow(keys)
             count = _insert(keys, count, p)
@@ -194,11 +180,11 @@ def _visit_table(tab_seen, pos, step, first, size, stride, keys, count):
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _table_steps(
-    tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, traj_base, traj, e
+    tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e, p
 ):
     reached = False
     t = t0
-    while t < t1:
+    while t < t1 and not reached:
         a = digits[t]
         nxt = idx + delta[a]
         if mode == 0:
@@ -213,16 +199,9 @@ def _table_steps(
                 seen[idx] = 1
             reached = (tab[idx] & _GOAL) != 0
         if record:
-            r = idx
-            for k in range(stride.shape[0]):
-                traj[t, k] = (
-                    traj_base[0, k] + ((r // stride[k]) + traj_base[1, k]) * traj_base[2, k]
-                )
-                r = r % stride[k]
-            traj[t, stride.shape[0]] = e
+            _unflatten(idx, stride, base, p)
+            _record(traj, t, p, e)
         t += 1
-        if reached:
-            break
     return t, idx, reached
 
 
@@ -238,21 +217,17 @@ def _table_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj
     delta = np.empty(2 * d, dtype=np.int64)
     for a in range(2 * d):
         delta[a] = _sign(a) * stride[a >> 1]
-    idx = 0
-    for k in range(d):
-        idx += -first[k] * stride[k]
+    idx = -_flat_index(first, stride)
     base = np.empty((3, d), dtype=np.int64)
     base[0, :] = pos
     base[1, :] = first
     base[2, :] = step
+    p = work[5]
     t, idx, reached = _table_steps(
-        tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e
+        tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e, p
     )
-    keys, count = _visit_table(seen, pos, step, first, size, stride, keys, count)
-    r = idx
-    for k in range(d):
-        pos[k] = pos[k] + ((r // stride[k]) + first[k]) * step
-        r = r % stride[k]
+    keys, count = _visit_table(seen, stride, base, p, keys, count)
+    _unflatten(idx, stride, base, pos)
     return t, reached, keys, count
 
 
@@ -271,9 +246,10 @@ def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys,
     """Advance a one-digit-per-step plan (scale-free or fixed) over a digit chunk.
 
     Stage n (1-based) uses the step 2^(M - e) lattice units, e = seg_exp[k] for the last
-    segment k with seg_first[k] <= n, and the direction of its digit. Endpoint model:
-    levels e that have a lazy table (:mod:`uniplan.spatial._lazy`) walk through it; the
-    segment model tabulates long segments up front. Returns ``keys``.
+    segment k with seg_first[k] <= n, and the direction of its digit. A long segment
+    whose coset table is small is tabulated up front; otherwise, in the endpoint model,
+    levels e that have a lazy table (:mod:`uniplan.continuous._lazy`) walk through it.
+    Every path gives the direct tests' results. Returns ``keys``.
     """
     d = pos.shape[0]
     work = _scratch(d)
@@ -294,13 +270,15 @@ def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys,
         span = min(min(last, max_steps) - n, digits.shape[0] - t)
         step = np.int64(1) << (depth_max - e)
         pts = _table_points(geo, fs, d, step)
-        if use_tables and ip[2] == 0 and e < lt[1].shape[0]:
-            t1, hit, keys, count = _lazy_span(
-                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, lt
-            )
-        elif use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span:
+        lazy = use_tables and ip[2] == 0 and e < lt[1].shape[0]
+        front = use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span
+        if front and (pts <= TABLE_CACHED_POINTS or not lazy):
             t1, hit, keys, count = _table_span(
                 geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work
+            )
+        elif lazy:
+            t1, hit, keys, count = _lazy_span(
+                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, lt
             )
         else:
             t1, hit, keys, count = _direct_span(

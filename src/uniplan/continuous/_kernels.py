@@ -1,11 +1,10 @@
-"""Private numba kernels of the d-dimensional engine: collision tests (no validation).
+"""Private numba kernels of the continuous engine: collision tests (no validation).
 
-``geo`` is the tuple :class:`uniplan.spatial.geometry.CompiledSpace`. Points are float64
-arrays x[d] recomputed from exact integer lattice coordinates by the walks; every
-floating-point operation is done in the order of the planar kernels
-(:mod:`uniplan.planar._kernels`), so that in d = 2 the answers are bit-identical
-(tested). Hot functions are compiled with ``_nrt=False`` (no reference counting) and
-allocate nothing: the caller passes scratch arrays.
+``geo`` is the tuple :class:`uniplan.continuous.geometry.CompiledSpace`. Points are float64
+arrays x[d] recomputed from exact integer lattice coordinates by the walks. Obstacle ids
+of the broadphase lists are balls, then boxes, then polygons (d = 2 only; vertex ranges
+in ``polys``, vertices in ``pverts``). Hot functions are compiled with ``_nrt=False`` (no
+reference counting) and allocate nothing: the caller passes scratch arrays.
 """
 
 from __future__ import annotations
@@ -14,6 +13,15 @@ import numpy as np
 from numba import njit
 
 _EMPTY = np.iinfo(np.int64).min
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _flat_index(cur, strides):
+    """The flat (C order) index of the multi-index ``cur``."""
+    c = 0
+    for k in range(cur.shape[0]):
+        c += cur[k] * strides[k]
+    return c
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -46,6 +54,96 @@ def _in_box(boxes, k, x):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
+def _on_segment(ax, ay, bx, by, px, py):
+    return (min(ax, bx) <= px) & (px <= max(ax, bx)) & (min(ay, by) <= py) & (py <= max(ay, by))
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _in_polygon(pv, a, b, x, y):
+    """Closed even-odd point-in-polygon test of the polygon pv[a:b]."""
+    # One return at the end: numba inlines early returns from loops badly (10x slower).
+    inside = False
+    on_edge = False
+    for k in range(a, b):
+        x0, y0 = pv[k, 0], pv[k, 1]
+        q = k + 1 if k + 1 < b else a
+        x1, y1 = pv[q, 0], pv[q, 1]
+        cross = (x1 - x0) * (y - y0) - (y1 - y0) * (x - x0)
+        if cross == 0.0 and _on_segment(x0, y0, x1, y1, x, y):
+            on_edge = True
+            break
+        if (y0 > y) != (y1 > y):
+            if x < x0 + (y - y0) * (x1 - x0) / (y1 - y0):
+                inside = not inside
+    return inside or on_edge
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _orient(ax, ay, bx, by, cx, cy):
+    v = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+    return (v > 0.0) - (v < 0.0)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
+    """True if the closed segments ab and cd share a point."""
+    o1 = _orient(ax, ay, bx, by, cx, cy)
+    o2 = _orient(ax, ay, bx, by, dx, dy)
+    o3 = _orient(cx, cy, dx, dy, ax, ay)
+    o4 = _orient(cx, cy, dx, dy, bx, by)
+    meets = (o1 != o2) and (o3 != o4)
+    meets = meets or (o1 == 0 and _on_segment(ax, ay, bx, by, cx, cy))
+    meets = meets or (o2 == 0 and _on_segment(ax, ay, bx, by, dx, dy))
+    meets = meets or (o3 == 0 and _on_segment(cx, cy, dx, dy, ax, ay))
+    return meets or (o4 == 0 and _on_segment(cx, cy, dx, dy, bx, by))
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _polygon_meets(polys, pv, q, lo, hi):
+    """True if polygon q meets the closed axis-aligned segment lo-hi (its end points)."""
+    a, b = polys[q, 0], polys[q, 1]
+    meets = _in_polygon(pv, a, b, lo[0], lo[1]) or _in_polygon(pv, a, b, hi[0], hi[1])
+    if not meets:
+        for v in range(a, b):
+            w = v + 1 if v + 1 < b else a
+            if _segments_meet(lo[0], lo[1], hi[0], hi[1], pv[v, 0], pv[v, 1], pv[w, 0], pv[w, 1]):
+                meets = True
+                break
+    return meets
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _next_index(cur, first, last):
+    """Step the index ``cur`` through the box [first, last] (last axis fastest); False
+    once it has passed the last index (``cur`` is then back at ``first``)."""
+    k = cur.shape[0] - 1
+    while k >= 0:
+        cur[k] += 1
+        if cur[k] <= last[k]:
+            break
+        cur[k] = first[k]
+        k -= 1
+    return k >= 0
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _unflatten(r, stride, base, p):
+    """p_k = base[0, k] + (i_k + base[1, k]) * base[2, k] for the multi-index i of flat
+    index r (a point of a coset table: position, first index, step per axis)."""
+    for k in range(p.shape[0]):
+        p[k] = base[0, k] + ((r // stride[k]) + base[1, k]) * base[2, k]
+        r = r % stride[k]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _record(traj, s, p, e):
+    """Row s of a trajectory: the lattice position p and the step exponent e."""
+    for k in range(p.shape[0]):
+        traj[s, k] = p[k]
+    traj[s, p.shape[0]] = e
+
+
+@njit(cache=True, nogil=True, _nrt=False)
 def _voxel_range(vgeo, vdims, k, a, b):
     """First and last voxel index on axis k whose closed interval meets [a, b]."""
     o, s, n = vgeo[0, k], vgeo[1, k], vdims[0, k]
@@ -69,20 +167,10 @@ def _voxels_meet(vox, vgeo, vdims, lo, hi, first, last, cur):
         cur[k] = first[k]
     hit = False
     while not empty:
-        flat = 0
-        for k in range(d):
-            flat += cur[k] * vdims[1, k]
-        if vox[flat]:
+        if vox[_flat_index(cur, vdims[1])]:
             hit = True
             break
-        k = d - 1
-        while k >= 0:
-            cur[k] += 1
-            if cur[k] <= last[k]:
-                break
-            cur[k] = first[k]
-            k -= 1
-        empty = k < 0
+        empty = not _next_index(cur, first, last)
     return hit
 
 
@@ -92,7 +180,7 @@ def _point_free(geo, x, scratch):
 
     ``scratch`` is int64[3, d] working space (voxel index counters).
     """
-    box, grid, dims, cs, ci, cf, balls, boxes, vox, vgeo, vdims = geo
+    box, grid, dims, cs, ci, cf, balls, boxes, vox, vgeo, vdims, polys, pv = geo
     d = x.shape[0]
     free = True
     for k in range(d):
@@ -103,9 +191,15 @@ def _point_free(geo, x, scratch):
             free = False
         else:
             nb = balls.shape[0]
+            nx = nb + boxes.shape[0]
             for t in range(cs[c], cs[c + 1]):
                 q = ci[t]
-                hit = _in_ball(balls, q, x) if q < nb else _in_box(boxes, q - nb, x)
+                if q < nb:
+                    hit = _in_ball(balls, q, x)
+                elif q < nx:
+                    hit = _in_box(boxes, q - nb, x)
+                else:
+                    hit = _in_polygon(pv, polys[q - nx, 0], polys[q - nx, 1], x[0], x[1])
                 if hit:
                     free = False
                     break
@@ -137,7 +231,8 @@ def _box_meets(boxes, k, lo, hi):
 @njit(cache=True, nogil=True, _nrt=False)
 def _cells_meet(geo, lo, hi, first, last, cur):
     """True if a full cell or a listed obstacle of the cells over [lo, hi] meets it."""
-    _box, grid, dims, cs, ci, cf, balls, boxes, _vox, _vgeo, _vdims = geo
+    grid, dims, cs, ci, cf = geo[1], geo[2], geo[3], geo[4], geo[5]
+    balls, boxes, polys, pv = geo[6], geo[7], geo[11], geo[12]
     d = lo.shape[0]
     for k in range(d):
         a = np.int64(np.floor((lo[k] - grid[0, k]) * grid[1, k]))
@@ -146,37 +241,30 @@ def _cells_meet(geo, lo, hi, first, last, cur):
         last[k] = min(max(b, 0), dims[0, k] - 1)
         cur[k] = first[k]
     nb = balls.shape[0]
+    nx = nb + boxes.shape[0]
     hit = False
     done = False
     while not done:
-        c = 0
-        for k in range(d):
-            c += cur[k] * dims[1, k]
+        c = _flat_index(cur, dims[1])
         if cf[c]:
             hit = True
         else:
             for t in range(cs[c], cs[c + 1]):
                 q = ci[t]
-                meets = (
-                    _ball_meets(balls, q, lo, hi) if q < nb else _box_meets(boxes, q - nb, lo, hi)
-                )
+                if q < nb:
+                    meets = _ball_meets(balls, q, lo, hi)
+                elif q < nx:
+                    meets = _box_meets(boxes, q - nb, lo, hi)
+                else:
+                    meets = _polygon_meets(polys, pv, q - nx, lo, hi)
                 if meets:
                     hit = True
                     break
-        if hit:
-            break
-        k = d - 1
-        while k >= 0:
-            cur[k] += 1
-            if cur[k] <= last[k]:
-                break
-            cur[k] = first[k]
-            k -= 1
-        done = k < 0
+        done = hit or not _next_index(cur, first, last)
     return hit
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _segment_free(geo, x0, x1, lo, hi, scratch):
     """True if the whole axis-aligned move from free x0 to x1 stays free.
 
@@ -224,6 +312,26 @@ def segment_free(geo, x0, x1):
 def _sign(a):
     """+1 or -1: digit 0 -> -x, 1 -> +x, 2k -> +e_k, 2k + 1 -> -e_k (branch free)."""
     return np.int64(1) - 2 * ((np.int64(a) & 1) ^ np.int64(a < 2))
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _try_move(geo, fp, fs, mode, pos, a, step, x, xc, lo, hi, isc):
+    """Move ``pos`` by ``step`` lattice units in the direction of digit a if f allows it
+    (collision ``mode`` 0 endpoint, 1 segment); x and xc, the candidate and the current
+    float points, stay in step with pos. True if the robot moved."""
+    ax = a >> 1
+    np_ax = pos[ax] + _sign(a) * step
+    x[ax] = fp[0, ax] + np_ax * fs[0]
+    if mode == 0:
+        ok = _point_free(geo, x, isc)
+    else:
+        ok = _segment_free(geo, xc, x, lo, hi, isc)
+    if ok:
+        pos[ax] = np_ax
+        xc[ax] = x[ax]
+    else:
+        x[ax] = xc[ax]
+    return ok
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
