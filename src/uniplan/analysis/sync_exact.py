@@ -49,7 +49,9 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from uniplan.analysis import _sync_bounds as _bounds
+from uniplan.analysis import _sync_join as _join
 from uniplan.analysis import _sync_kernels as _kernels
+from uniplan.analysis import _sync_store as _store
 from uniplan.errors import InputError
 
 #: Distinct subsets kept by one side before the search gives up.
@@ -87,17 +89,31 @@ class _Bound:
 
 @dataclass
 class _Side:
-    """One direction's BFS: levels of subsets (bitset rows) with parent links and actions."""
+    """One direction's BFS: levels of subsets (bitset rows) with parent links and actions.
 
-    prune: bool  # drop sets dominated by a kept one (minimal forward, maximal backward)
-    superset: bool  # forward: a set is dominated by any kept subset of it
-    levels: list[np.ndarray] = field(default_factory=list)  # uint64 (count, w) per depth
+    Every kept row is in ``pool`` (rows ``bounds[d]:bounds[d + 1]`` form depth d) and in
+    the exact hash table ``slots`` (:mod:`uniplan.analysis._sync_store`), so a set seen
+    at any depth is never kept again.
+    """
+
+    prune: bool  # keep only maximal preimages (backward dominance)
+    w: int  # uint64 words per row
+    pool: np.ndarray = field(default=None)  # type: ignore[assignment]
+    slots: np.ndarray = field(default=None)  # type: ignore[assignment]
+    bounds: list[int] = field(default_factory=lambda: [0])
     parents: list[np.ndarray] = field(default_factory=list)
     actions: list[np.ndarray] = field(default_factory=list)
-    seen: set[bytes] = field(default_factory=set)
-    total: int = 0
     cut_at: int | None = None  # the first depth where the bound dropped a set
     exhausted: bool = False
+
+    def __post_init__(self) -> None:
+        if self.pool is None:
+            self.pool = np.zeros((1024, self.w), dtype=np.uint64)
+            self.slots = np.full(4096, -1, dtype=np.int64)
+
+    @property
+    def total(self) -> int:
+        return self.bounds[-1]
 
     def add(
         self,
@@ -107,62 +123,68 @@ class _Side:
         bound: _Bound | None = None,
         cap: int | None = None,
     ) -> bool:
-        """Append the sets not seen before (and not dominated, and with a pair bound
+        """Append the sets not seen before (and not dominated, and with a triple bound
         below ``cap`` when given) as the next level; False (and exhausted) when none is
         left: this side has no deeper level, ever."""
-        _, first = np.unique(sets, axis=0, return_index=True)
-        first.sort()  # keep the BFS order (and so the first word found) deterministic
-        keep = []
-        for i in first:
-            kb = sets[i].tobytes()
-            if kb not in self.seen:
-                self.seen.add(kb)
-                keep.append(i)
-        idx = np.asarray(keep, dtype=np.int64)
+        idx = np.flatnonzero(_store.fresh(self.slots, self.pool, sets))
         if cap is not None and idx.size:
             count = idx.size
             idx = idx[bound.of(np.ascontiguousarray(sets[idx]), cap) < cap]
             if idx.size < count and self.cut_at is None:
-                self.cut_at = len(self.levels)
-        if not self.superset and idx.size:  # largest first: see containment's limit
-            idx = idx[np.argsort(-_kernels.popcounts(sets[idx]), kind="stable")]
+                self.cut_at = len(self.bounds) - 1
         if idx.size and self.prune:
-            idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept(), self.superset)]
+            idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept())]
         if idx.size == 0:
             self.exhausted = True
             return False
-        self.total += idx.size
-        if self.total > MAX_SETS:
+        if self.total + idx.size > MAX_SETS:
             raise SearchBudgetError(
                 f"exact subset search: more than {MAX_SETS} subsets on one side; "
                 "use --method greedy or chase"
             )
-        self.levels.append(np.ascontiguousarray(sets[idx]))
+        self._store(np.ascontiguousarray(sets[idx]))
         self.parents.append(parents[idx])
         self.actions.append(actions[idx])
         return True
 
+    def _store(self, rows: np.ndarray) -> None:
+        count, need = self.total, self.total + rows.shape[0]
+        if need > self.pool.shape[0]:
+            pool = np.zeros((max(need, 2 * self.pool.shape[0]), self.w), dtype=np.uint64)
+            pool[:count] = self.pool[:count]
+            self.pool = pool
+        if 2 * need >= self.slots.shape[0]:
+            size = self.slots.shape[0]
+            while 2 * need >= size:
+                size *= 2
+            self.slots = _store.table_of(self.pool, count, size)
+        _store.insert(self.slots, self.pool, count, rows)
+        self.bounds.append(need)
+
+    def level(self, d: int) -> np.ndarray:
+        """The sets of depth d (-1: the last level)."""
+        d = d % (len(self.bounds) - 1)
+        return self.pool[self.bounds[d] : self.bounds[d + 1]]
+
     def _kept(self) -> np.ndarray:
         """The witnesses of dominance: the last ``PRUNE_LEVELS`` levels (any kept sets
         are valid witnesses; older levels cost more than they prune)."""
-        if not self.levels:
-            return np.zeros((0, 1), dtype=np.uint64)
-        return np.concatenate(self.levels[-PRUNE_LEVELS:])
+        return self.pool[self.bounds[max(0, len(self.bounds) - 1 - PRUNE_LEVELS)] : self.total]
 
     def uncut(self) -> _Side:
         """The levels before the first one the bound cut: the same for any longer
-        length, whose bound cuts no more."""
-        side = _Side(prune=self.prune, superset=self.superset)
-        keep = len(self.levels) if self.cut_at is None else self.cut_at
-        side.levels, side.parents = self.levels[:keep], self.parents[:keep]
+        length, whose bound cuts no more (this side is not used again)."""
+        keep = len(self.bounds) - 1 if self.cut_at is None else self.cut_at
+        side = _Side(prune=self.prune, w=self.w, pool=self.pool, slots=self.slots)
+        side.bounds, side.parents = self.bounds[: keep + 1], self.parents[:keep]
         side.actions = self.actions[:keep]
-        side.seen = {row.tobytes() for level in side.levels for row in level}
-        side.total = sum(level.shape[0] for level in side.levels)
+        if side.total < self.total:
+            side.slots = _store.table_of(side.pool, side.total, self.slots.shape[0])
         return side
 
     @property
     def depth(self) -> int:
-        return len(self.levels) - 1
+        return len(self.bounds) - 2
 
     def trace(self, index: int) -> list[int]:
         """Actions from the root to set ``index`` of the last level, root first."""
@@ -173,25 +195,11 @@ class _Side:
         return out[::-1]
 
 
-def _dominated(new: np.ndarray, kept: np.ndarray, superset: bool) -> np.ndarray:
-    """Rows of ``new`` (distinct) with a subset (``superset``) or a superset among
-    ``kept`` or the other rows of ``new``."""
-    if superset:
-        everything = np.full(max(new.shape[0], kept.shape[0]), new.shape[0], dtype=np.int64)
-        out = _kernels.containment(kept, new, 2, False, everything)
-        out = out | _kernels.containment(new, new, 2, True, everything)
-    else:  # both sorted by size, largest first
-        out = _kernels.containment(new, kept, 1, False, _limits(new, kept))
-        out = out | _kernels.containment(new, new, 1, True, _limits(new, new))
-    return out.astype(bool)
-
-
-def _limits(small: np.ndarray, big: np.ndarray) -> np.ndarray:
-    """Per row of ``small``, how many rows of ``big`` (sorted by size, largest first)
-    are no smaller: only those can contain it."""
-    return np.searchsorted(
-        -_kernels.popcounts(big), -_kernels.popcounts(small), side="right"
-    ).astype(np.int64)
+def _dominated(new: np.ndarray, kept: np.ndarray) -> np.ndarray:
+    """Rows of ``new`` (distinct, none among ``kept``) inside a row of ``kept`` or
+    another row of ``new``: one subset join, the new rows first."""
+    both = np.concatenate([new, kept]) if kept.shape[0] else new
+    return _join.join(new, both, 64 * new.shape[1], 1, True, _join.DEBRUIJN_TABLE).astype(bool)
 
 
 def pack(rows: np.ndarray) -> np.ndarray:
@@ -260,13 +268,14 @@ def _search(table, bound, upper, prune):
     """The shortest word, one length at a time: the first length with a word (``upper``
     when none is shorter). Lengths below the pair bound need no test."""
     n = table.shape[0]
-    bwd = _Side(prune=prune, superset=False)  # shared by all lengths: it has no bound
+    w = max(1, -(-n // 64))
+    bwd = _Side(prune=prune, w=w)  # shared by all lengths: it has no bound
     zeros = np.zeros(n, dtype=np.int64)
     bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
     first = 1 if bound is None else max(1, int(bound.d2.max()), int(bound.d3.max()))
     last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
     work = [0]
-    fwd = _Side(prune=False, superset=True)
+    fwd = _Side(prune=False, w=w)
     none = np.zeros(1, dtype=np.int64)
     fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
     for length in range(first, last):
@@ -282,22 +291,22 @@ def _word_of_length(table, bound, fwd, bwd, length, work):
     forward images X . u with |u| + pair bound <= length, to the depth that meets the
     backward side's last level; the cheaper side grows meanwhile."""
     while fwd.depth < length - bwd.depth:
-        f, b = fwd.levels[-1].shape[0], bwd.levels[-1].shape[0]
+        f, b = fwd.level(-1).shape[0], bwd.level(-1).shape[0]
         if bwd.exhausted or f <= b * (1 + b / BACKWARD_COST):
-            sets, parents, actions = _expand(table, fwd.levels[-1], True)
+            sets, parents, actions = _expand(table, fwd.level(-1), True)
             cap = None if bound is None else length - fwd.depth
             if not fwd.add(sets, parents, actions, bound, cap):
                 return None  # every image of this depth is too far from a singleton
         else:
-            bwd.add(*_expand(table, bwd.levels[-1], False))
-    small, big = fwd.levels[-1], bwd.levels[-1]
+            bwd.add(*_expand(table, bwd.level(-1), False))
+    small, big = fwd.level(-1), bwd.level(-1)
     work[0] += small.shape[0] * big.shape[0]
     if work[0] > MAX_WORK:
         raise SearchBudgetError(
             f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
             "use --method greedy or chase"
         )
-    i, j = _kernels.containment(small, big, 0, False, _limits(small, big))
+    i, j = _join.join(small, big, 64 * small.shape[1], 0, False, _join.DEBRUIJN_TABLE)
     if i < 0:
         return None
     return np.asarray(fwd.trace(i) + bwd.trace(j)[::-1], dtype=np.uint8)
