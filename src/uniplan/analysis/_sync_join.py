@@ -24,6 +24,8 @@ for _b in range(64):
 #: A node with more children than this sorts its candidates into all children at once
 #: (one pass over their states) instead of filtering them once per child.
 _BUCKET_CHILDREN = 12
+#: A node whose rows times candidates are at most this many tests them pairwise.
+_LEAF_PAIRS = 256
 
 
 @njit(cache=True)
@@ -107,6 +109,31 @@ def _partition(ids, a, b, t, start, elems, n, keys, tmp, counts):
 
 
 @njit(cache=True)
+def _leaf(small, big, ids, a, b, arena, c0, c1, want, same, out):
+    """Test rows ids[a:b] of ``small`` against candidates arena[c0:c1] word by word;
+    True when ``want`` 0 found its pair (in ``out``)."""
+    w = small.shape[1]
+    for q in range(a, b):
+        i = ids[q]
+        for p in range(c0, c1):
+            r = arena[p]
+            if same and r == i:
+                continue
+            inside = True
+            for c in range(w):
+                if small[i, c] & ~big[r, c]:
+                    inside = False
+                    break
+            if inside:
+                if want == 0:
+                    out[0], out[1] = i, r
+                    return True
+                out[i] = 1
+                break
+    return False
+
+
+@njit(cache=True)
 def _frame(frames, d, t, a, b, c0, c1, base, x):
     frames[d, 0], frames[d, 1], frames[d, 2], frames[d, 3] = t, a, b, c0
     frames[d, 4], frames[d, 5], frames[d, 6] = c1, base, x
@@ -164,6 +191,10 @@ def join(small, big, n, want, same, table):
                     top += 1
             c0, c1, base = base, top, top
         if c1 == c0:
+            continue
+        if (c1 - c0) * (b - a) <= _LEAF_PAIRS:  # few pairs left: test them directly
+            if _leaf(small, big, ids, a, b, arena, c0, c1, want, same, out):
+                return out
             continue
         _partition(ids, a, b, t, start, elems, n, keys, tmp, counts)
         e = a
