@@ -7,7 +7,8 @@ bitset levels as in :mod:`uniplan.analysis._sync_kernels`. A prefix tree over
 by how few rows of ``big`` contain them, each row of ``small`` is read as the sorted
 list of its ranks, and a tree node (a prefix p_1 < ... < p_t shared by some rows) keeps
 the rows of ``big`` containing all of p_1..p_t, its parent's candidates filtered by
-p_t. A row of ``small`` ending at the node is inside each of them; a node without
+p_t (and by size: none smaller than the smallest row below the node, or as small in a
+join of a level with itself, whose witnesses are strict supersets). A row of ``small`` ending at the node is inside each of them; a node without
 candidates is not entered, nor anything below it. The rarest states come first, so the
 candidate lists shrink fastest. Reference: ``tests/naive_sync.py`` (contained_pairs).
 """
@@ -23,7 +24,7 @@ for _b in range(64):
     DEBRUIJN_TABLE[(((1 << _b) * 0x03F79D71B4CB0A89) & 0xFFFFFFFFFFFFFFFF) >> 58] = _b
 #: A node with more children than this sorts its candidates into all children at once
 #: (one pass over their states) instead of filtering them once per child.
-_BUCKET_CHILDREN = 12
+_BUCKET_CHILDREN = 2
 #: A node whose rows times candidates are at most this many tests them pairwise.
 _LEAF_PAIRS = 256
 
@@ -134,6 +135,17 @@ def _leaf(small, big, ids, a, b, arena, c0, c1, want, same, out):
 
 
 @njit(cache=True)
+def _smallest(ids, a, b, start):
+    """The fewest states of rows ids[a:b] (a row of ``big`` can only hold rows no larger,
+    and in a join with itself only strictly smaller ones)."""
+    m = start[ids[a] + 1] - start[ids[a]]
+    for q in range(a + 1, b):
+        i = ids[q]
+        m = min(m, start[i + 1] - start[i])
+    return m
+
+
+@njit(cache=True)
 def _frame(frames, d, t, a, b, c0, c1, base, x):
     frames[d, 0], frames[d, 1], frames[d, 2], frames[d, 3] = t, a, b, c0
     frames[d, 4], frames[d, 5], frames[d, 6] = c1, base, x
@@ -161,6 +173,13 @@ def join(small, big, n, want, same, table):
     if ns == 0 or nb == 0:
         return out
     rank, order = _ranks(big, n)
+    sizes = np.zeros(nb, dtype=np.int64)
+    for r in range(nb):
+        for c in range(big.shape[1]):
+            v = big[r, c]
+            while v:
+                v &= v - np.uint64(1)
+                sizes[r] += 1
     start, elems = _rank_lists(small, rank, table)
     ids = np.arange(ns, dtype=np.int64)
     keys = np.empty(ns, dtype=np.int64)
@@ -180,16 +199,24 @@ def join(small, big, n, want, same, table):
         depth -= 1
         f = frames[depth]
         t, a, b, c0, c1, base, x = f[0], f[1], f[2], f[3], f[4], f[5], f[6]
-        if x >= 0:  # filter the parent's candidates by state x
+        need = _smallest(ids, a, b, start) + (1 if same else 0)  # the least useful size
+        if x >= 0:  # filter the parent's candidates by state x (and size)
             arena = _grow(arena, base + (c1 - c0))
             top = base
             word, bit = x >> 6, np.uint64(x & 63)
             for q in range(c0, c1):
                 r = arena[q]
-                if (big[r, word] >> bit) & one:
+                if (big[r, word] >> bit) & one and sizes[r] >= need:
                     arena[top] = r
                     top += 1
             c0, c1, base = base, top, top
+        else:  # drop candidates too small for every row below (in place)
+            top = c0
+            for q in range(c0, c1):
+                if sizes[arena[q]] >= need:
+                    arena[top] = arena[q]
+                    top += 1
+            c1 = top
         if c1 == c0:
             continue
         if (c1 - c0) * (b - a) <= _LEAF_PAIRS:  # few pairs left: test them directly
@@ -265,14 +292,18 @@ def _buckets(big, ids, keys, e, b, kids, order, slot, arena, c0, c1, base, table
         q = p
     counts = np.zeros(kids + 1, dtype=np.int64)
     w = big.shape[1]
+    mask = np.zeros(w, dtype=np.uint64)  # the children's states: only their bits are read
+    q = e
+    while q < b:
+        x = order[keys[q]]
+        mask[x >> 6] |= np.uint64(1) << np.uint64(x & 63)
+        q += 1
     for q in range(c0, c1):
         r = arena[q]
         for c in range(w):
-            v = big[r, c]
+            v = big[r, c] & mask[c]
             while v:
-                s = slot[c * 64 + _low_bit(v, table)]
-                if s >= 0:
-                    counts[s + 1] += 1
+                counts[slot[c * 64 + _low_bit(v, table)] + 1] += 1
                 v &= v - np.uint64(1)
     ends = np.empty(kids + 1, dtype=np.int64)
     ends[0] = base
@@ -283,12 +314,11 @@ def _buckets(big, ids, keys, e, b, kids, order, slot, arena, c0, c1, base, table
     for q in range(c0, c1):
         r = arena[q]
         for c in range(w):
-            v = big[r, c]
+            v = big[r, c] & mask[c]
             while v:
                 s = slot[c * 64 + _low_bit(v, table)]
-                if s >= 0:
-                    arena[fill[s]] = r
-                    fill[s] += 1
+                arena[fill[s]] = r
+                fill[s] += 1
                 v &= v - np.uint64(1)
     q = e
     while q < b:
