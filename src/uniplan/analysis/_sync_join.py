@@ -37,15 +37,16 @@ def _low_bit(v, table):
 
 
 @njit(cache=True)
-def _ranks(big, n):
+def _ranks(big, n, table):
     """rank[x]: the position of state x when the states are ordered by how many rows of
     ``big`` contain them, fewest first (ties by state); order[r] = x."""
     count = np.zeros(n, dtype=np.int64)
-    one = np.uint64(1)
     for r in range(big.shape[0]):
-        for x in range(n):
-            if (big[r, x >> 6] >> np.uint64(x & 63)) & one:
-                count[x] += 1
+        for c in range(big.shape[1]):
+            v = big[r, c]
+            while v:
+                count[c * 64 + _low_bit(v, table)] += 1
+                v &= v - np.uint64(1)
     order = np.argsort(count, kind="mergesort")
     rank = np.empty(n, dtype=np.int64)
     for i in range(n):
@@ -172,7 +173,7 @@ def join(small, big, n, want, same, table):
     out = np.full(2, -1, dtype=np.int64) if want == 0 else np.zeros(ns, dtype=np.int64)
     if ns == 0 or nb == 0:
         return out
-    rank, order = _ranks(big, n)
+    rank, order = _ranks(big, n, table)
     sizes = np.zeros(nb, dtype=np.int64)
     for r in range(nb):
         for c in range(big.shape[1]):

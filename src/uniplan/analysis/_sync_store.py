@@ -2,7 +2,10 @@
 
 The rows kept by one side of the search live in one pool (uint64 (capacity, w)); an
 open-addressing hash table ``slots`` (int64, -1 empty, a power of two long, at most
-half full) holds the pool index of every kept row. Equal hashes are resolved by
+half full) holds the pool index of every kept row. Dropping the last rows (a side
+cut back to fewer levels) leaves their entries in place: an entry at or beyond the
+number of kept rows never matches, and one whose row was written again holds a kept
+row, so it is still true. Equal hashes are resolved by
 comparing the rows word by word, so "seen before" is exact. Reference: Python sets of
 ``bytes`` (tests/test_analysis_sync_exact.py).
 """
@@ -32,11 +35,12 @@ def _equal(a, i, b, j):
 
 
 @njit(cache=True)
-def _find(slots, pool, sets, i):
-    """The slot holding row i of ``sets`` or the empty slot where it would go."""
+def _find(slots, pool, sets, i, limit):
+    """The slot holding row i of ``sets`` or the empty slot where it would go; entries
+    at or beyond pool row ``limit`` are stale (rows dropped since) and never match."""
     mask = np.uint64(slots.shape[0] - 1)
     s = np.int64(_hash(sets, i) & mask)
-    while slots[s] >= 0 and not _equal(pool, slots[s], sets, i):
+    while slots[s] >= 0 and (slots[s] >= limit or not _equal(pool, slots[s], sets, i)):
         s = np.int64((np.uint64(s) + np.uint64(1)) & mask)
     return s
 
@@ -46,13 +50,13 @@ def table_of(pool, count, size):
     """A hash table of ``size`` slots (a power of two > 2 count) over pool[:count]."""
     slots = np.full(size, -1, dtype=np.int64)
     for r in range(count):
-        slots[_find(slots, pool, pool, r)] = r
+        slots[_find(slots, pool, pool, r, r)] = r
     return slots
 
 
 @njit(cache=True)
-def fresh(slots, pool, sets):
-    """Per row of ``sets``: True when it is not in the table and no earlier row of
+def fresh(slots, pool, count, sets):
+    """Per row of ``sets``: True when it is not among pool[:count] and no earlier row of
     ``sets`` equals it (its first occurrence)."""
     count = sets.shape[0]
     out = np.zeros(count, dtype=np.bool_)
@@ -61,9 +65,9 @@ def fresh(slots, pool, sets):
         size *= 2
     local = np.full(size, -1, dtype=np.int64)
     for i in range(count):
-        if slots[_find(slots, pool, sets, i)] >= 0:
+        if slots[_find(slots, pool, sets, i, count)] >= 0:
             continue
-        s = _find(local, sets, sets, i)
+        s = _find(local, sets, sets, i, i)
         if local[s] < 0:
             local[s] = i
             out[i] = True
@@ -75,4 +79,4 @@ def insert(slots, pool, count, rows):
     """Append ``rows`` (new, distinct) to pool[count:] and to the table."""
     for i in range(rows.shape[0]):
         pool[count + i] = rows[i]
-        slots[_find(slots, pool, pool, count + i)] = count + i
+        slots[_find(slots, pool, pool, count + i, count + i)] = count + i

@@ -82,9 +82,15 @@ class _Bound:
     d3: np.ndarray
 
     def of(self, sets: np.ndarray, cap: int) -> np.ndarray:
-        """min(cap, the bound) per row."""
+        """min(cap, the bound) per row (all below cap, unread, when cap exceeds every
+        d2 and d3)."""
+        if cap > self.top:
+            return np.zeros(sets.shape[0], dtype=np.int64)
         caps = np.full(sets.shape[0], cap, dtype=np.int64)
         return _kernels.triple_bounds(sets, self.d2, self.d3, caps)
+
+    def __post_init__(self) -> None:
+        self.top = max(int(self.d2.max()), int(self.d3.max()))  # no bound exceeds it
 
 
 @dataclass
@@ -105,6 +111,7 @@ class _Side:
     actions: list[np.ndarray] = field(default_factory=list)
     cut_at: int | None = None  # the first depth where the bound dropped a set
     exhausted: bool = False
+    used: int = 0  # filled slots, stale ones included
 
     def __post_init__(self) -> None:
         if self.pool is None:
@@ -126,7 +133,7 @@ class _Side:
         """Append the sets not seen before (and not dominated, and with a triple bound
         below ``cap`` when given) as the next level; False (and exhausted) when none is
         left: this side has no deeper level, ever."""
-        idx = np.flatnonzero(_store.fresh(self.slots, self.pool, sets))
+        idx = np.flatnonzero(_store.fresh(self.slots, self.pool, self.total, sets))
         if cap is not None and idx.size:
             count = idx.size
             idx = idx[bound.of(np.ascontiguousarray(sets[idx]), cap) < cap]
@@ -153,12 +160,14 @@ class _Side:
             pool = np.zeros((max(need, 2 * self.pool.shape[0]), self.w), dtype=np.uint64)
             pool[:count] = self.pool[:count]
             self.pool = pool
-        if 2 * need >= self.slots.shape[0]:
+        if 2 * (self.used + rows.shape[0]) >= self.slots.shape[0]:
             size = self.slots.shape[0]
             while 2 * need >= size:
                 size *= 2
             self.slots = _store.table_of(self.pool, count, size)
+            self.used = count
         _store.insert(self.slots, self.pool, count, rows)
+        self.used += rows.shape[0]
         self.bounds.append(need)
 
     def level(self, d: int) -> np.ndarray:
@@ -177,9 +186,7 @@ class _Side:
         keep = len(self.bounds) - 1 if self.cut_at is None else self.cut_at
         side = _Side(prune=self.prune, w=self.w, pool=self.pool, slots=self.slots)
         side.bounds, side.parents = self.bounds[: keep + 1], self.parents[:keep]
-        side.actions = self.actions[:keep]
-        if side.total < self.total:
-            side.slots = _store.table_of(side.pool, side.total, self.slots.shape[0])
+        side.actions, side.used = self.actions[:keep], self.used  # stale entries stay
         return side
 
     @property
