@@ -1,7 +1,8 @@
 """Private numba kernel of :mod:`uniplan.analysis.sync_exact`: subset joins (no validation).
 
 ``join(small, big, n, want, same)`` answers "is small[i] a subset of some big[j]" for
-every row of ``small`` (``want`` 1) or finds one pair (``want`` 0), the rows being
+every row of ``small`` (``want`` 1), "does big[j] hold some small[i]" for every row of
+``big`` (``want`` 2), or finds one pair (``want`` 0), the rows being
 bitset levels as in :mod:`uniplan.analysis._sync_kernels`. A prefix tree over
 ``small`` is walked depth first (PRETTI, Jampani and Pudi 2005): the states are ranked
 by how few rows of ``big`` contain them, each row of ``small`` is read as the sorted
@@ -130,6 +131,9 @@ def _leaf(small, big, ids, a, b, arena, c0, c1, want, same, out):
                 if want == 0:
                     out[0], out[1] = i, r
                     return True
+                if want == 2:
+                    out[r] = 1
+                    continue
                 out[i] = 1
                 break
     return False
@@ -166,11 +170,13 @@ def join(small, big, n, want, same, table):
     """Subset join of two levels (see the module docstring).
 
     ``want`` 0: the first pair found as ``[i, j]`` ([-1, -1] if none); 1: per row of
-    ``small``, 1 when it lies inside some row of ``big``. ``same``: one array of
-    distinct rows, a row never its own witness. ``table``: the de Bruijn table.
+    ``small``, 1 when it lies inside some row of ``big``; 2: per row of ``big``, 1 when
+    it holds some row of ``small``. ``same``: row i of ``small`` is row i of ``big``
+    (where both exist; rows distinct), never its own witness. ``table``: the de Bruijn
+    table.
     """
     ns, nb = small.shape[0], big.shape[0]
-    out = np.full(2, -1, dtype=np.int64) if want == 0 else np.zeros(ns, dtype=np.int64)
+    out = np.full(2, -1, dtype=np.int64) if want == 0 else np.zeros(ns if want == 1 else nb, dtype=np.int64)
     if ns == 0 or nb == 0:
         return out
     rank, order = _ranks(big, n, table)
@@ -233,6 +239,10 @@ def join(small, big, n, want, same, table):
                 continue
             if want == 1:
                 out[i] = 1
+            elif want == 2:
+                for q in range(c0, c1):
+                    if not same or arena[q] != i:
+                        out[arena[q]] = 1
             else:
                 out[0] = i
                 out[1] = arena[c0] if arena[c0] != i or not same else arena[c0 + 1]

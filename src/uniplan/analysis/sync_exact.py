@@ -102,7 +102,8 @@ class _Side:
     at any depth is never kept again.
     """
 
-    prune: bool  # keep only maximal preimages (backward dominance)
+    prune: bool  # drop dominated sets: see superset
+    superset: bool  # forward: keep only minimal images; backward: only maximal preimages
     w: int  # uint64 words per row
     pool: np.ndarray = field(default=None)  # type: ignore[assignment]
     slots: np.ndarray = field(default=None)  # type: ignore[assignment]
@@ -140,7 +141,7 @@ class _Side:
             if idx.size < count and self.cut_at is None:
                 self.cut_at = len(self.bounds) - 1
         if idx.size and self.prune:
-            idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept())]
+            idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept(), self.superset)]
         if idx.size == 0:
             self.exhausted = True
             return False
@@ -184,7 +185,7 @@ class _Side:
         """The levels before the first one the bound cut: the same for any longer
         length, whose bound cuts no more (this side is not used again)."""
         keep = len(self.bounds) - 1 if self.cut_at is None else self.cut_at
-        side = _Side(prune=self.prune, w=self.w, pool=self.pool, slots=self.slots)
+        side = _Side(self.prune, self.superset, self.w, self.pool, self.slots)
         side.bounds, side.parents = self.bounds[: keep + 1], self.parents[:keep]
         side.actions, side.used = self.actions[:keep], self.used  # stale entries stay
         return side
@@ -202,11 +203,14 @@ class _Side:
         return out[::-1]
 
 
-def _dominated(new: np.ndarray, kept: np.ndarray) -> np.ndarray:
-    """Rows of ``new`` (distinct, none among ``kept``) inside a row of ``kept`` or
-    another row of ``new``: one subset join, the new rows first."""
+def _dominated(new: np.ndarray, kept: np.ndarray, superset: bool) -> np.ndarray:
+    """Rows of ``new`` (distinct, none among ``kept``) holding (``superset``) or inside
+    another row of ``new`` or a row of ``kept``: one subset join, the new rows first."""
     both = np.concatenate([new, kept]) if kept.shape[0] else new
-    return _join.join(new, both, 64 * new.shape[1], 1, True, _join.DEBRUIJN_TABLE).astype(bool)
+    n = 64 * new.shape[1]
+    if superset:
+        return _join.join(both, new, n, 2, True, _join.DEBRUIJN_TABLE).astype(bool)
+    return _join.join(new, both, n, 1, True, _join.DEBRUIJN_TABLE).astype(bool)
 
 
 def pack(rows: np.ndarray) -> np.ndarray:
@@ -276,13 +280,13 @@ def _search(table, bound, upper, prune):
     when none is shorter). Lengths below the pair bound need no test."""
     n = table.shape[0]
     w = max(1, -(-n // 64))
-    bwd = _Side(prune=prune, w=w)  # shared by all lengths: it has no bound
+    bwd = _Side(prune, False, w)  # shared by all lengths: it has no bound
     zeros = np.zeros(n, dtype=np.int64)
     bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
     first = 1 if bound is None else max(1, int(bound.d2.max()), int(bound.d3.max()))
     last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
     work = [0]
-    fwd = _Side(prune=False, w=w)
+    fwd = _Side(prune, True, w)
     none = np.zeros(1, dtype=np.int64)
     fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
     for length in range(first, last):
