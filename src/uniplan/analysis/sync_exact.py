@@ -64,6 +64,10 @@ MAX_WORK = 2 * 10**11
 #: A backward level of b sets costs about b (1 + b / BACKWARD_COST) forward sets to grow
 #: (its dominance test is quadratic; measured on obstacle grids of ~200 states).
 BACKWARD_COST = 20_000
+#: Forward dominance is tested only on new levels of at most this many images: it cuts
+#: deeper levels by about as much as it costs (pruning cascades: the images of a dropped
+#: set hold the images of its witness).
+FORWARD_PRUNE = 300_000
 #: Dominance pruning looks for witnesses in this many previous levels of its side (and
 #: in the new level itself): on an 81-state obstacle grid 8.9 s with 1, 14.6 s with all.
 PRUNE_LEVELS = 1
@@ -140,7 +144,7 @@ class _Side:
             idx = idx[bound.of(np.ascontiguousarray(sets[idx]), cap) < cap]
             if idx.size < count and self.cut_at is None:
                 self.cut_at = len(self.bounds) - 1
-        if idx.size and self.prune:
+        if idx.size and self.prune and (not self.superset or idx.size <= FORWARD_PRUNE):
             idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept(), self.superset)]
         if idx.size == 0:
             self.exhausted = True
