@@ -17,7 +17,7 @@ candidate lists shrink fastest. Reference: ``tests/naive_sync.py`` (contained_pa
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 _DEBRUIJN = np.uint64(0x03F79D71B4CB0A89)
 DEBRUIJN_TABLE = np.zeros(64, dtype=np.int64)
@@ -27,7 +27,7 @@ for _b in range(64):
 #: (one pass over their states) instead of filtering them once per child.
 _BUCKET_CHILDREN = 2
 #: A node whose rows times candidates are at most this many tests them pairwise.
-_LEAF_PAIRS = 1024
+_LEAF_PAIRS = 256
 
 
 @njit(cache=True)
@@ -165,191 +165,45 @@ def _grow(arr, need):
     return out
 
 
-@njit(cache=True, parallel=True)
-def join(small, big, n, want, same, table, threads):
+@njit(cache=True)
+def join(small, big, n, want, same, table):
     """Subset join of two levels (see the module docstring).
 
     ``want`` 0: the first pair found as ``[i, j]`` ([-1, -1] if none); 1: per row of
     ``small``, 1 when it lies inside some row of ``big``; 2: per row of ``big``, 1 when
     it holds some row of ``small``. ``same``: row i of ``small`` is row i of ``big``
     (where both exist; rows distinct), never its own witness. ``table``: the de Bruijn
-    table. The subtrees of the root's children are walked by ``threads`` numba threads,
-    child k by thread k mod threads; for want 0 the pair of the first child (in rank order)
-    that has one is returned, so the answer does not depend on the threads.
+    table.
     """
     ns, nb = small.shape[0], big.shape[0]
-    size = 2 if want == 0 else (ns if want == 1 else nb)
-    out = np.full(size, -1 if want == 0 else 0, dtype=np.int64)
+    out = np.full(2, -1, dtype=np.int64) if want == 0 else np.zeros(ns if want == 1 else nb, dtype=np.int64)
     if ns == 0 or nb == 0:
         return out
     rank, order = _ranks(big, n, table)
-    sizes = _sizes(big)
-    start, elems = _rank_lists(small, rank, table)
-    ids = np.arange(ns, dtype=np.int64)
-    keys = np.empty(ns, dtype=np.int64)
-    tmp = np.empty(ns, dtype=np.int64)
-    least = _smallest(ids, 0, ns, start)
-    need = least + (1 if same else 0)
-    arena = np.empty(2 * nb + 1024, dtype=np.int32)
-    c_end = 0
+    sizes = np.zeros(nb, dtype=np.int64)
     for r in range(nb):
-        if sizes[r] >= need:
-            arena[c_end] = r
-            c_end += 1
-    none = np.zeros(1, dtype=np.int64)
-    if least == 0 or c_end == 0:  # (least 0: an empty row, ending at the root)
-        got = _walk(
-            small,
-            big,
-            sizes,
-            ids,
-            keys,
-            tmp,
-            start,
-            elems,
-            order,
-            table,
-            n,
-            want,
-            same,
-            out,
-            arena,
-            c_end,
-            0,
-            0,
-            ns,
-            none,
-            0,
-        )
-        return got
-    counts = np.zeros(n + 2, dtype=np.int64)
-    _partition(ids, 0, ns, 0, start, elems, n, keys, tmp, counts)
-    bounds = _runs(keys, 0, ns)
-    kids = bounds.shape[0] - 1
-    slot = np.full(n, -1, dtype=np.int64)
-    ends, arena = _buckets(big, ids, keys, 0, ns, kids, order, slot, arena, 0, c_end, c_end, table)
-    found = np.zeros(kids, dtype=np.int64)
-    pairs = np.full((kids, 2), -1, dtype=np.int64)
-    for tid in prange(threads):
-        for kid in range(tid, kids, threads):
-            if want == 0 and found[:kid].any():
-                continue
-            m = ends[kid + 1] - ends[kid]
-            local = np.empty(2 * m + 1024, dtype=np.int32)
-            local[:m] = arena[ends[kid] : ends[kid + 1]]
-            res = out if want != 0 else np.full(2, -1, dtype=np.int64)
-            res = _walk(
-                small,
-                big,
-                sizes,
-                ids,
-                keys,
-                tmp,
-                start,
-                elems,
-                order,
-                table,
-                n,
-                want,
-                same,
-                res,
-                local,
-                m,
-                1,
-                bounds[kid],
-                bounds[kid + 1],
-                found,
-                kid,
-            )
-            if want == 0 and res[0] >= 0:
-                pairs[kid] = res
-                found[kid] = 1
-    if want == 0:
-        for kid in range(kids):
-            if found[kid]:
-                return pairs[kid].copy()
-    return out
-
-
-@njit(cache=True)
-def _sizes(big):
-    """|row| for every row of ``big``."""
-    sizes = np.zeros(big.shape[0], dtype=np.int64)
-    for r in range(big.shape[0]):
         for c in range(big.shape[1]):
             v = big[r, c]
             while v:
                 v &= v - np.uint64(1)
                 sizes[r] += 1
-    return sizes
-
-
-@njit(cache=True)
-def _runs(keys, e, b):
-    """Starts of the runs of equal keys in keys[e:b], and b."""
-    kids = 0
-    q = e
-    while q < b:
-        p = q
-        while p < b and keys[p] == keys[q]:
-            p += 1
-        kids += 1
-        q = p
-    out = np.empty(kids + 1, dtype=np.int64)
-    kids = 0
-    q = e
-    while q < b:
-        out[kids] = q
-        p = q
-        while p < b and keys[p] == keys[q]:
-            p += 1
-        kids += 1
-        q = p
-    out[kids] = b
-    return out
-
-
-@njit(cache=True)
-def _walk(
-    small,
-    big,
-    sizes,
-    ids,
-    keys,
-    tmp,
-    start,
-    elems,
-    order,
-    table,
-    n,
-    want,
-    same,
-    out,
-    arena,
-    c_end,
-    t0,
-    a0,
-    b0,
-    found,
-    k,
-):
-    """The depth-first walk below one node (depth t0, rows ids[a0:b0], candidates
-    arena[:c_end]); writes ``out`` (want 1, 2) or returns its pair in ``out`` (want 0).
-    For want 0 it gives up once found[j] is set for some j < k (see :func:`join`)."""
+    start, elems = _rank_lists(small, rank, table)
+    ids = np.arange(ns, dtype=np.int64)
+    keys = np.empty(ns, dtype=np.int64)
+    tmp = np.empty(ns, dtype=np.int64)
+    counts = np.zeros(n + 2, dtype=np.int64)
+    slot = np.full(n, -1, dtype=np.int64)
+    arena = np.empty(2 * nb + 1024, dtype=np.int32)
+    for r in range(nb):
+        arena[r] = r
     # frames: t, a, b, c0, c1 (candidates, or the parent's when x >= 0), base (the free
     # arena from there on), x
     frames = np.empty((1024, 7), dtype=np.int64)
-    _frame(frames, 0, t0, a0, b0, 0, c_end, c_end, -1)
+    _frame(frames, 0, 0, 0, ns, 0, nb, nb, -1)
     depth = 1
     one = np.uint64(1)
-    counts = np.zeros(n + 2, dtype=np.int64)
-    slot = np.full(n, -1, dtype=np.int64)
-    steps = 0
     while depth:
         depth -= 1
-        steps += 1
-        if want == 0 and steps & 4095 == 0 and found[:k].any():
-            return out  # an earlier subtree has a pair: this one's is not needed
         f = frames[depth]
         t, a, b, c0, c1, base, x = f[0], f[1], f[2], f[3], f[4], f[5], f[6]
         need = _smallest(ids, a, b, start) + (1 if same else 0)  # the least useful size

@@ -46,7 +46,6 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-import numba
 import numpy as np
 
 from uniplan.analysis import _sync_bounds as _bounds
@@ -214,13 +213,8 @@ def _dominated(new: np.ndarray, kept: np.ndarray, superset: bool) -> np.ndarray:
     both = np.concatenate([new, kept]) if kept.shape[0] else new
     n = 64 * new.shape[1]
     if superset:
-        return _join.join(both, new, n, 2, True, _join.DEBRUIJN_TABLE, _threads()).astype(bool)
-    return _join.join(new, both, n, 1, True, _join.DEBRUIJN_TABLE, _threads()).astype(bool)
-
-
-def _threads() -> int:
-    """The numba threads the subset joins use (``NUMBA_NUM_THREADS``, or the cores)."""
-    return int(numba.get_num_threads())
+        return _join.join(both, new, n, 2, True, _join.DEBRUIJN_TABLE).astype(bool)
+    return _join.join(new, both, n, 1, True, _join.DEBRUIJN_TABLE).astype(bool)
 
 
 def pack(rows: np.ndarray) -> np.ndarray:
@@ -327,7 +321,7 @@ def _word_of_length(table, bound, fwd, bwd, length, work):
             f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
             "use --method greedy or chase"
         )
-    i, j = _join.join(small, big, 64 * small.shape[1], 0, False, _join.DEBRUIJN_TABLE, _threads())
+    i, j = _join.join(small, big, 64 * small.shape[1], 0, False, _join.DEBRUIJN_TABLE)
     if i < 0:
         return None
     return np.asarray(fwd.trace(i) + bwd.trace(j)[::-1], dtype=np.uint8)
