@@ -27,7 +27,7 @@ for _b in range(64):
 #: (one pass over their states) instead of filtering them once per child.
 _BUCKET_CHILDREN = 2
 #: A node whose rows times candidates are at most this many tests them pairwise.
-_LEAF_PAIRS = 256
+_LEAF_PAIRS = 1024
 
 
 @njit(cache=True)

@@ -58,13 +58,13 @@ def table_of(pool, count, size):
 def fresh(slots, pool, count, sets):
     """Per row of ``sets``: True when it is not among pool[:count] and no earlier row of
     ``sets`` equals it (its first occurrence)."""
-    count = sets.shape[0]
-    out = np.zeros(count, dtype=np.bool_)
+    rows = sets.shape[0]
+    out = np.zeros(rows, dtype=np.bool_)
     size = 4
-    while size < 2 * count + 2:
+    while size < 2 * rows + 2:
         size *= 2
     local = np.full(size, -1, dtype=np.int64)
-    for i in range(count):
+    for i in range(rows):
         if slots[_find(slots, pool, sets, i, count)] >= 0:
             continue
         s = _find(local, sets, sets, i, i)
