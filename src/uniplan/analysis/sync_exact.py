@@ -54,13 +54,13 @@ from uniplan.analysis import _sync_kernels as _kernels
 from uniplan.analysis import _sync_store as _store
 from uniplan.errors import InputError
 
-#: Distinct subsets kept by one side before the search gives up.
-MAX_SETS = 2_000_000
-#: States beyond which the search is refused at once (its levels grow like 2^n).
-MAX_STATES = 256
-#: Containment tests (forward rows x backward rows of the levels paired) after which
-#: the search gives up, so that it always ends (about minutes on this 2-core machine).
-MAX_WORK = 2 * 10**11
+#: Distinct subsets one side may keep (about 70 bytes each at 300 states): the search
+#: stops before building a level that would take a side past it.
+MAX_SETS = 10_000_000
+#: States beyond which the search is refused at once: a random binary automaton of 300
+#: states takes 20-60 s (docs/benchmarks.md), and every 7 more states add about one
+#: letter to its shortest word and x1.7 to the time; the triple table needs 6 n^3 bytes.
+MAX_STATES = 320
 #: A backward level of b sets costs about b (1 + b / BACKWARD_COST) forward sets to grow
 #: (its dominance test is quadratic; measured on obstacle grids of ~200 states).
 BACKWARD_COST = 20_000
@@ -150,14 +150,21 @@ class _Side:
             self.exhausted = True
             return False
         if self.total + idx.size > MAX_SETS:
-            raise SearchBudgetError(
-                f"exact subset search: more than {MAX_SETS} subsets on one side; "
-                "use --method greedy or chase"
-            )
+            _over_budget(self.total + idx.size)
         self._store(np.ascontiguousarray(sets[idx]))
         self.parents.append(parents[idx])
         self.actions.append(actions[idx])
         return True
+
+    def affords_next(self) -> None:
+        """Raise before growing a level that would, at the growth of the last one, take
+        this side past :data:`MAX_SETS` (so the search never builds a level it cannot
+        keep)."""
+        sizes = np.diff(self.bounds)
+        if sizes.size >= 2:
+            growth = max(1.0, sizes[-1] / max(1, sizes[-2]))
+            if self.total + sizes[-1] * growth > MAX_SETS:
+                _over_budget(int(self.total + sizes[-1] * growth))
 
     def _store(self, rows: np.ndarray) -> None:
         count, need = self.total, self.total + rows.shape[0]
@@ -207,6 +214,13 @@ class _Side:
         return out[::-1]
 
 
+def _over_budget(count: int) -> None:
+    raise SearchBudgetError(
+        f"exact subset search: one side would hold about {count:,} subsets, more than "
+        f"{MAX_SETS:,}; use --method greedy or chase"
+    )
+
+
 def _dominated(new: np.ndarray, kept: np.ndarray, superset: bool) -> np.ndarray:
     """Rows of ``new`` (distinct, none among ``kept``) holding (``superset``) or inside
     another row of ``new`` or a row of ``kept``: one subset join, the new rows first."""
@@ -254,8 +268,8 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
     Raises
     ------
     SearchBudgetError
-        With more than ``MAX_STATES`` states, when one side would hold more than
-        ``MAX_SETS`` distinct subsets, or after ``MAX_WORK`` containment tests.
+        At once with more than ``MAX_STATES`` states; when one side would hold more
+        than ``MAX_SETS`` distinct subsets, before building the level that would.
     """
     n = table.shape[0]
     if n > MAX_STATES:
@@ -289,38 +303,33 @@ def _search(table, bound, upper, prune):
     bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
     first = 1 if bound is None else max(1, int(bound.d2.max()), int(bound.d3.max()))
     last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
-    work = [0]
     fwd = _Side(prune, True, w)
     none = np.zeros(1, dtype=np.int64)
     fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
     for length in range(first, last):
-        word = _word_of_length(table, bound, fwd, bwd, length, work)
+        word = _word_of_length(table, bound, fwd, bwd, length)
         if word is not None:
             return word
         fwd = fwd.uncut()
     return upper
 
 
-def _word_of_length(table, bound, fwd, bwd, length, work):
+def _word_of_length(table, bound, fwd, bwd, length):
     """A word of exactly ``length`` letters, knowing that none is shorter (else None):
     forward images X . u with |u| + pair bound <= length, to the depth that meets the
     backward side's last level; the cheaper side grows meanwhile."""
     while fwd.depth < length - bwd.depth:
         f, b = fwd.level(-1).shape[0], bwd.level(-1).shape[0]
         if bwd.exhausted or f <= b * (1 + b / BACKWARD_COST):
+            fwd.affords_next()
             sets, parents, actions = _expand(table, fwd.level(-1), True)
             cap = None if bound is None else length - fwd.depth
             if not fwd.add(sets, parents, actions, bound, cap):
                 return None  # every image of this depth is too far from a singleton
         else:
+            bwd.affords_next()
             bwd.add(*_expand(table, bwd.level(-1), False))
     small, big = fwd.level(-1), bwd.level(-1)
-    work[0] += small.shape[0] * big.shape[0]
-    if work[0] > MAX_WORK:
-        raise SearchBudgetError(
-            f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
-            "use --method greedy or chase"
-        )
     i, j = _join.join(small, big, 64 * small.shape[1], 0, False, _join.DEBRUIJN_TABLE)
     if i < 0:
         return None
