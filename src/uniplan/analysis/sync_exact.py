@@ -16,8 +16,10 @@ knowing that none is shorter. Why the answer is a shortest word:
    when |U| = h(X)).
 2. *First depths.* If no word is shorter than L and w has L letters, the image
    X . w[:i] first occurs at depth i (an earlier X . u' gives the shorter u' w[i:]),
-   and likewise {q} . (w[i:])^-1 at depth L - i: so breadth-first search keeping each
-   set at its first depth loses nothing.
+   and likewise {q} . (w[i:])^-1 at depth L - i: so breadth-first search never keeps
+   a set seen at an earlier depth (an exact hash set, :mod:`._sync_store`). Sets the
+   cut or dominance dropped are not remembered: generated again deeper, they are
+   tested again, and keeping a set never loses a word.
 3. *Forward cut.* If X . u (depth d) is X . w[:d] for a word w of L letters, w[d:]
    synchronizes it, so d + h(X . u) <= L: images with d + h > L are dropped (and stay
    useless at any later depth).
@@ -27,19 +29,30 @@ knowing that none is shorter. Why the answer is a shortest word:
    and is kept, or seen before, or dominated). For a word w of L letters and no
    shorter one, X . w[:i] lies in a kept preimage of depth exactly L - i (a smaller
    depth would give a shorter word).
-5. *One test per length.* By 2-4, a word of L letters exists exactly when some image of
+5. *Forward dominance.* An image holding another kept image of the same or the
+   previous depth is dropped (tested on levels of at most :data:`FORWARD_PRUNE`
+   images). A word synchronizing S synchronizes every nonempty S' inside S, so by
+   induction every image of depth i lies on no word of L letters (its cut subset says
+   so) or holds a kept image of depth <= i (the image of the kept one its parent
+   holds is generated at depth <= i, and kept, seen, cut or dominated); with no
+   shorter word, X . w[:i] holds a kept image of depth exactly i.
+6. *One test per length.* By 2-5, a word of L letters exists exactly when some image of
    the forward level i lies inside some preimage of the backward level L - i, for any
    i; i is chosen by growing the cheaper side. The backward levels do not depend on L
    and serve every length; the forward levels before the first one the cut touched are
-   the same for L + 1 (its cut is weaker) and are kept.
+   the same for L + 1 (its cut is weaker, so it touches none of them either, and the
+   same sets dominate the same sets) and are kept.
 
 Measured (docs/baselines.md): the cut leaves 0.4% of the images at depth 13 on a
 202-state obstacle grid when L = 36, and the triple bound cuts far more than the pair
-bound alone. Letters repeated beyond the width of a grid (a^(p+1) = a^p as maps) would
-prune words, not sets: the search already merges words with equal images, so they are
-not used. Subsets are bitset rows (uint64 words, :mod:`uniplan.analysis._sync_kernels`);
-levels are sorted by size, largest first, so a containment query scans only the rows no
-smaller than its set, through a column index and a block index over it.
+bound alone; forward dominance on the levels of up to 300k images leaves 1.79 M
+instead of 2.46 M images in the deepest forward level on a 300-state random binary
+automaton (seed 300). Letters repeated beyond the width of a
+grid (a^(p+1) = a^p as maps) would prune words, not sets: the search already merges
+words with equal images, so they are not used. Subsets are bitset rows (uint64 words,
+:mod:`uniplan.analysis._sync_kernels`); the meeting test and both dominance tests are
+one subset join each (a prefix tree over the would-be subsets, walked with the rows
+that hold each prefix, :mod:`uniplan.analysis._sync_join`).
 """
 
 from __future__ import annotations
