@@ -7,7 +7,7 @@ import pytest
 
 import naive_sync
 from naive_theory import is_synchronizing, random_grid, shortest_sync_length
-from uniplan.analysis import _sync_kernels, sync_exact
+from uniplan.analysis import _sync_kernels
 from uniplan.analysis.sync import _subset_word, synchronizing_word
 from uniplan.analysis.sync_exact import pack, shortest_sync_word
 from uniplan.loading import load_world

@@ -9,9 +9,11 @@ by how few rows of ``big`` contain them, each row of ``small`` is read as the so
 list of its ranks, and a tree node (a prefix p_1 < ... < p_t shared by some rows) keeps
 the rows of ``big`` containing all of p_1..p_t, its parent's candidates filtered by
 p_t (and by size: none smaller than the smallest row below the node, or as small in a
-join of a level with itself, whose witnesses are strict supersets). A row of ``small`` ending at the node is inside each of them; a node without
-candidates is not entered, nor anything below it. The rarest states come first, so the
-candidate lists shrink fastest. Reference: ``tests/naive_sync.py`` (contained_pairs).
+join of a level with itself, whose witnesses are strict supersets). A row of ``small``
+ending at the node is inside each of them; a node without candidates is not entered,
+nor anything below it, and a node with few rows and candidates tests them pairwise.
+The rarest states come first, so the candidate lists shrink fastest. Reference:
+``tests/naive_sync.py`` (contained_pairs), tests/test_analysis_sync_join.py.
 """
 
 from __future__ import annotations
@@ -176,7 +178,8 @@ def join(small, big, n, want, same, table):
     table.
     """
     ns, nb = small.shape[0], big.shape[0]
-    out = np.full(2, -1, dtype=np.int64) if want == 0 else np.zeros(ns if want == 1 else nb, dtype=np.int64)
+    size = 2 if want == 0 else (ns if want == 1 else nb)
+    out = np.full(size, -1 if want == 0 else 0, dtype=np.int64)
     if ns == 0 or nb == 0:
         return out
     rank, order = _ranks(big, n, table)
