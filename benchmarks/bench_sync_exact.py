@@ -1,10 +1,11 @@
 """Exact shortest synchronizing words (uniplan.analysis.sync_exact) against greedy and chase.
 
     PYTHONPATH=src python benchmarks/bench_sync_exact.py [--timeout 60] [--no-grids]
-        [--old-src DIR] [--sizes 200,250,300] [--seeds 20] [--old-sizes 200]
+        [--old-src DIR] [--sizes 200,250,300] [--seeds 20] [--seed-start 0]
+        [--old-sizes 200]
 
 Random binary automata (uniform random table ``np.random.default_rng(seed).integers(0,
-n, (n, 2))``, seeds 0 .. SEEDS-1 at each size of ``--sizes``; without ``--seeds``, the
+n, (n, 2))``, seeds START .. START+SEEDS-1 at each size of ``--sizes``; without ``--seeds``, the
 single automata of 100, 150 and 200 states with seed = n) and grid worlds with
 obstacles (random:WxH, largest component kept) of 81 to 236 states and one maze: the
 length of the exact word (verified on every state) and its wall time, each search in
@@ -94,10 +95,10 @@ def _run(kind: str, arg: str, method: str, timeout: float, src: str | None = Non
     return f"{data['length']} ({data['seconds']:.1f} s, {data['states']} states)"
 
 
-def _sample(n: int, seeds: int, timeout: float, src: str | None, name: str) -> None:
-    """One size, seeds 0 .. seeds-1: a line per automaton, then the summary."""
+def _sample(n: int, seeds: range, timeout: float, src: str | None, name: str) -> None:
+    """One size, the given seeds: a line per automaton, then the summary."""
     times, cpus, lengths, failed = [], [], [], 0
-    for seed in range(seeds):
+    for seed in seeds:
         data = _call("automaton", f"{n}/{seed}", "exact", timeout, src)
         load = os.getloadavg()[0]
         if "error" in data:
@@ -115,7 +116,8 @@ def _sample(n: int, seeds: int, timeout: float, src: str | None, name: str) -> N
     if times:
         est = 2.5 * (n - 5) ** 0.5
         print(
-            f"SUMMARY {name} n = {n}: {len(times)}/{seeds} solved within {timeout:.0f} s; "
+            f"SUMMARY {name} n = {n}, seeds {seeds.start}-{seeds.stop - 1}: {len(times)}/"
+            f"{len(seeds)} solved within {timeout:.0f} s; "
             f"time mean {sum(times) / len(times):.1f} s, max {max(times):.1f} s "
             f"(cpu mean {sum(cpus) / len(cpus):.1f} s, max {max(cpus):.1f} s); length "
             f"mean {sum(lengths) / len(lengths):.2f} (min {min(lengths)}, max "
@@ -137,6 +139,7 @@ def main() -> None:
     parser.add_argument("--sizes", default="200,250,300", help="automaton sizes (--seeds)")
     parser.add_argument("--seeds", type=int, default=0, help="random automata per size")
     parser.add_argument("--old-sizes", default="200", help="sizes the old search also runs")
+    parser.add_argument("--seed-start", type=int, default=0, help="first seed (--seeds)")
     args = parser.parse_args()
     print(f"load: {os.getloadavg()[0]:.1f} (1-min average, {os.cpu_count()} cores)")
     for src in [None] + ([args.old_src] if args.old_src else []):  # compile (numba cache)
@@ -145,9 +148,10 @@ def main() -> None:
     if args.seeds:
         olds = {int(x) for x in args.old_sizes.split(",") if x}
         for n in (int(x) for x in args.sizes.split(",")):
-            _sample(n, args.seeds, args.timeout, None, "exact")
+            seeds = range(args.seed_start, args.seed_start + args.seeds)
+            _sample(n, seeds, args.timeout, None, "exact")
             if args.old_src and n in olds:
-                _sample(n, args.seeds, args.timeout, args.old_src, "old exact")
+                _sample(n, seeds, args.timeout, args.old_src, "old exact")
     for n in [] if args.seeds else AUTOMATA:
         cells = {"exact": _run("automaton", str(n), "exact", args.timeout)}
         if args.old_src:

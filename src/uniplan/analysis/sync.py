@@ -23,7 +23,7 @@ Three methods build w:
     a shortest synchronizing word, by bidirectional breadth-first search over subsets
     of X (:mod:`uniplan.analysis.sync_exact`, after Kisielewicz, Kowalski and
     Szykula 2015) cut by pair and triple merging distances, limited by the number of
-    subsets stored (and |X| <= 256).
+    subsets stored (and |X| <= 320).
 
 Every word is verified by applying it to all of X. The Cerny bound (n-1)^2 is the
 conjectured maximum length of a shortest synchronizing word for n states. Conformant
