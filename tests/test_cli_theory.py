@@ -46,7 +46,8 @@ def test_sync_exact_on_a_tiny_world(tmp_path):
 
 
 def test_sync_errors():
-    _error(["sync", "--world", WORLD, "--method", "exact"], "use --method greedy")
+    big = "random:25x25:density=0.25:seed=1"  # 472 states: refused at once (> 320)
+    _error(["sync", "--world", big, "--method", "exact"], "use --method greedy")
     _error(["sync", "--world", WORLD, "--goal", "1"], "--goal")
 
 
