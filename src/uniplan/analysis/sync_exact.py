@@ -71,8 +71,9 @@ from uniplan.errors import InputError
 #: stops before building a level that would take a side past it.
 MAX_SETS = 10_000_000
 #: States beyond which the search is refused at once: a random binary automaton of 300
-#: states takes 20-60 s (docs/benchmarks.md), and every 7 more states add about one
-#: letter to its shortest word and x1.7 to the time; the triple table needs 6 n^3 bytes.
+#: states takes 40-70 s of CPU when its shortest word has 42-44 letters, longer words
+#: exceed MAX_SETS (docs/benchmarks.md); every 7 more states add about one letter and
+#: x1.7 to the time; the triple table needs 6 n^3 bytes.
 MAX_STATES = 320
 #: A backward level of b sets costs about b (1 + b / BACKWARD_COST) forward sets to grow
 #: (its dominance test is quadratic; measured on obstacle grids of ~200 states).
