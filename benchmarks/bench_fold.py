@@ -34,9 +34,10 @@ def _engine():
         from uniplan.continuous import load_continuous_world as load
         from uniplan.continuous import run_continuous as run
     except ImportError:  # a tree from before the fold
-        from uniplan.planar import DynamicStepPlan, FixedStepPlan, ScaleFreePlan
         from uniplan.spatial.io import load_spatial_world as load
         from uniplan.spatial.run import run_spatial as run
+
+        from uniplan.planar import DynamicStepPlan, FixedStepPlan, ScaleFreePlan
     return load, run, {"fixed": FixedStepPlan, "scale-free": ScaleFreePlan,
                        "dynamic": DynamicStepPlan}  # fmt: skip
 
