@@ -44,8 +44,13 @@ def test_run_json(plan):
 
 
 def test_run_matches_library():
+    from uniplan.continuous import (
+        ContinuousProblem,
+        ScaleFreePlan,
+        load_continuous_world,
+        run_continuous,
+    )
     from uniplan.digits import get_source
-    from uniplan.planar import PlanarProblem, ScaleFreePlan, load_planar_world, run_planar
 
     _, out = invoke_json(
         "run",
@@ -62,8 +67,8 @@ def test_run_matches_library():
         "--goal-radius",
         "0.08",
     )
-    problem = PlanarProblem(load_planar_world(WORLD), start=(0.1, 0.9), goal_radius=0.08)
-    lib = run_planar(problem, ScaleFreePlan(get_source("pi"), offset=1000))
+    problem = ContinuousProblem(load_continuous_world(WORLD), start=(0.1, 0.9), goal_radius=0.08)
+    lib = run_continuous(problem, ScaleFreePlan(get_source("pi"), offset=1000))
     assert out["steps"] == lib.steps and out["visited"] == lib.visited
 
 
@@ -220,7 +225,7 @@ def test_fixed_step_lattice_missing_goal_warns():
     [
         (["--plan", "dynamic", "--w", "2"], "w: does not apply to a dynamic plan"),
         (["--plan", "fixed", "--w", "0.5"], "w: does not apply to a fixed plan"),
-        (["--plan", "rich"], "plan 'rich': applies to discrete worlds"),
+        (["--plan", "rich"], "plan 'rich': needs a discrete world"),
         (["--plan", "scale-free:w=2", "--w", "3"], "w: given twice"),
         (["--max-steps", str(10**20)], "2^63"),
     ],

@@ -1,7 +1,7 @@
 """``run`` and ``trials`` for every kind of problem: validate, then hand to its runner.
 
 The problem names its runner module (``problem.runner``, e.g. ``"uniplan.engine.discrete"``
-for :class:`~uniplan.problem.Problem`, ``"uniplan.planar.runner"`` for a planar problem);
+for :class:`~uniplan.problem.Problem`, ``"uniplan.continuous.runner"`` for a continuous one);
 the runner says which plan kinds it executes. So the CLI, the studies and the bridges call
 these two functions for any world and never test the kind themselves.
 """
@@ -51,7 +51,7 @@ def check_plan(problem: Any, plan: Any, runner: ModuleType | None = None) -> Non
             return  # any object with actions(start, count, n_actions) is a discrete plan
         raise InputError(f"plan: expected a uniplan plan (make_plan), got {type(plan).__name__}")
     raise InputError(
-        f"plan {kind!r}: applies to {getattr(plan, 'family', 'other')} worlds, and "
+        f"plan {kind!r}: needs a {getattr(plan, 'family', 'other')} world; "
         f"{world_label(problem)} is {problem.family} (its plans: {', '.join(runner.PLAN_KINDS)})"
     )
 
@@ -86,7 +86,7 @@ def run(problem: Any, plan: Any, max_steps: int = DEFAULT_MAX_STEPS, **options: 
 
     Returns
     -------
-    RunResult or PlanarRunResult
+    RunResult or ContinuousRunResult
         Every result has ``steps`` (None when not reached), ``reached``, ``outcome``,
         ``visited``, ``offset`` and ``max_steps`` (convention 4 of docs/conventions.md).
     """

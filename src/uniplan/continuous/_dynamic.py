@@ -1,9 +1,11 @@
-"""Private numba kernels of the dynamic step plan in d dimensions (convention 9).
+"""Private numba kernels of the dynamic step plan and of ``bump-halve`` (conventions 9, 11).
 
-Iteration k reads two base-2d digits: alpha_(2k) picks the direction and the robot moves
-by 2^(M - depth) lattice units; alpha_(2k+1) = 2d - 1 increments the depth (halves the
-step), any other digit decrements it, never below 0 (the step never exceeds s0). Array
-layouts as in :mod:`uniplan.spatial._walks`; the operations mirror the planar kernel.
+Dynamic plan: iteration k reads two base-2d digits: alpha_(2k) picks the direction and
+the robot moves by 2^(M - depth) lattice units; alpha_(2k+1) = 2d - 1 increments the
+depth (halves the step), any other digit decrements it, never below 0 (the step never
+exceeds s0). ``bump-halve``: one digit per step for the direction; a blocked move
+increments the depth, a free one decrements it (never below 0). Array layouts as in
+:mod:`uniplan.continuous._walks`.
 """
 
 from __future__ import annotations
@@ -11,9 +13,9 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from uniplan.spatial._blocks import _resolve
-from uniplan.spatial._kernels import _insert, _point_free, _segment_free, grow
-from uniplan.spatial._walks import (
+from uniplan.continuous._blocks import _resolve
+from uniplan.continuous._kernels import _insert, _record, _try_move, grow
+from uniplan.continuous._walks import (
     BUDGET,
     DEPTH,
     REACHED,
@@ -26,7 +28,9 @@ from uniplan.spatial._walks import (
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, work):
+def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, work, per):
+    """Direct-test steps of the dynamic plan (``per`` = 2 digits per step: direction,
+    then size) or of ``bump-halve`` (``per`` = 1: a bump halves, a free move doubles)."""
     x, xc, lo, hi, isc, _ = work
     d = pos.shape[0]
     halve = 2 * d - 1
@@ -35,45 +39,34 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
     _point_of(fp, fs, pos, xc)
     _point_of(fp, fs, pos, x)
     outcome = RUNNING
-    while t + 1 < digits.shape[0] and outcome == RUNNING and count < limit:
+    while t + per - 1 < digits.shape[0] and outcome == RUNNING and count < limit:
         if dep > depth_max:
             outcome = DEPTH
             break
         step = np.int64(1) << (depth_max - dep)
-        a = digits[t]
-        ax = a >> 1
-        np_ax = pos[ax] + _sign(a) * step
-        x[ax] = fp[0, ax] + np_ax * fs[0]
-        if mode == 0:
-            ok = _point_free(geo, x, isc)
-        else:
-            ok = _segment_free(geo, xc, x, lo, hi, isc)
+        ok = _try_move(geo, fp, fs, mode, pos, digits[t], step, x, xc, lo, hi, isc)
         n += 1
         if ok:
-            pos[ax] = np_ax
-            xc[ax] = x[ax]
             if count_visited:
                 count = _insert(keys, count, pos)
             if _in_goal(fp, fs, x):
                 outcome = REACHED
-        else:
-            x[ax] = xc[ax]
         if record:
-            s = t // 2
-            for k in range(d):
-                traj[s, k] = pos[k]
-            traj[s, d] = dep
-        dep = dep + 1 if digits[t + 1] == halve else max(dep - 1, 0)
-        t += 2
+            _record(traj, t // per, pos, dep)
+        if per == 2:
+            dep = dep + 1 if digits[t + 1] == halve else max(dep - 1, 0)
+        else:
+            dep = max(dep - 1, 0) if ok else dep + 1
+        t += per
         if outcome == RUNNING and n >= max_steps:
             outcome = BUDGET
     return t, n, dep, count, outcome
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
-    """The endpoint-model walk through the block table (:mod:`uniplan.spatial._blocks`);
-    same arguments and results as :func:`_dynamic_steps` without the visited set.
+def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record):
+    """The endpoint-model walk through the block table (:mod:`uniplan.continuous._blocks`);
+    the results of :func:`_dynamic_steps` without the visited set, written to ``state``.
 
     Inlined with a constant ``record``, so that the walk without a trajectory has no
     trace of it. Array indices are uint64 (known >= 0): numba then skips its
@@ -83,6 +76,7 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
     tab, tbl, lb, geom = bt
     d = pos.shape[0]
     depth_max, max_steps = ip[0], ip[1]
+    n, dep = state[2], state[3]
     sh, j = geom[0, 0], geom[0, 1]
     halve = 2 * d - 1
     width = 4 * d
@@ -125,9 +119,7 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
         pos[ax] += st & m
         c += dc & m
         if record:
-            for k in range(d):
-                traj[it, k] = pos[k]
-            traj[it, d] = dep
+            _record(traj, it, pos, dep)
         dep = max(dep + 2 * np.int64(digits[np.uint64(2 * it + 1)] == halve) - 1, 0)
         it += 1
         if outcome == REACHED:
@@ -135,25 +127,18 @@ def _block_steps(geo, fp, fs, ip, digits, pos, n, dep, traj, work, bt, record):
     n += it
     if outcome == RUNNING and n >= max_steps:
         outcome = BUDGET
-    return 2 * it, n, dep, outcome
+    state[2], state[3], state[5] = n, dep, outcome
+    state[7] += 2 * it
 
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
-    t, n, dep, outcome = _block_steps(
-        geo, fp, fs, ip, digits, pos, state[2], state[3], traj, work, bt, False
-    )
-    state[2], state[3], state[5] = n, dep, outcome
-    state[7] += t
+    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, False)
 
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _block_walk_recorded(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
-    t, n, dep, outcome = _block_steps(
-        geo, fp, fs, ip, digits, pos, state[2], state[3], traj, work, bt, True
-    )
-    state[2], state[3], state[5] = n, dep, outcome
-    state[7] += t
+    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, True)
 
 
 @njit(cache=True, nogil=True)
@@ -171,17 +156,18 @@ def walk_dynamic_blocks_recorded(geo, fp, fs, ip, digits, state, pos, traj, bt):
 
 
 @njit(cache=True, nogil=True)
-def walk_dynamic(geo, fp, fs, ip, digits, state, pos, keys, traj):
-    """Advance the dynamic step plan over a chunk of digit pairs by direct tests;
-    returns ``keys`` (:func:`walk_dynamic_blocks` walks through a block table)."""
+def walk_dynamic(geo, fp, fs, ip, digits, state, pos, keys, traj, per):
+    """Advance the dynamic step plan (``per`` = 2) or ``bump-halve`` (``per`` = 1) over a
+    chunk of digits by direct tests; returns ``keys`` (:func:`walk_dynamic_blocks` walks
+    the dynamic plan through a block table)."""
     work = _scratch(pos.shape[0])
     n, dep, count = state[2], state[3], state[6]
     t = 0
     while True:
         t, n, dep, count, outcome = _dynamic_steps(
-            geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, work
+            geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, work, per
         )
-        if outcome != RUNNING or t + 1 >= digits.shape[0]:
+        if outcome != RUNNING or t + per - 1 >= digits.shape[0]:
             break
         keys = grow(keys)
     state[2], state[3], state[6] = n, dep, count
