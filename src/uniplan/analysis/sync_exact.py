@@ -16,8 +16,10 @@ knowing that none is shorter. Why the answer is a shortest word:
    when |U| = h(X)).
 2. *First depths.* If no word is shorter than L and w has L letters, the image
    X . w[:i] first occurs at depth i (an earlier X . u' gives the shorter u' w[i:]),
-   and likewise {q} . (w[i:])^-1 at depth L - i: so breadth-first search keeping each
-   set at its first depth loses nothing.
+   and likewise {q} . (w[i:])^-1 at depth L - i: so breadth-first search never keeps
+   a set seen at an earlier depth (an exact hash set, :mod:`._sync_store`). Sets the
+   cut or dominance dropped are not remembered: generated again deeper, they are
+   tested again, and keeping a set never loses a word.
 3. *Forward cut.* If X . u (depth d) is X . w[:d] for a word w of L letters, w[d:]
    synchronizes it, so d + h(X . u) <= L: images with d + h > L are dropped (and stay
    useless at any later depth).
@@ -27,19 +29,30 @@ knowing that none is shorter. Why the answer is a shortest word:
    and is kept, or seen before, or dominated). For a word w of L letters and no
    shorter one, X . w[:i] lies in a kept preimage of depth exactly L - i (a smaller
    depth would give a shorter word).
-5. *One test per length.* By 2-4, a word of L letters exists exactly when some image of
+5. *Forward dominance.* An image holding another kept image of the same or the
+   previous depth is dropped (tested on levels of at most :data:`FORWARD_PRUNE`
+   images). A word synchronizing S synchronizes every nonempty S' inside S, so by
+   induction every image of depth i lies on no word of L letters (its cut subset says
+   so) or holds a kept image of depth <= i (the image of the kept one its parent
+   holds is generated at depth <= i, and kept, seen, cut or dominated); with no
+   shorter word, X . w[:i] holds a kept image of depth exactly i.
+6. *One test per length.* By 2-5, a word of L letters exists exactly when some image of
    the forward level i lies inside some preimage of the backward level L - i, for any
    i; i is chosen by growing the cheaper side. The backward levels do not depend on L
    and serve every length; the forward levels before the first one the cut touched are
-   the same for L + 1 (its cut is weaker) and are kept.
+   the same for L + 1 (its cut is weaker, so it touches none of them either, and the
+   same sets dominate the same sets) and are kept.
 
 Measured (docs/baselines.md): the cut leaves 0.4% of the images at depth 13 on a
 202-state obstacle grid when L = 36, and the triple bound cuts far more than the pair
-bound alone. Letters repeated beyond the width of a grid (a^(p+1) = a^p as maps) would
-prune words, not sets: the search already merges words with equal images, so they are
-not used. Subsets are bitset rows (uint64 words, :mod:`uniplan.analysis._sync_kernels`);
-levels are sorted by size, largest first, so a containment query scans only the rows no
-smaller than its set, through a column index and a block index over it.
+bound alone; forward dominance on the levels of up to 300k images leaves 1.79 M
+instead of 2.46 M images in the deepest forward level on a 300-state random binary
+automaton (seed 300). Letters repeated beyond the width of a
+grid (a^(p+1) = a^p as maps) would prune words, not sets: the search already merges
+words with equal images, so they are not used. Subsets are bitset rows (uint64 words,
+:mod:`uniplan.analysis._sync_kernels`); the meeting test and both dominance tests are
+one subset join each (a prefix tree over the would-be subsets, walked with the rows
+that hold each prefix, :mod:`uniplan.analysis._sync_join`).
 """
 
 from __future__ import annotations
@@ -49,19 +62,26 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from uniplan.analysis import _sync_bounds as _bounds
+from uniplan.analysis import _sync_join as _join
 from uniplan.analysis import _sync_kernels as _kernels
+from uniplan.analysis import _sync_store as _store
 from uniplan.errors import InputError
 
-#: Distinct subsets kept by one side before the search gives up.
-MAX_SETS = 2_000_000
-#: States beyond which the search is refused at once (its levels grow like 2^n).
-MAX_STATES = 256
-#: Containment tests (forward rows x backward rows of the levels paired) after which
-#: the search gives up, so that it always ends (about minutes on this 2-core machine).
-MAX_WORK = 2 * 10**11
+#: Distinct subsets one side may keep (about 70 bytes each at 300 states): the search
+#: stops before building a level that would take a side past it.
+MAX_SETS = 10_000_000
+#: States beyond which the search is refused at once: a random binary automaton of 300
+#: states takes 40-70 s of CPU when its shortest word has 42-44 letters, longer words
+#: exceed MAX_SETS (docs/benchmarks.md); every 7 more states add about one letter and
+#: x1.7 to the time; the triple table needs 6 n^3 bytes.
+MAX_STATES = 320
 #: A backward level of b sets costs about b (1 + b / BACKWARD_COST) forward sets to grow
 #: (its dominance test is quadratic; measured on obstacle grids of ~200 states).
 BACKWARD_COST = 20_000
+#: Forward dominance is tested only on new levels of at most this many images: it cuts
+#: deeper levels by about as much as it costs (pruning cascades: the images of a dropped
+#: set hold the images of its witness).
+FORWARD_PRUNE = 300_000
 #: Dominance pruning looks for witnesses in this many previous levels of its side (and
 #: in the new level itself): on an 81-state obstacle grid 8.9 s with 1, 14.6 s with all.
 PRUNE_LEVELS = 1
@@ -80,24 +100,46 @@ class _Bound:
     d3: np.ndarray
 
     def of(self, sets: np.ndarray, cap: int) -> np.ndarray:
-        """min(cap, the bound) per row."""
+        """min(cap, the bound) per row (all below cap, unread, when cap exceeds every
+        d2 and d3)."""
+        if cap > self.top:
+            return np.zeros(sets.shape[0], dtype=np.int64)
         caps = np.full(sets.shape[0], cap, dtype=np.int64)
         return _kernels.triple_bounds(sets, self.d2, self.d3, caps)
+
+    def __post_init__(self) -> None:
+        self.top = max(int(self.d2.max()), int(self.d3.max()))  # no bound exceeds it
 
 
 @dataclass
 class _Side:
-    """One direction's BFS: levels of subsets (bitset rows) with parent links and actions."""
+    """One direction's BFS: levels of subsets (bitset rows) with parent links and actions.
 
-    prune: bool  # drop sets dominated by a kept one (minimal forward, maximal backward)
-    superset: bool  # forward: a set is dominated by any kept subset of it
-    levels: list[np.ndarray] = field(default_factory=list)  # uint64 (count, w) per depth
+    Every kept row is in ``pool`` (rows ``bounds[d]:bounds[d + 1]`` form depth d) and in
+    the exact hash table ``slots`` (:mod:`uniplan.analysis._sync_store`), so a set seen
+    at any depth is never kept again.
+    """
+
+    prune: bool  # drop dominated sets: see superset
+    superset: bool  # forward: keep only minimal images; backward: only maximal preimages
+    w: int  # uint64 words per row
+    pool: np.ndarray = field(default=None)  # type: ignore[assignment]
+    slots: np.ndarray = field(default=None)  # type: ignore[assignment]
+    bounds: list[int] = field(default_factory=lambda: [0])
     parents: list[np.ndarray] = field(default_factory=list)
     actions: list[np.ndarray] = field(default_factory=list)
-    seen: set[bytes] = field(default_factory=set)
-    total: int = 0
     cut_at: int | None = None  # the first depth where the bound dropped a set
     exhausted: bool = False
+    used: int = 0  # filled slots, stale ones included
+
+    def __post_init__(self) -> None:
+        if self.pool is None:
+            self.pool = np.zeros((1024, self.w), dtype=np.uint64)
+            self.slots = np.full(4096, -1, dtype=np.int64)
+
+    @property
+    def total(self) -> int:
+        return self.bounds[-1]
 
     def add(
         self,
@@ -107,62 +149,75 @@ class _Side:
         bound: _Bound | None = None,
         cap: int | None = None,
     ) -> bool:
-        """Append the sets not seen before (and not dominated, and with a pair bound
+        """Append the sets not seen before (and not dominated, and with a triple bound
         below ``cap`` when given) as the next level; False (and exhausted) when none is
         left: this side has no deeper level, ever."""
-        _, first = np.unique(sets, axis=0, return_index=True)
-        first.sort()  # keep the BFS order (and so the first word found) deterministic
-        keep = []
-        for i in first:
-            kb = sets[i].tobytes()
-            if kb not in self.seen:
-                self.seen.add(kb)
-                keep.append(i)
-        idx = np.asarray(keep, dtype=np.int64)
+        idx = np.flatnonzero(_store.fresh(self.slots, self.pool, self.total, sets))
         if cap is not None and idx.size:
             count = idx.size
             idx = idx[bound.of(np.ascontiguousarray(sets[idx]), cap) < cap]
             if idx.size < count and self.cut_at is None:
-                self.cut_at = len(self.levels)
-        if not self.superset and idx.size:  # largest first: see containment's limit
-            idx = idx[np.argsort(-_kernels.popcounts(sets[idx]), kind="stable")]
-        if idx.size and self.prune:
+                self.cut_at = len(self.bounds) - 1
+        if idx.size and self.prune and (not self.superset or idx.size <= FORWARD_PRUNE):
             idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept(), self.superset)]
         if idx.size == 0:
             self.exhausted = True
             return False
-        self.total += idx.size
-        if self.total > MAX_SETS:
-            raise SearchBudgetError(
-                f"exact subset search: more than {MAX_SETS} subsets on one side; "
-                "use --method greedy or chase"
-            )
-        self.levels.append(np.ascontiguousarray(sets[idx]))
+        if self.total + idx.size > MAX_SETS:
+            _over_budget(self.total + idx.size)
+        self._store(np.ascontiguousarray(sets[idx]))
         self.parents.append(parents[idx])
         self.actions.append(actions[idx])
         return True
 
+    def affords_next(self) -> None:
+        """Raise before growing a level that would, at the growth of the last one, take
+        this side past :data:`MAX_SETS` (so the search never builds a level it cannot
+        keep)."""
+        sizes = np.diff(self.bounds)
+        if sizes.size >= 2:
+            growth = max(1.0, sizes[-1] / max(1, sizes[-2]))
+            if self.total + sizes[-1] * growth > MAX_SETS:
+                _over_budget(int(self.total + sizes[-1] * growth))
+
+    def _store(self, rows: np.ndarray) -> None:
+        count, need = self.total, self.total + rows.shape[0]
+        if need > self.pool.shape[0]:
+            pool = np.zeros((max(need, 2 * self.pool.shape[0]), self.w), dtype=np.uint64)
+            pool[:count] = self.pool[:count]
+            self.pool = pool
+        if 2 * (self.used + rows.shape[0]) >= self.slots.shape[0]:
+            size = self.slots.shape[0]
+            while 2 * need >= size:
+                size *= 2
+            self.slots = _store.table_of(self.pool, count, size)
+            self.used = count
+        _store.insert(self.slots, self.pool, count, rows)
+        self.used += rows.shape[0]
+        self.bounds.append(need)
+
+    def level(self, d: int) -> np.ndarray:
+        """The sets of depth d (-1: the last level)."""
+        d = d % (len(self.bounds) - 1)
+        return self.pool[self.bounds[d] : self.bounds[d + 1]]
+
     def _kept(self) -> np.ndarray:
         """The witnesses of dominance: the last ``PRUNE_LEVELS`` levels (any kept sets
         are valid witnesses; older levels cost more than they prune)."""
-        if not self.levels:
-            return np.zeros((0, 1), dtype=np.uint64)
-        return np.concatenate(self.levels[-PRUNE_LEVELS:])
+        return self.pool[self.bounds[max(0, len(self.bounds) - 1 - PRUNE_LEVELS)] : self.total]
 
     def uncut(self) -> _Side:
         """The levels before the first one the bound cut: the same for any longer
-        length, whose bound cuts no more."""
-        side = _Side(prune=self.prune, superset=self.superset)
-        keep = len(self.levels) if self.cut_at is None else self.cut_at
-        side.levels, side.parents = self.levels[:keep], self.parents[:keep]
-        side.actions = self.actions[:keep]
-        side.seen = {row.tobytes() for level in side.levels for row in level}
-        side.total = sum(level.shape[0] for level in side.levels)
+        length, whose bound cuts no more (this side is not used again)."""
+        keep = len(self.bounds) - 1 if self.cut_at is None else self.cut_at
+        side = _Side(self.prune, self.superset, self.w, self.pool, self.slots)
+        side.bounds, side.parents = self.bounds[: keep + 1], self.parents[:keep]
+        side.actions, side.used = self.actions[:keep], self.used  # stale entries stay
         return side
 
     @property
     def depth(self) -> int:
-        return len(self.levels) - 1
+        return len(self.bounds) - 2
 
     def trace(self, index: int) -> list[int]:
         """Actions from the root to set ``index`` of the last level, root first."""
@@ -173,25 +228,21 @@ class _Side:
         return out[::-1]
 
 
+def _over_budget(count: int) -> None:
+    raise SearchBudgetError(
+        f"exact subset search: one side would hold about {count:,} subsets, more than "
+        f"{MAX_SETS:,}; use --method greedy or chase"
+    )
+
+
 def _dominated(new: np.ndarray, kept: np.ndarray, superset: bool) -> np.ndarray:
-    """Rows of ``new`` (distinct) with a subset (``superset``) or a superset among
-    ``kept`` or the other rows of ``new``."""
+    """Rows of ``new`` (distinct, none among ``kept``) holding (``superset``) or inside
+    another row of ``new`` or a row of ``kept``: one subset join, the new rows first."""
+    both = np.concatenate([new, kept]) if kept.shape[0] else new
+    n = 64 * new.shape[1]
     if superset:
-        everything = np.full(max(new.shape[0], kept.shape[0]), new.shape[0], dtype=np.int64)
-        out = _kernels.containment(kept, new, 2, False, everything)
-        out = out | _kernels.containment(new, new, 2, True, everything)
-    else:  # both sorted by size, largest first
-        out = _kernels.containment(new, kept, 1, False, _limits(new, kept))
-        out = out | _kernels.containment(new, new, 1, True, _limits(new, new))
-    return out.astype(bool)
-
-
-def _limits(small: np.ndarray, big: np.ndarray) -> np.ndarray:
-    """Per row of ``small``, how many rows of ``big`` (sorted by size, largest first)
-    are no smaller: only those can contain it."""
-    return np.searchsorted(
-        -_kernels.popcounts(big), -_kernels.popcounts(small), side="right"
-    ).astype(np.int64)
+        return _join.join(both, new, n, 2, True, _join.DEBRUIJN_TABLE).astype(bool)
+    return _join.join(new, both, n, 1, True, _join.DEBRUIJN_TABLE).astype(bool)
 
 
 def pack(rows: np.ndarray) -> np.ndarray:
@@ -231,8 +282,8 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
     Raises
     ------
     SearchBudgetError
-        With more than ``MAX_STATES`` states, when one side would hold more than
-        ``MAX_SETS`` distinct subsets, or after ``MAX_WORK`` containment tests.
+        At once with more than ``MAX_STATES`` states; when one side would hold more
+        than ``MAX_SETS`` distinct subsets, before building the level that would.
     """
     n = table.shape[0]
     if n > MAX_STATES:
@@ -260,44 +311,40 @@ def _search(table, bound, upper, prune):
     """The shortest word, one length at a time: the first length with a word (``upper``
     when none is shorter). Lengths below the pair bound need no test."""
     n = table.shape[0]
-    bwd = _Side(prune=prune, superset=False)  # shared by all lengths: it has no bound
+    w = max(1, -(-n // 64))
+    bwd = _Side(prune, False, w)  # shared by all lengths: it has no bound
     zeros = np.zeros(n, dtype=np.int64)
     bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
     first = 1 if bound is None else max(1, int(bound.d2.max()), int(bound.d3.max()))
     last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
-    work = [0]
-    fwd = _Side(prune=False, superset=True)
+    fwd = _Side(prune, True, w)
     none = np.zeros(1, dtype=np.int64)
     fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
     for length in range(first, last):
-        word = _word_of_length(table, bound, fwd, bwd, length, work)
+        word = _word_of_length(table, bound, fwd, bwd, length)
         if word is not None:
             return word
         fwd = fwd.uncut()
     return upper
 
 
-def _word_of_length(table, bound, fwd, bwd, length, work):
+def _word_of_length(table, bound, fwd, bwd, length):
     """A word of exactly ``length`` letters, knowing that none is shorter (else None):
     forward images X . u with |u| + pair bound <= length, to the depth that meets the
     backward side's last level; the cheaper side grows meanwhile."""
     while fwd.depth < length - bwd.depth:
-        f, b = fwd.levels[-1].shape[0], bwd.levels[-1].shape[0]
+        f, b = fwd.level(-1).shape[0], bwd.level(-1).shape[0]
         if bwd.exhausted or f <= b * (1 + b / BACKWARD_COST):
-            sets, parents, actions = _expand(table, fwd.levels[-1], True)
+            fwd.affords_next()
+            sets, parents, actions = _expand(table, fwd.level(-1), True)
             cap = None if bound is None else length - fwd.depth
             if not fwd.add(sets, parents, actions, bound, cap):
                 return None  # every image of this depth is too far from a singleton
         else:
-            bwd.add(*_expand(table, bwd.levels[-1], False))
-    small, big = fwd.levels[-1], bwd.levels[-1]
-    work[0] += small.shape[0] * big.shape[0]
-    if work[0] > MAX_WORK:
-        raise SearchBudgetError(
-            f"exact subset search: more than {MAX_WORK:.0e} containment tests; "
-            "use --method greedy or chase"
-        )
-    i, j = _kernels.containment(small, big, 0, False, _limits(small, big))
+            bwd.affords_next()
+            bwd.add(*_expand(table, bwd.level(-1), False))
+    small, big = fwd.level(-1), bwd.level(-1)
+    i, j = _join.join(small, big, 64 * small.shape[1], 0, False, _join.DEBRUIJN_TABLE)
     if i < 0:
         return None
     return np.asarray(fwd.trace(i) + bwd.trace(j)[::-1], dtype=np.uint8)
