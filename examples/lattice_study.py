@@ -1,7 +1,7 @@
 """Universal plans on motion-primitive lattices over Moving AI maps (docs/lattice.md).
 
-    PYTHONPATH=src /work/venv/bin/python examples/lattice_study.py \
-        [--maps DIR] [--trials 100] [--max-steps 1000000] [--headings 16]
+    python examples/lattice_study.py --maps DIR \
+        [--trials 100] [--max-steps 1000000] [--headings 16]
 
 For each map and primitive set: the start is the free cell nearest the top-left corner
 whose 5x5 (else 3x3) neighbourhood is free, at heading 0; the goal the same near the
@@ -11,7 +11,8 @@ the start that cannot reach the goal), whether a universal plan can exist, the o
 path (fewest primitives by BFS; cheapest cost by Dijkstra), and the rich plan of the
 digits of pi (trial i reads from offset 100000 (i-1)): trials that reached the goal
 within the budget, median and mean steps, and median steps / fewest primitives.
-The maps are read from DIR (default /work/shared/data/maps/movingai), never copied.
+The maps are read from DIR (a folder of Moving AI .map files, e.g. the "random" and
+"maze" sets from https://movingai.com/benchmarks/grids.html), never copied.
 """
 
 from __future__ import annotations
@@ -86,7 +87,7 @@ def row(path: Path, set_name: str, args) -> str:
 def main() -> None:
     """Print the study table."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--maps", type=Path, default=Path("/work/shared/data/maps/movingai"))
+    parser.add_argument("--maps", type=Path, required=True, help="folder of Moving AI .map files")
     parser.add_argument("--trials", type=int, default=100)
     parser.add_argument("--max-steps", type=int, default=1_000_000)
     parser.add_argument("--headings", type=int, default=16)
