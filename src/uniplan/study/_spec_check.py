@@ -135,24 +135,19 @@ class SpecChecker:
     def last_position(self, spec: StudySpec, table: str | None = None) -> None:
         """Refuse a protocol whose last trial would read past digit position 2^63 - 1."""
         if spec.design == "back-to-back":  # every trial may read its whole budget (x2 a step)
-            last = spec.first_offset + 2 * spec.trials * spec.max_steps
-            if last > MAX_POSITION:
-                where = (table, None, "max_steps") if table else (None, None, "max_steps")
-                raise self.error(
-                    where,
-                    f"first_offset {spec.first_offset:,} + 2 x trials x max_steps "
-                    f"{spec.max_steps:,}: back-to-back trials could read digit position "
-                    f"{last:,}, beyond 2^63 - 1",
-                )
-            return
-        last = spec.first_offset + (spec.trials - 1) * spec.spacing + spec.max_steps
+            key, last = "max_steps", spec.first_offset + 2 * spec.trials * spec.max_steps
+            what = (f"first_offset {spec.first_offset:,} + 2 x trials x max_steps "
+                    f"{spec.max_steps:,}: back-to-back trials could read")  # fmt: skip
+        else:
+            key = "spacing"
+            last = spec.first_offset + (spec.trials - 1) * spec.spacing + spec.max_steps
+            what = (f"first_offset {spec.first_offset:,} + (trials - 1) x spacing "
+                    f"{spec.spacing:,} + max_steps {spec.max_steps:,}: the last trial would "
+                    "read")  # fmt: skip
         if last > MAX_POSITION:
-            where = (table, None, "spacing") if table else (None, None, "spacing")
             raise self.error(
-                where,
-                f"first_offset {spec.first_offset:,} + (trials - 1) x spacing "
-                f"{spec.spacing:,} + max_steps {spec.max_steps:,}: the last trial would read "
-                f"digit position {last:,}, beyond 2^63 - 1 (positions are 64-bit integers)",
+                (table, None, key),
+                f"{what} digit position {last:,}, beyond 2^63 - 1 (positions are 64-bit integers)",
             )
 
     # -- sections
