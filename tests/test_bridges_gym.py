@@ -75,8 +75,8 @@ def test_random_start_is_seeded():
 def test_grid_env_bad_input():
     with pytest.raises(InputError, match="no goal"):
         gym_env.GridEnv(GridWorld(np.ones((2, 2), dtype=bool)))
-    with pytest.raises(InputError, match="render_mode"):
-        gym_env.GridEnv(GridWorld.from_text(TEXT), render_mode="human")
+    with pytest.raises(InputError, match="render_mode: expected one of ansi, rgb_array, human"):
+        gym_env.GridEnv(GridWorld.from_text(TEXT), render_mode="window")
     env = gym_env.GridEnv(GridWorld.from_text(TEXT))
     env.reset()
     with pytest.raises(InputError, match="action"):

@@ -30,6 +30,14 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
+from uniplan.bridges.gym_render import (
+    FRAME_PIXELS,
+    RENDER_MODES,
+    HumanWindow,
+    check_render_mode,
+    mark_robot,
+    upscale,
+)
 from uniplan.checks import check_int
 from uniplan.errors import InputError
 
@@ -38,19 +46,16 @@ __all__ = ["GRID_ID", "PLANAR_ID", "SPATIAL_ID", "ContinuousEnv", "GridEnv", "re
 GRID_ID = "uniplan/Grid-v0"
 PLANAR_ID = "uniplan/Planar-v0"
 SPATIAL_ID = "uniplan/Spatial-v0"
-_METADATA: dict[str, Any] = {"render_modes": ["ansi", "rgb_array"], "render_fps": 8}
+_METADATA: dict[str, Any] = {"render_modes": list(RENDER_MODES), "render_fps": 8}
 
 
 def register_envs() -> None:
     """Register ``uniplan/Grid-v0``, ``uniplan/Planar-v0`` and ``uniplan/Spatial-v0`` (the
-    last two: :class:`ContinuousEnv`, any d; idempotent)."""
-    for env_id, entry, steps in (
-        (GRID_ID, "uniplan.bridges.gym_env:GridEnv", 1_000_000),
-        (PLANAR_ID, "uniplan.bridges.gym_env:ContinuousEnv", 100_000),
-        (SPATIAL_ID, "uniplan.bridges.gym_env:ContinuousEnv", 100_000),
-    ):
-        if env_id not in gym.registry:
-            gym.register(id=env_id, entry_point=entry, max_episode_steps=steps)
+    last two: :class:`ContinuousEnv`, any d; idempotent). ``import uniplan`` does this as
+    soon as gymnasium is imported (:data:`uniplan.GYM_ENVS`)."""
+    from uniplan import register_gym_envs
+
+    register_gym_envs(gym)
 
 
 def _load(world: Any) -> Any:
@@ -106,9 +111,8 @@ class GridEnv(gym.Env):
             raise InputError(f"{GRID_ID}: every state is a goal state; no start to draw")
         self.observation_space = spaces.Discrete(int(self.world.n_states))
         self.action_space = spaces.Discrete(int(self.world.n_actions))
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise InputError(f"render_mode: expected 'ansi' or 'rgb_array', got {render_mode!r}")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode)
+        self._window: HumanWindow | None = None
         self.state = int(self.problem.start_state)
 
     def _info(self) -> dict[str, Any]:
@@ -133,6 +137,7 @@ class GridEnv(gym.Env):
             self.state = int(self.problem.start_state)
         else:
             self.state = int(self.np_random.choice(self._candidates))
+        self._show()
         return self.state, self._info()
 
     def step(self, action: Any):
@@ -157,34 +162,57 @@ class GridEnv(gym.Env):
             )
         self.state = int(self._table[self.state, int(action)])
         terminated = bool(self.problem.goal_mask[self.state])
+        self._show()
         return self.state, 1.0 if terminated else 0.0, terminated, False, self._info()
 
     def render(self):
         """Draw the world per ``render_mode``, or return None if it is None.
 
         A 2-D grid is drawn as a text map (``.`` free, ``@`` obstacle, ``G`` goal, ``R`` robot;
-        ``"ansi"``) or as an RGB image of 4 x 4 pixels per cell (``"rgb_array"``). Other worlds
-        give ``"state i of n"`` or a blank 8 x 8 image.
+        ``"ansi"``) or as an RGB image of square cells at least 384 pixels wide with the robot
+        as a red disc (``"rgb_array"``; ``"human"`` shows it in a window). Other worlds give
+        ``"state i of n"`` or a blank image.
         """
         if self.render_mode is None:
             return None
+        if self.render_mode == "human":
+            self._show()
+            return None
+        return self._frame(self.render_mode)
+
+    def _frame(self, mode: str):
         free = getattr(self.world, "free", None)
         if free is None or np.ndim(free) != 2:
             text = f"state {self.state} of {self.world.n_states}"
-            return text if self.render_mode == "ansi" else np.zeros((8, 8, 3), np.uint8)
+            return text if mode == "ansi" else np.zeros((64, 64, 3), np.uint8)
         marks = np.where(np.asarray(free, bool), ".", "@").astype("<U1")
         for state in np.flatnonzero(self.problem.goal_mask):
             x, y = self.world.cell_of(int(state))
             marks[y, x] = "G"
         x, y = self.world.cell_of(self.state)
-        marks[y, x] = "R"
-        if self.render_mode == "ansi":
+        if mode == "ansi":
+            marks[y, x] = "R"
             return "\n".join("".join(row) for row in marks) + "\n"
-        colours = {".": (255, 255, 255), "@": (40, 40, 40), "G": (40, 170, 60), "R": (220, 40, 40)}
+        colours = {".": (255, 255, 255), "@": (40, 40, 40), "G": (40, 170, 60)}
         image = np.zeros((*marks.shape, 3), dtype=np.uint8)
         for mark, rgb in colours.items():
             image[marks == mark] = rgb
-        return np.kron(image, np.ones((4, 4, 1), dtype=np.uint8))
+        image, k = upscale(image)
+        return mark_robot(image, (y + 0.5) * k - 0.5, (x + 0.5) * k - 0.5)
+
+    def _show(self) -> None:
+        if self.render_mode == "human":
+            if self._window is None:
+                self._window = HumanWindow(
+                    f"uniplan: {self.world.name}", self.metadata["render_fps"]
+                )
+            self._window.show(self._frame("rgb_array"))
+
+    def close(self) -> None:
+        """Close the ``human`` window, if one is open."""
+        if self._window is not None:
+            self._window.close()
+            self._window = None
 
 
 def _direction(digit: int, d: int) -> np.ndarray:
@@ -253,9 +281,8 @@ class ContinuousEnv(gym.Env):
         lo, hi = np.asarray(self.world.lo), np.asarray(self.world.hi)
         self.observation_space = spaces.Box(lo, hi, dtype=np.float64)
         self.action_space = spaces.Discrete(2 * self.d * self.n_scales)
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise InputError(f"render_mode: expected 'ansi' or 'rgb_array', got {render_mode!r}")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode)
+        self._window: HumanWindow | None = None
         self.render_axes = _check_axes(render_axes, self.d)
         self.origin = np.zeros(self.d) if start is None else np.asarray(self._fixed_start, float)
         self.lattice = np.zeros(self.d, dtype=np.int64)
@@ -291,6 +318,7 @@ class ContinuousEnv(gym.Env):
         self.problem = dataclasses.replace(self.problem, start=start)  # validates the start
         self.origin = np.asarray(self.problem.start, float)
         self.lattice = np.zeros(self.d, dtype=np.int64)
+        self._show()
         return self._obs(), {"position": tuple(self.position.tolist())}
 
     def step(self, action: Any):
@@ -325,25 +353,51 @@ class ContinuousEnv(gym.Env):
             self.lattice = moved
         terminated = bool(self.problem.in_goal(tuple(self.position.tolist())))
         info = {"position": tuple(self.position.tolist())}
+        self._show()
         return self._obs(), 1.0 if terminated else 0.0, terminated, False, info
 
     def render(self):
         """Draw the plane of :attr:`render_axes` through the robot, or None without a mode.
 
         ``"ansi"``: a 24 x 48 text raster (``@`` obstacle, ``.`` free, ``G`` goal, ``R``
-        robot), first axis to the right, second upwards; ``"rgb_array"``: a 96 x 96 RGB
-        image of the same four classes.
+        robot), first axis to the right, second upwards; ``"rgb_array"``: a 384 x 384 RGB
+        image of the same classes with the robot as a red disc; ``"human"``: that image in
+        a window.
         """
         if self.render_mode is None:
             return None
-        if self.render_mode == "ansi":
+        if self.render_mode == "human":
+            self._show()
+            return None
+        return self._frame(self.render_mode)
+
+    def _frame(self, mode: str):
+        if mode == "ansi":
             image = np.array(["@", ".", "G", "R"])[self._slice(24, 48)]
             return "\n".join("".join(row) for row in image) + "\n"
-        palette = np.array([[40, 40, 40], [255, 255, 255], [40, 170, 60], [220, 40, 40]], np.uint8)
-        return palette[self._slice(96, 96)]
+        palette = np.array([[40, 40, 40], [255, 255, 255], [40, 170, 60]], np.uint8)
+        half = FRAME_PIXELS // 2  # sampled at half the resolution, shown at 2 x 2 pixels
+        classes, (row, col) = self._slice(half, half, robot=False)
+        image, k = upscale(palette[classes])
+        return mark_robot(image, (row + 0.5) * k - 0.5, (col + 0.5) * k - 0.5)
 
-    def _slice(self, rows: int, cols: int) -> np.ndarray:
-        """rows x cols classes (row 0 at the top): 0 obstacle, 1 free, 2 goal, 3 robot."""
+    def _show(self) -> None:
+        if self.render_mode == "human":
+            if self._window is None:
+                self._window = HumanWindow(
+                    f"uniplan: {self.world.name}", self.metadata["render_fps"]
+                )
+            self._window.show(self._frame("rgb_array"))
+
+    def close(self) -> None:
+        """Close the ``human`` window, if one is open."""
+        if self._window is not None:
+            self._window.close()
+            self._window = None
+
+    def _slice(self, rows: int, cols: int, robot: bool = True):
+        """rows x cols classes (row 0 at the top): 0 obstacle, 1 free, 2 goal, 3 robot
+        (``robot=False``: no robot class; returns the classes and the robot's (row, col))."""
         i, j = self.render_axes
         lo, hi, here = np.asarray(self.world.lo), np.asarray(self.world.hi), self.position
         us = lo[i] + (np.arange(cols) + 0.5) * (hi[i] - lo[i]) / cols
@@ -359,7 +413,10 @@ class ContinuousEnv(gym.Env):
         image = image.reshape(rows, cols)
         c = int((here[i] - lo[i]) / (hi[i] - lo[i]) * cols)
         r = int((hi[j] - here[j]) / (hi[j] - lo[j]) * rows)
-        image[min(max(r, 0), rows - 1), min(max(c, 0), cols - 1)] = 3
+        r, c = min(max(r, 0), rows - 1), min(max(c, 0), cols - 1)
+        if not robot:
+            return image, (r, c)
+        image[r, c] = 3
         return image
 
 
