@@ -96,3 +96,21 @@ def test_world_show_prints_every_extent(tmp_path):
     res = CliRunner().invoke(app, ["world", "show", "maze:4x4:seed=1", "--out",
                                    str(tmp_path / "m.png")])  # fmt: skip
     assert res.exit_code == 0 and "9x9, 31 free cells" in res.stdout
+
+
+def test_continuous_run_picture_draws_the_world_and_the_walk():
+    """Issue 22 item 5: a continuous run's notebook picture shows its obstacles and goal,
+    not the path alone (d = 2 and d = 3)."""
+    from uniplan.engine import run
+    from uniplan.figures.notebook import figure_of
+    from uniplan.loading import load_world
+    from uniplan.plans import make_plan
+    from uniplan.problem import make_problem
+
+    problem = make_problem(load_world("discs:n=20:r=0.03..0.08:seed=1"))
+    result = run(problem, make_plan("scale-free", "pi"), 10**5, record_trajectory=True)
+    assert result.problem is problem
+    fig = figure_of(result)
+    assert len(fig.axes[0].patches) >= 21  # 20 discs and the goal disc
+    spatial = make_problem(load_world("balls:d=3:n=5:seed=1"))
+    assert figure_of(run(spatial, make_plan("scale-free", "pi"), 10**5, record_trajectory=True))

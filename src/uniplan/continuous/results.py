@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -36,6 +37,9 @@ class ContinuousRunResult(RunCore):
     lattice: np.ndarray | None = field(default=None, repr=False, compare=False)
     step_sizes: np.ndarray | None = field(default=None, repr=False, compare=False)
     dimension: int = 2
+    problem: Any = field(default=None, repr=False, compare=False)
+    """The problem that was run (its world draws the notebook picture); set by
+    :func:`uniplan.engine.run`."""
 
     def summary(self) -> str:
         """One line: steps to X_G and positions visited, or steps taken and why the run stopped."""

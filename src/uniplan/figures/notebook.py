@@ -184,8 +184,14 @@ def _visited_curve(obj: Any):
 
 
 def _planar_run(obj: Any):
+    """The run on its world (obstacles, goal, moves coloured by step size) when it knows
+    its problem, as every run of :func:`uniplan.engine.run` does; else the path alone."""
     import matplotlib.pyplot as plt
 
+    if getattr(obj, "problem", None) is not None:
+        from uniplan.figures.spatial import plot_spatial_run
+
+        return plot_spatial_run(obj.problem, obj, title=obj.summary())
     pos = np.asarray(obj.positions, dtype=float)
     fig, ax = plt.subplots(figsize=(4.5, 4.5))
     ax.plot(pos[:, 0], pos[:, 1], lw=0.5, color="#1f77b4")
