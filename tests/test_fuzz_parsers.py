@@ -49,6 +49,22 @@ PLANAR_JSON = json.dumps(
         "goal_radius": 0.05,
     }
 ).encode()
+SPATIAL_JSON = json.dumps(
+    {
+        "bounds": [0, 0, 0, 1, 1, 1],
+        "balls": [[0.5, 0.5, 0.5, 0.1]],
+        "boxes": [[0.1, 0.1, 0.6, 0.3, 0.3, 0.9]],
+        "start": [0.05, 0.05, 0.05],
+        "goal": [0.95, 0.95, 0.95],
+        "goal_radius": 0.05,
+    }
+).encode()
+SPATIAL_TOML = (
+    b"bounds = [0, 0, 0, 0, 1, 1, 1, 1]\nballs = [[0.5, 0.5, 0.5, 0.5, 0.1]]\n"
+    b"start = [0.1, 0.1, 0.1, 0.1]\ngoal = [0.9, 0.9, 0.9, 0.9]\ngoal_radius = 0.05\n"
+    b"[voxels]\norigin = [0, 0, 0, 0.5]\nsize = 0.25\n"
+    b"occupancy = [[[[0, 1], [0, 0]], [[0, 0], [1, 0]]], [[[0, 0], [0, 0]], [[0, 0], [0, 0]]]]\n"
+)
 PLANAR_TOML = (
     b"bounds = [0, 0, 2, 1]\ndiscs = [[0.5, 0.5, 0.1]]\nrects = [[1.0, 0.1, 1.2, 0.3]]\n"
     b"start = [0.1, 0.9]\ngoal = [1.9, 0.1]\ngoal_radius = 0.05\n"
@@ -209,14 +225,11 @@ _FAMILIES: dict[str, Family] = {
     "image": Family(
         _image_seeds, (".png", ".gif", ".bmp", ".tif"), _world_parse, keep=_image_small
     ),
-    # D7 (enormous planar numbers raise OverflowError) belongs to another branch: it is
-    # tolerated here, and counted, until that fix lands; then empty this tuple.
     "planar": Family(
-        lambda: [PLANAR_JSON, PLANAR_TOML],
-        (".json", ".toml"),
-        _world_parse,
-        tolerated=(OverflowError,),
-        paired=True,
+        lambda: [PLANAR_JSON, PLANAR_TOML], (".json", ".toml"), _world_parse, paired=True
+    ),
+    "continuous-dd": Family(
+        lambda: [SPATIAL_JSON, SPATIAL_TOML], (".json", ".toml"), _world_parse, paired=True
     ),
     "study-spec": Family(lambda: [SPEC, SPEC_PLANS], (".toml",), _spec_parse),
     "digit-file": Family(lambda: [DIGITS, DIGITS_HEX], (".txt",), _digit_parse),
