@@ -64,6 +64,13 @@ def _release(held: Any) -> None:
         signal.pthread_sigmask(signal.SIG_SETMASK, held)
 
 
+def _stop(proc: Any) -> None:
+    """Terminate a child that was started (its SIGINT is blocked: it would compute on)."""
+    if proc.pid is not None:
+        proc.terminate()
+        proc.join(5)
+
+
 def _in_child(kind: str, args: tuple) -> bytes | None:
     """The child's bytes, or None when no child could be started (then compute here)."""
     import multiprocessing
@@ -76,9 +83,14 @@ def _in_child(kind: str, args: tuple) -> bytes | None:
         proc.start()
     except (OSError, RuntimeError):  # no processes here (sandbox, frozen app, ...)
         _release(held)
-        return None
-    finally:
         send.close()
+        return None
+    except BaseException:  # a Ctrl-C handled by another thread during the start
+        _release(held)
+        send.close()
+        _stop(proc)
+        raise
+    send.close()
     try:
         _release(held)  # a Ctrl-C that came meanwhile is raised here
         while not receive.poll(_POLL_SECONDS):
@@ -87,8 +99,7 @@ def _in_child(kind: str, args: tuple) -> bytes | None:
         status = receive.recv_bytes()
         data = receive.recv_bytes()
     except BaseException:  # KeyboardInterrupt above all: stop the child now
-        proc.terminate()
-        proc.join(5)
+        _stop(proc)
         raise
     finally:
         receive.close()
