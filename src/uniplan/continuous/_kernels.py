@@ -99,17 +99,23 @@ def _segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
 
 
 @njit(cache=True, nogil=True, _nrt=False)
-def _polygon_meets(polys, pv, q, lo, hi):
-    """True if polygon q meets the closed axis-aligned segment lo-hi (its end points)."""
+def _polygon_meets_plane(polys, pv, q, lx, ly, hx, hy):
+    """True if polygon q meets the closed axis-aligned segment (lx, ly)-(hx, hy)."""
     a, b = polys[q, 0], polys[q, 1]
-    meets = _in_polygon(pv, a, b, lo[0], lo[1]) or _in_polygon(pv, a, b, hi[0], hi[1])
+    meets = _in_polygon(pv, a, b, lx, ly) or _in_polygon(pv, a, b, hx, hy)
     if not meets:
         for v in range(a, b):
             w = v + 1 if v + 1 < b else a
-            if _segments_meet(lo[0], lo[1], hi[0], hi[1], pv[v, 0], pv[v, 1], pv[w, 0], pv[w, 1]):
+            if _segments_meet(lx, ly, hx, hy, pv[v, 0], pv[v, 1], pv[w, 0], pv[w, 1]):
                 meets = True
                 break
     return meets
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _polygon_meets(polys, pv, q, lo, hi):
+    """True if polygon q meets the closed axis-aligned segment lo-hi (its end points)."""
+    return _polygon_meets_plane(polys, pv, q, lo[0], lo[1], hi[0], hi[1])
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -264,6 +270,47 @@ def _cells_meet(geo, lo, hi, first, last, cur):
     return hit
 
 
+@njit(cache=True, nogil=True, _nrt=False)
+def _cells_meet_plane(geo, lx, ly, hx, hy):
+    """:func:`_cells_meet` for d = 2 in scalar code (the same tests, so the same answer):
+    True if a full cell or a listed obstacle of the cells over [lx, hx] x [ly, hy] meets it."""
+    grid, dims, cs, ci, cf = geo[1], geo[2], geo[3], geo[4], geo[5]
+    balls, boxes, polys, pv = geo[6], geo[7], geo[11], geo[12]
+    c0 = min(max(np.int64(np.floor((lx - grid[0, 0]) * grid[1, 0])), 0), dims[0, 0] - 1)
+    c1 = min(max(np.int64(np.floor((hx - grid[0, 0]) * grid[1, 0])), 0), dims[0, 0] - 1)
+    r0 = min(max(np.int64(np.floor((ly - grid[0, 1]) * grid[1, 1])), 0), dims[0, 1] - 1)
+    r1 = min(max(np.int64(np.floor((hy - grid[0, 1]) * grid[1, 1])), 0), dims[0, 1] - 1)
+    nb = balls.shape[0]
+    nx = nb + boxes.shape[0]
+    hit = False
+    for a in range(c0, c1 + 1):
+        for b in range(r0, r1 + 1):
+            c = a * dims[1, 0] + b * dims[1, 1]
+            if cf[c]:
+                hit = True
+            else:
+                for t in range(cs[c], cs[c + 1]):
+                    q = ci[t]
+                    if q < nb:
+                        px = min(max(balls[q, 0], lx), hx) - balls[q, 0]
+                        py = min(max(balls[q, 1], ly), hy) - balls[q, 1]
+                        meets = px * px + py * py <= balls[q, 2] * balls[q, 2]
+                    elif q < nx:
+                        k = q - nb
+                        meets = (lx <= boxes[k, 2]) & (hx >= boxes[k, 0])
+                        meets = meets & (ly <= boxes[k, 3]) & (hy >= boxes[k, 1])
+                    else:
+                        meets = _polygon_meets_plane(polys, pv, q - nx, lx, ly, hx, hy)
+                    if meets:
+                        hit = True
+                        break
+            if hit:
+                break
+        if hit:
+            break
+    return hit
+
+
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
 def _segment_free(geo, x0, x1, lo, hi, scratch):
     """True if the whole axis-aligned move from free x0 to x1 stays free.
@@ -275,7 +322,10 @@ def _segment_free(geo, x0, x1, lo, hi, scratch):
         for k in range(x0.shape[0]):
             lo[k] = min(x0[k], x1[k])
             hi[k] = max(x0[k], x1[k])
-        free = not _cells_meet(geo, lo, hi, scratch[0], scratch[1], scratch[2])
+        if x0.shape[0] == 2:
+            free = not _cells_meet_plane(geo, lo[0], lo[1], hi[0], hi[1])
+        else:
+            free = not _cells_meet(geo, lo, hi, scratch[0], scratch[1], scratch[2])
         if free and geo[8].shape[0] > 0:
             free = not _voxels_meet(
                 geo[8], geo[9], geo[10], lo, hi, scratch[0], scratch[1], scratch[2]
