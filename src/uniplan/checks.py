@@ -74,6 +74,18 @@ def check_int(
     return out
 
 
+def check_seed(
+    value: Any,
+    name: str = "seed",
+    *,
+    high: int | None = None,
+    error: type[InputError] = InputError,
+) -> int:
+    """A generator seed: an integer >= 0 (numpy's seed sequences refuse negatives), the one
+    seed check of every world generator and random source (``3.0`` is refused everywhere)."""
+    return check_int(value, name, low=0, high=high, error=error)
+
+
 def check_offset(value: Any, name: str = "offset") -> int:
     """A digit position: an integer in 0..2^63 - 1."""
     return check_int(value, name, low=0, high=MAX_POSITION)

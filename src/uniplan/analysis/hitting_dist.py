@@ -26,12 +26,12 @@ import numpy as np
 from uniplan import checks
 from uniplan.analysis import _hitting_kernels
 from uniplan.errors import InputError
+from uniplan.limits import DEFAULT_MAX_STEPS
 
 #: Steps per kernel call between checks of the stopping rule.
 CHUNK = 4096
 DEFAULT_RTOL = 1e-6
 DEFAULT_TAIL_EPS = 1e-15
-DEFAULT_MAX_STEPS = 10**7
 
 __all__ = ["HittingDistribution", "check_quantiles", "survival_distribution"]
 

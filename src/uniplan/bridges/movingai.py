@@ -30,6 +30,7 @@ from uniplan.bridges.movingai_files import (
     read_scen,
 )
 from uniplan.errors import InputError, MapFormatError
+from uniplan.limits import DEFAULT_MAX_STEPS
 
 __all__ = [
     "BucketSummary",
@@ -292,7 +293,7 @@ def run_bench(
     source: Any = "pi",
     n_offsets: int = 3,
     spacing: int = 100_000,
-    max_steps: int = 10_000_000,
+    max_steps: int = DEFAULT_MAX_STEPS,
     per_bucket: int | None = 1,
     maps: Sequence[str] | None = None,
     progress: Callable[[int, int, str], None] | None = None,

@@ -20,6 +20,7 @@ from uniplan.cli._common import (
     print_json,
     stderr_console,
 )
+from uniplan.limits import DEFAULT_MAX_STEPS
 
 bench_app = typer.Typer(
     help="Benchmarks side by side: Moving AI maps, MiniGrid, OMPL.", no_args_is_help=True
@@ -96,7 +97,7 @@ def movingai(
     spacing: SpacingOption = 100_000,
     max_steps: Annotated[
         int, typer.Option("--max-steps", min=1, help="Budget per universal-plan run.")
-    ] = 10_000_000,
+    ] = DEFAULT_MAX_STEPS,
     per_bucket: Annotated[
         int, typer.Option("--per-bucket", min=0, help="Scenarios per bucket and .scen (0: all).")
     ] = 1,

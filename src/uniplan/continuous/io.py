@@ -231,7 +231,7 @@ def random_balls(d: int, n: int, r_range=(0.05, 0.1), seed: int = 0, bounds=None
     """
     d = _checks.check_int(d, "d", low=2, high=MAX_DIMENSION)
     n = _checks.check_int(n, "n", low=0, high=MAX_RANDOM_BALLS)  # beyond: the draw never ends
-    seed = _checks.check_int(seed, "seed", low=0, high=2**63 - 1)
+    seed = _checks.check_seed(seed, high=2**63 - 1)
     r_lo, r_hi = (check_coordinate(v, "r") for v in r_range)
     if not 0 <= r_lo <= r_hi:
         raise InputError(f"r: expected 0 <= rmin <= rmax, got {r_lo}..{r_hi}")

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from uniplan.checks import check_int
+from uniplan.checks import check_seed
 from uniplan.digits.packed import PackedDigits, packed_view
 from uniplan.digits.radix import power_of_two_exponent, unpack_bits
 from uniplan.digits.sources import DigitSource
@@ -95,7 +95,7 @@ class RandomSource(DigitSource):
     """
 
     def __init__(self, seed: int = 0) -> None:
-        self.seed = check_int(seed, "seed", low=0, error=DigitSourceError)
+        self.seed = check_seed(seed, error=DigitSourceError)
         self.name = f"random:seed={self.seed}"
 
     def _words(self, first: int, count: int) -> np.ndarray:

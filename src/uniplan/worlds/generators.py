@@ -11,9 +11,10 @@ import math
 
 import numpy as np
 
+from uniplan.checks import check_seed
 from uniplan.errors import InputError
 from uniplan.worlds.grid import GridWorld
-from uniplan.worlds.mazes import check_seed, maze
+from uniplan.worlds.mazes import maze
 
 __all__ = [
     "MAX_CELLS",

@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from uniplan.checks import check_seed
 from uniplan.errors import InputError
 from uniplan.worlds.grid import GridWorld
 
@@ -28,13 +29,6 @@ __all__ = ["braid_passages", "maze", "maze_passages", "render_passages", "spanni
 def _streams(seed: int) -> list[np.random.SeedSequence]:
     """Three independent seed sequences: walk setup, walk steps, braiding."""
     return np.random.SeedSequence(check_seed(seed)).spawn(3)
-
-
-def check_seed(seed: int, what: str = "seed") -> int:
-    """A generator seed: an integer >= 0 (numpy's seed sequences refuse negatives)."""
-    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or int(seed) < 0:
-        raise InputError(f"{what}: expected an integer >= 0, got {seed!r}")
-    return int(seed)
 
 
 _CHUNK = 1 << 20  # random numbers per kernel call (bounded memory for huge mazes)

@@ -18,10 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
+from uniplan.checks import check_seed
 from uniplan.errors import InputError, MapFormatError
 from uniplan.worlds.generators import MAX_CELLS, corner_marks, largest_component
 from uniplan.worlds.grid import GridWorld
-from uniplan.worlds.mazes import check_seed
 
 __all__ = ["from_spec", "load_3dmap", "random_voxels", "voxel_maze"]
 
