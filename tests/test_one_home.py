@@ -1,4 +1,4 @@
-"""One home each: every seed check through uniplan.checks, every default budget from uniplan.limits."""
+"""One home each: every seed check in uniplan.checks, every default budget in uniplan.limits."""
 
 from __future__ import annotations
 
