@@ -33,7 +33,7 @@ from gymnasium import spaces
 from uniplan.bridges.gym_render import (
     FRAME_PIXELS,
     RENDER_MODES,
-    HumanWindow,
+    HumanRendering,
     check_render_mode,
     mark_robot,
     upscale,
@@ -70,7 +70,7 @@ def _load(world: Any) -> Any:
     return world
 
 
-class GridEnv(gym.Env):
+class GridEnv(HumanRendering, gym.Env):
     """A discrete world X, U, f with start x_I and goal set X_G as a Gymnasium env.
 
     Parameters
@@ -112,7 +112,7 @@ class GridEnv(gym.Env):
         self.observation_space = spaces.Discrete(int(self.world.n_states))
         self.action_space = spaces.Discrete(int(self.world.n_actions))
         self.render_mode = check_render_mode(render_mode)
-        self._window: HumanWindow | None = None
+        self._window = None
         self.state = int(self.problem.start_state)
 
     def _info(self) -> dict[str, Any]:
@@ -200,20 +200,6 @@ class GridEnv(gym.Env):
         image, k = upscale(image)
         return mark_robot(image, (y + 0.5) * k - 0.5, (x + 0.5) * k - 0.5)
 
-    def _show(self) -> None:
-        if self.render_mode == "human":
-            if self._window is None:
-                self._window = HumanWindow(
-                    f"uniplan: {self.world.name}", self.metadata["render_fps"]
-                )
-            self._window.show(self._frame("rgb_array"))
-
-    def close(self) -> None:
-        """Close the ``human`` window, if one is open."""
-        if self._window is not None:
-            self._window.close()
-            self._window = None
-
 
 def _direction(digit: int, d: int) -> np.ndarray:
     """Unit lattice move of a digit (convention 9: 0 -> -x, 1 -> +x, 2k -> +e_k, 2k+1 -> -e_k)."""
@@ -222,7 +208,7 @@ def _direction(digit: int, d: int) -> np.ndarray:
     return out
 
 
-class ContinuousEnv(gym.Env):
+class ContinuousEnv(HumanRendering, gym.Env):
     """A continuous world of any dimension d >= 2 with a multi-scale step action set.
 
     Parameters
@@ -282,7 +268,7 @@ class ContinuousEnv(gym.Env):
         self.observation_space = spaces.Box(lo, hi, dtype=np.float64)
         self.action_space = spaces.Discrete(2 * self.d * self.n_scales)
         self.render_mode = check_render_mode(render_mode)
-        self._window: HumanWindow | None = None
+        self._window = None
         self.render_axes = _check_axes(render_axes, self.d)
         self.origin = np.zeros(self.d) if start is None else np.asarray(self._fixed_start, float)
         self.lattice = np.zeros(self.d, dtype=np.int64)
@@ -380,20 +366,6 @@ class ContinuousEnv(gym.Env):
         classes, (row, col) = self._slice(half, half, robot=False)
         image, k = upscale(palette[classes])
         return mark_robot(image, (row + 0.5) * k - 0.5, (col + 0.5) * k - 0.5)
-
-    def _show(self) -> None:
-        if self.render_mode == "human":
-            if self._window is None:
-                self._window = HumanWindow(
-                    f"uniplan: {self.world.name}", self.metadata["render_fps"]
-                )
-            self._window.show(self._frame("rgb_array"))
-
-    def close(self) -> None:
-        """Close the ``human`` window, if one is open."""
-        if self._window is not None:
-            self._window.close()
-            self._window = None
 
     def _slice(self, rows: int, cols: int, robot: bool = True):
         """rows x cols classes (row 0 at the top): 0 obstacle, 1 free, 2 goal, 3 robot

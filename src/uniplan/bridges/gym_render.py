@@ -80,3 +80,22 @@ class HumanWindow:
     def close(self) -> None:
         """Close the figure."""
         self._plt.close(self.figure)
+
+
+class HumanRendering:
+    """The ``human`` mode of an environment with ``render_mode``, ``world``, ``metadata``,
+    ``_window`` and ``_frame(mode)``: :meth:`_show` after every reset and step."""
+
+    def _show(self) -> None:
+        if self.render_mode == "human":
+            if self._window is None:
+                self._window = HumanWindow(
+                    f"uniplan: {self.world.name}", self.metadata["render_fps"]
+                )
+            self._window.show(self._frame("rgb_array"))
+
+    def close(self) -> None:
+        """Close the ``human`` window, if one is open."""
+        if self._window is not None:
+            self._window.close()
+            self._window = None
