@@ -55,6 +55,9 @@ def test_ctrl_c_stops_digit_computation_within_a_second(tmp_path):
     proc = subprocess.Popen(
         cmd, env=_env(UNIPLAN_CACHE_DIR=str(cache)), stdout=subprocess.PIPE,
         stderr=subprocess.PIPE, text=True, start_new_session=True,
+        # as from a terminal: pytest-xdist workers ignore SIGINT, and a child inherits that
+        # disposition (Python then installs no KeyboardInterrupt handler at all)
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
     )  # fmt: skip
     try:
         first = proc.stderr.readline()  # the announcement: the computation has begun

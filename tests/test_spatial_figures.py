@@ -114,12 +114,12 @@ def test_spatial_env_renders_the_slice_through_the_robot():
                    render_axes=(0, 2)).unwrapped  # fmt: skip
     env.reset()
     image = env.render()
-    assert image.shape == (96, 96, 3) and image.dtype == np.uint8
-    assert (image[24, 24] == [40, 170, 60]).all()  # (x, z) = (1, 3): goal green
-    assert (image[72, 24] == [220, 40, 40]).all()  # the robot at (1, 1): red
-    assert (image[50, 72] == [40, 40, 40]).all()  # the slab: dark
+    assert image.shape == (384, 384, 3) and image.dtype == np.uint8
+    assert (image[96, 96] == [40, 170, 60]).all()  # (x, z) = (1, 3): goal green
+    assert (image[288, 96] == [220, 40, 40]).all()  # the robot at (1, 1): red
+    assert (image[200, 288] == [40, 40, 40]).all()  # the slab: dark
     for bad in ((0, 0), (0, 3), (0,), "xy"):
         with pytest.raises(InputError, match="render_axes"):
             uniplan.bridges.gym_env.ContinuousEnv(world, render_axes=bad)
     with pytest.raises(InputError, match="render_mode"):
-        uniplan.bridges.gym_env.ContinuousEnv(world, render_mode="human")
+        uniplan.bridges.gym_env.ContinuousEnv(world, render_mode="window")
