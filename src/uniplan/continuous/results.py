@@ -38,8 +38,8 @@ class ContinuousRunResult(RunCore):
     step_sizes: np.ndarray | None = field(default=None, repr=False, compare=False)
     dimension: int = 2
     problem: Any = field(default=None, repr=False, compare=False)
-    """The problem that was run (its world draws the notebook picture); set by
-    :func:`uniplan.engine.run`."""
+    """The problem that was run (its world draws the notebook picture), as for the
+    discrete runners' results."""
 
     def summary(self) -> str:
         """One line: steps to X_G and positions visited, or steps taken and why the run stopped."""

@@ -15,6 +15,7 @@ the GIL); each trial is independent, so results do not depend on the thread coun
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import threading
 from collections.abc import Callable
@@ -205,10 +206,11 @@ def run_continuous(
     setup = _Setup(problem, plan, max_steps, record_trajectory, count_visited, tables)
     source = resolve_source(plan.source)
     state, pos, chunks = _execute(setup, plan, source, max_steps, record_trajectory)
-    return ContinuousRunResult.from_state(
+    result = ContinuousRunResult.from_state(
         plan, state, pos, setup.fp[0], setup.h, setup.s0, setup.depth, bool(setup.ip[4]),
         chunks, max_steps, record_trajectory,
     )  # fmt: skip
+    return dataclasses.replace(result, problem=problem)
 
 
 class LockedSource:

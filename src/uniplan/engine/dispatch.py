@@ -92,10 +92,7 @@ def run(problem: Any, plan: Any, max_steps: int = DEFAULT_MAX_STEPS, **options: 
     """
     runner = runner_of(problem)
     plan = plan_for(problem, plan, runner)
-    result = runner.run(problem, plan, check_max_steps(max_steps), **options)
-    if getattr(result, "problem", False) is None:  # the picture of a run draws its world
-        result = dataclasses.replace(result, problem=problem)
-    return result
+    return runner.run(problem, plan, check_max_steps(max_steps), **options)
 
 
 def trial_offsets(
