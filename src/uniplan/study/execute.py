@@ -145,10 +145,8 @@ def _resume_offsets(spec: StudySpec, store: ResultStore) -> dict[int, int]:
     for cond in spec.conditions:
         rows = store.rows(cond.index)
         if rows:
-            last = rows[-1]
             per_step = getattr(plan_class(cond.plan.kind), "digits_per_step", None) or 1
-            end = last.hit_position if last.reached else None
-            out[cond.index] = end if end is not None else last.offset + per_step * spec.max_steps
+            out[cond.index] = rows[-1].window_end(spec.max_steps, per_step)
     return out
 
 

@@ -203,10 +203,7 @@ def condition_stats(store: ResultStore) -> list[ConditionStats]:
         per_step = getattr(plan_class(cond.plan.kind), "digits_per_step", None) or 1
         steps = np.array([r.steps if r.reached else spec.max_steps for r in rows], float)
         starts = np.array([r.offset for r in rows], dtype=np.int64)
-        ends = np.array(
-            [r.hit_position if r.reached else r.offset + per_step * spec.max_steps for r in rows],
-            dtype=np.int64,
-        )
+        ends = np.array([r.window_end(spec.max_steps, per_step) for r in rows], dtype=np.int64)
         sample = independent_sample(steps, starts, ends)
         lo, hi = mean_interval(sample)
         sd = float(steps.std(ddof=1)) if steps.size > 1 else math.nan

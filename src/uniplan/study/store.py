@@ -74,6 +74,12 @@ class TrialRow:
             return None
         return self.hit if self.hit is not None else self.offset + self.steps
 
+    def window_end(self, max_steps: int, digits_per_step: int = 1) -> int:
+        """The digit after the last one the trial read: its hit position, or for a trial
+        stopped by the budget ``offset + digits_per_step * max_steps``."""
+        hit = self.hit_position
+        return hit if hit is not None else self.offset + digits_per_step * max_steps
+
 
 class ResultStore:
     """SQLite store of a study's trials (WAL mode, atomic batch commits)."""
