@@ -29,12 +29,10 @@ import numpy as np
 from scipy import stats
 
 from uniplan.analysis.hitting import hitting_times
-from uniplan.engine import trials
 from uniplan.loading import load_world
-from uniplan.plans import make_plan
 from uniplan.problem import make_problem
 from uniplan.study.baseline import compare_to_exact
-from uniplan.study.calibration import CALIBRATION_WORLDS, tost_cell
+from uniplan.study.calibration import CALIBRATION_WORLDS, replicate_study, tost_cell
 
 RATIOS = (0.05, 0.28, 1.0, 5.0)
 
@@ -85,8 +83,7 @@ def cell(world, ratio, n, replicates, seed):
     hits = {"disjoint windows (ours)": 0, "cluster bootstrap": 0, "batch means": 0, "Newey-West": 0}
     ks = kept = 0
     for k in range(replicates):
-        plan = make_plan("rich", f"random:seed={seed + k}")
-        ts = trials(problem, plan, n=n, spacing=spacing, max_steps=10**9)
+        ts = replicate_study(problem, f"random:seed={seed + k}", n, spacing)
         s = ts.summary()
         x = ts.steps.astype(float)
         intervals = {

@@ -34,6 +34,7 @@ __all__ = [
     "coverage_cell",
     "coverage_table",
     "doubling_bias",
+    "replicate_study",
     "tost_cell",
 ]
 
@@ -101,7 +102,8 @@ def _problem(world: str):
     return make_problem(load_world(world))
 
 
-def _study(problem, source: str, n: int, spacing: int):
+def replicate_study(problem, source: str, n: int, spacing: int):
+    """One replicate: ``n`` rich-plan trials of ``source`` at ``spacing``, none censored."""
     from uniplan.engine import trials
     from uniplan.plans import make_plan
 
@@ -136,7 +138,7 @@ def coverage_cell(
     spacing = max(1, round(spacing_ratio * exact))
     inside = above = below = rejects = kept = 0
     for k in range(replicates):
-        ts = _study(problem, f"random:seed={seed + k}", n_trials, spacing)
+        ts = replicate_study(problem, f"random:seed={seed + k}", n_trials, spacing)
         s = ts.summary()
         if s.ci_low is None or s.ci_low > exact:
             below += s.ci_low is not None
@@ -209,8 +211,8 @@ def tost_cell(
     spacing = max(1, round(spacing_ratio * exact))
     vs_sampled = vs_exact = 0
     for k in range(replicates):
-        a = _study(problem, f"biased:p={p}:seed={seed + k}", n_trials, spacing)
-        b = _study(problem, f"random:seed={seed + replicates + k}", n_trials, spacing)
+        a = replicate_study(problem, f"biased:p={p}:seed={seed + k}", n_trials, spacing)
+        b = replicate_study(problem, f"random:seed={seed + replicates + k}", n_trials, spacing)
         sa, sb = a.independent_sample(), b.independent_sample()
         vs_sampled += _comparable(ratio_interval(sa, sb, VERDICT_LEVEL))
         vs_exact += _comparable(ratio_interval(sa, float(exact), VERDICT_LEVEL))
