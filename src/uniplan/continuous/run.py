@@ -260,5 +260,5 @@ def trials_at(
     return run_trial_pool(
         one, np.asarray(offsets, dtype=np.int64), threads=threads, progress=progress,
         world=problem.world.name, source=source.name, spacing=spacing, max_steps=max_steps,
-        extra={**plan.params(), **problem.to_json()},
+        extra={**plan.params(), **problem.to_json()}, digits_per_step=plan.digits_per_step,
     )  # fmt: skip

@@ -8,7 +8,6 @@ these two functions for any world and never test the kind themselves.
 
 from __future__ import annotations
 
-import dataclasses
 import importlib
 from collections.abc import Callable, Sequence
 from types import ModuleType
@@ -175,16 +174,7 @@ def trials(
         )
     first = check_offset(getattr(plan, "offset", 0))
     offs, spacing_used = trial_offsets(first, n, spacing, offsets, max_steps)
-    result = runner.trials(
+    return runner.trials(
         problem, plan, offsets=offs, spacing=spacing_used, max_steps=max_steps,
         threads=threads, progress=progress, coalesce=coalesce, **options,
     )  # fmt: skip
-    return _with_digit_windows(result, plan)
-
-
-def _with_digit_windows(result: Any, plan: Any) -> Any:
-    """The TrialSet told how many digits the plan reads per step (its digit windows)."""
-    per_step = getattr(plan, "digits_per_step", None)
-    if isinstance(per_step, int) and per_step != result.digits_per_step:
-        result = dataclasses.replace(result, digits_per_step=per_step)
-    return result

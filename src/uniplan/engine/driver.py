@@ -43,6 +43,7 @@ def run_trial_pool(
     spacing: int | None,
     max_steps: int,
     extra: dict[str, Any],
+    digits_per_step: int = 1,
 ) -> TrialSet:
     """Run ``one(offset) -> (steps or -1, reached, visited)`` at every offset.
 
@@ -59,6 +60,7 @@ def run_trial_pool(
 
     workers = max(1, threads or cpu_count())
     meta = {"world": world, "source": source, "max_steps": max_steps}
+    meta["digits_per_step"] = digits_per_step  # the trials' digit windows, partial sets too
     meta["spacing"] = None if spacing is None else int(spacing)
     meta["extra"] = {**extra, "threads": workers}
 
