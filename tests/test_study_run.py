@@ -248,7 +248,9 @@ def test_report_opens_in_headless_chromium(tmp_path):
          probe.as_uri()],
         capture_output=True, text=True, timeout=120,
     )  # fmt: skip
-    assert "<title>loaded:2/2</title>" in out.stdout, out.stderr[-2000:]
+    n_images = page.count("<img ")
+    assert n_images >= 2, "the tiny report should show its figures"
+    assert f"<title>loaded:{n_images}/{n_images}</title>" in out.stdout, out.stderr[-2000:]
 
 
 def test_steps_are_stored_as_exact_integers(tmp_path):
