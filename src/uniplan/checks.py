@@ -29,6 +29,7 @@ __all__ = [
     "check_quantiles",
     "check_real",
     "is_int",
+    "nonnegative_int_param",
     "path_exists",
     "path_is_dir",
     "path_is_file",
@@ -162,6 +163,16 @@ def check_quantiles(values: Sequence[Any], name: str = "quantiles") -> tuple[flo
             raise InputError(f"{name}: expected levels in (0, 1), got {level!r}")
         out.append(level)
     return tuple(out)
+
+
+def nonnegative_int_param(value: Any, name: str) -> int:
+    """A plan or world parameter in 0..2^63 - 1 given as an integer or as text (``"8"``)."""
+    if isinstance(value, str):
+        text = value.strip()
+        if not (text.isascii() and text.isdigit()) or len(text) > 19:
+            raise InputError(f"{name}: expected an integer in 0..2^63 - 1, got {value!r}")
+        value = int(text)
+    return check_int(value, name, low=0, high=MAX_POSITION)
 
 
 def positive_real_param(value: Any, name: str) -> float:

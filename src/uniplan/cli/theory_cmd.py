@@ -22,6 +22,7 @@ from uniplan.cli._common import (
     stdout_console,
 )
 from uniplan.cli._progress import ProgressBar
+from uniplan.cli.run_cmd import Collision
 from uniplan.errors import InputError
 
 
@@ -120,11 +121,16 @@ def sync_command(
         console.print(f"figure: {out['figure']}")
 
 
+#: the plans ``uniplan certify`` decides (the continuous one with a cap, dynamic:depth=M)
+_CERTIFIED_PLANS = ("rich", "bump-skip", "bump-reflect", "bump-run", "dynamic")
+
+
 @handle_errors
 def certify_command(
     world: WorldOpt,
     goal: Annotated[
-        str | None, typer.Option("--goal", help="Goal x,y (default: the map's G).")
+        str | None,
+        typer.Option("--goal", help="Goal x,y (default: the map's G; continuous: the world's)."),
     ] = None,
     source: SourceOpt = "pi",
     offset: OffsetOpt = 0,
@@ -133,19 +139,64 @@ def certify_command(
     seed: SeedOpt = None,
     plan_text: Annotated[
         str,
-        typer.Option("--plan", help="rich, or a feedback plan: bump-skip, bump-reflect, bump-run."),
+        typer.Option(
+            "--plan",
+            help="rich, a feedback plan (bump-skip, bump-reflect, bump-run), or "
+            "dynamic:depth=M (continuous worlds: exact universality of the capped plan).",
+        ),
     ] = "rich",
+    start: Annotated[
+        str | None, typer.Option("--start", help="dynamic:depth=M: start point x_I.")
+    ] = None,
+    goal_radius: Annotated[
+        float | None, typer.Option("--goal-radius", help="dynamic:depth=M: goal radius r.")
+    ] = None,
+    collision: Annotated[
+        Collision | None,
+        typer.Option("--collision", help="dynamic:depth=M: endpoint (default) or segment."),
+    ] = None,
+    s0: Annotated[float | None, typer.Option("--s0", help="dynamic:depth=M: unit step s0.")] = None,
+    max_states: Annotated[
+        int | None,
+        typer.Option("--max-states", min=1, help="dynamic:depth=M: refuse larger state spaces."),
+    ] = None,
     figure: Annotated[
-        Path | None, typer.Option("--figure", help="PNG: hitting time from every start.")
+        Path | None,
+        typer.Option("--figure", help="PNG: hitting time from every start (dynamic: the trap)."),
     ] = None,
     csv: Annotated[
         Path | None, typer.Option("--csv", help="Write start,hit,cover for every start.")
     ] = None,
     as_json: JsonOption = False,
 ) -> None:
-    """Exact hitting and cover times of a plan prefix from every start state."""
+    """Exact hitting and cover times of a plan prefix from every start state, or whether
+    the capped dynamic plan dynamic:depth=M is universal on a continuous world."""
     from uniplan.analysis.certify import certify
+    from uniplan.plans.registry import parse_plan
 
+    kind = parse_plan(plan_text)[0]
+    if kind not in _CERTIFIED_PLANS:
+        raise InputError(
+            f"--plan: certify takes {', '.join(_CERTIFIED_PLANS)} (dynamic as dynamic:depth=M), "
+            f"got {plan_text!r}"
+        )
+    if kind == "dynamic":
+        from uniplan.cli._certify_dynamic import certify_dynamic_command, refuse_discrete_options
+
+        refuse_discrete_options(csv, no_cover)
+        certify_dynamic_command(
+            world, start, goal, goal_radius, collision, plan_text, s0, max_states, figure, as_json
+        )
+        return
+    for value, option in (
+        (start, "--start"),
+        (goal_radius, "--goal-radius"),
+        (collision, "--collision"),
+        (s0, "--s0"),
+        (max_states, "--max-states"),
+    ):
+        if value is not None:
+            raise InputError(f"{option}: applies to --plan dynamic:depth=M only")  # fmt: skip
     w = _discrete_world(world)
     plan = _plan(source, offset, seed)
     if figure is not None and getattr(w, "ndim", None) != 2:

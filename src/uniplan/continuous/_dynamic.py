@@ -2,7 +2,8 @@
 
 Dynamic plan: iteration k reads two base-2d digits: alpha_(2k) picks the direction and
 the robot moves by 2^(M - depth) lattice units; alpha_(2k+1) = 2d - 1 increments the
-depth (halves the step), any other digit decrements it, never below 0 (the step never
+depth (halves the step) up to the cap ``ip[6]`` (M + 1 without a cap: the next step then
+ends the run with DEPTH), any other digit decrements it, never below 0 (the step never
 exceeds s0). ``bump-halve``: one digit per step for the direction; a blocked move
 increments the depth, a free one decrements it (never below 0). Array layouts as in
 :mod:`uniplan.continuous._walks`.
@@ -35,6 +36,7 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
     d = pos.shape[0]
     halve = 2 * d - 1
     depth_max, max_steps, mode, record, count_visited = ip[0], ip[1], ip[2], ip[3], ip[4]
+    cap = ip[6]
     limit = keys.shape[0] // 2 - 1
     _point_of(fp, fs, pos, xc)
     _point_of(fp, fs, pos, x)
@@ -54,7 +56,7 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
         if record:
             _record(traj, t // per, pos, dep)
         if per == 2:
-            dep = dep + 1 if digits[t + 1] == halve else max(dep - 1, 0)
+            dep = min(dep + 1, cap) if digits[t + 1] == halve else max(dep - 1, 0)
         else:
             dep = max(dep - 1, 0) if ok else dep + 1
         t += per
@@ -75,7 +77,7 @@ def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record):
     x, _xc, _lo, _hi, isc, _ = work
     tab, tbl, lb, geom = bt
     d = pos.shape[0]
-    depth_max, max_steps = ip[0], ip[1]
+    depth_max, max_steps, cap = ip[0], ip[1], ip[6]
     n, dep = state[2], state[3]
     sh, j = geom[0, 0], geom[0, 1]
     halve = 2 * d - 1
@@ -120,7 +122,7 @@ def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record):
         c += dc & m
         if record:
             _record(traj, it, pos, dep)
-        dep = max(dep + 2 * np.int64(digits[np.uint64(2 * it + 1)] == halve) - 1, 0)
+        dep = min(max(dep + 2 * np.int64(digits[np.uint64(2 * it + 1)] == halve) - 1, 0), cap)
         it += 1
         if outcome == REACHED:
             break

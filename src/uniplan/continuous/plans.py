@@ -24,7 +24,7 @@ from typing import ClassVar
 
 import numpy as np
 
-from uniplan.checks import check_offset, positive_real_param
+from uniplan.checks import check_int, check_offset, nonnegative_int_param, positive_real_param
 from uniplan.continuous.schedules import eta_w, phi, segment_table, validate_w
 from uniplan.plans.registry import describe_plan
 from uniplan.plans.rich import resolve_source, source_name
@@ -158,11 +158,34 @@ class FixedStepPlan(ContinuousPlan):
 
 @dataclass(frozen=True)
 class DynamicStepPlan(ContinuousPlan):
-    """The dynamic step plan of Section 6 (two digits per step, convention 7)."""
+    """The dynamic step plan of Section 6 (two digits per step, convention 7).
 
+    Parameters
+    ----------
+    source, offset, s0
+        As for every continuous plan.
+    depth : int, optional
+        The cap M of ``dynamic:depth=M`` (convention 12): the size never goes below
+        s0 * 2^-M, a halving at depth M keeps it. Without it the plan is the paper's,
+        and a run that asks for a step finer than the lattice stops with ``DEPTH_LIMIT``.
+    """
+
+    depth: int | None = None
     kind = "dynamic"
     walk = "dynamic"
     digits_per_step = 2
+    parameters: ClassVar[dict] = {"s0": positive_real_param, "depth": nonnegative_int_param}
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if self.depth is not None:
+            object.__setattr__(self, "depth", check_int(self.depth, "depth", low=0, high=50))
+
+    def params(self) -> dict:
+        """JSON-ready parameters of the plan; a capped plan adds ``depth_cap`` = M (not
+        ``depth``, which a run's JSON uses for the lattice depth)."""
+        out = super().params()
+        return out if self.depth is None else {**out, "depth_cap": self.depth}
 
 
 @dataclass(frozen=True)

@@ -32,7 +32,7 @@ from uniplan.continuous.results import ContinuousRunResult
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 
-__all__ = ["lattice_depth", "run_continuous", "trials_at"]
+__all__ = ["check_depth_cap", "lattice_depth", "run_continuous", "trials_at"]
 
 _FIRST_CHUNK = 1 << 12
 _MAX_CHUNK = 1 << 22
@@ -55,6 +55,26 @@ def _check(problem, plan) -> None:
         raise InputError(f"problem: expected a ContinuousProblem, got {type(problem).__name__}")
     if not isinstance(plan, ContinuousPlan):
         raise InputError(f"plan: expected a continuous plan, got {type(plan).__name__}")
+    check_depth_cap(problem.world, plan)
+
+
+def check_depth_cap(world, plan) -> int | None:
+    """The cap M of ``dynamic:depth=M``, checked against the lattice depth (None: no cap).
+
+    Raises
+    ------
+    InputError
+        When s0 * 2^-M is finer than the exact lattice of the world and s0.
+    """
+    cap = getattr(plan, "depth", None)
+    if cap is not None:
+        finest = lattice_depth(world, plan.unit_step(world))
+        if cap > finest:
+            raise InputError(
+                f"depth={cap}: expected at most {finest} for this world and s0 (the step "
+                f"s0 * 2^-{cap} is finer than the exact lattice s0 * 2^-{finest})"
+            )
+    return cap
 
 
 class _Setup:
@@ -71,10 +91,12 @@ class _Setup:
         self.fp = np.array([problem.start, problem.goal], dtype=np.float64)
         self.fs = np.array([self.h, r * r], dtype=np.float64)
         mode = 0 if problem.collision == "endpoint" else 1
+        cap = getattr(plan, "depth", None)
         self.ip = np.array(
-            [self.depth, max_steps, mode, int(record), int(count_visited), int(tables)],
+            [self.depth, max_steps, mode, int(record), int(count_visited), int(tables),
+             self.depth + 1 if cap is None else cap],
             dtype=np.int64,
-        )
+        )  # fmt: skip
         if self.walk == "schedule":
             self.seg_first, self.seg_exp = plan.schedule(max_steps)
         self.geo = problem.compiled

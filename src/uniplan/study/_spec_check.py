@@ -34,7 +34,7 @@ _TOP_KEYS = {
     "design",
 }  # fmt: skip
 _WORLD_KEYS = {"name", "spec", "start", "goal", "goal_radius"}
-_PLAN_KEYS = {"kind", "name", "action_map", "w", "s0", "s", "collision"}
+_PLAN_KEYS = {"kind", "name", "action_map", "w", "s0", "s", "collision", "depth"}
 _IMAGE_SUFFIXES = (".png", ".gif", ".bmp", ".tif", ".tiff")
 _QUICK_KEYS = {"trials", "max_steps", "spacing"}
 DESIGNS = ("spaced", "back-to-back")
@@ -375,6 +375,7 @@ class SpecChecker:
             s0=params.get("s0"),
             s=params.get("s"),
             collision=collision,
+            depth=params.get("depth"),
         )
 
     def plan_params(self, kind: str, item: dict, at) -> dict:

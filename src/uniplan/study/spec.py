@@ -93,6 +93,15 @@ class PlanSpec:
     s0: float | None = None
     s: float | None = None
     collision: str = "endpoint"
+    depth: int | None = None
+
+    def identity(self) -> dict[str, Any]:
+        """The fields as a dict; ``depth`` (the cap of ``dynamic:depth=M``) only when set,
+        so that stored studies keep their hash."""
+        out = dataclasses.asdict(self)
+        if out["depth"] is None:
+            del out["depth"]
+        return out
 
     @property
     def label(self) -> str:
@@ -103,6 +112,8 @@ class PlanSpec:
             return f"scale-free:w={self.w:g}"
         if self.kind == "fixed" and self.s is not None:
             return f"fixed:s={self.s:g}"
+        if self.kind == "dynamic" and self.depth is not None:
+            return f"dynamic:depth={self.depth}"
         return self.kind
 
 
@@ -181,7 +192,7 @@ class StudySpec:
         return {
             "worlds": [dataclasses.asdict(w) for w in self.worlds],
             "sources": list(self.sources),
-            "plans": [dataclasses.asdict(p) for p in self.plans],
+            "plans": [p.identity() for p in self.plans],
             "trials": self.trials,
             "spacing": self.spacing,
             "first_offset": self.first_offset,

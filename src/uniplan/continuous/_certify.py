@@ -1,0 +1,172 @@
+"""Private numba kernels of the capped dynamic plan's exact certificate (convention 12).
+
+The capped plan ``dynamic:depth=M`` on a world is a finite automaton: state (p, e), p the
+coarse lattice point x_I + p * s0 * 2^-M (int64[d], dense index over ``pmin``/``sizes``)
+and e in 0..M the step exponent; letter (a, b): a the direction digit, b the size digit
+(2d - 1 halves, min(e + 1, M); any other doubles, max(e - 1, 0)). A state's index is
+``flat(p) * (M + 1) + e``.
+
+Moves are tested by the engine's own kernel (:func:`uniplan.continuous._kernels._try_move`)
+on the engine's fine lattice (p << ``shift``, ``shift`` = lattice depth - M), so the
+automaton is the engine's walk, bit for bit.
+
+``mark`` uint8[n_states]: bit 1 reached from (x_I, 0) without entering X_G, bit 2 some
+letter enters X_G from it, bit 4 some word reaches X_G from it. ``moved``
+uint8[n_states, ceil(2d / 8)]: bit a set when the move of digit a is made (and stays out
+of X_G), written by the forward search so that the backward one tests nothing.
+``ip`` int64[4]: collision (0 endpoint, 1 segment), shift, M, lattice depth.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from uniplan.continuous._kernels import _in_goal, _point_of, _sign, _try_move
+from uniplan.continuous._walks import _scratch
+
+REACHED, ENTERS_GOAL, GOOD = 1, 2, 4
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _decode(s, m1, pmin, sizes, p):
+    """Write the coarse point of state ``s`` into ``p``; returns (flat index, exponent)."""
+    e = s % m1
+    flat = s // m1
+    r = flat
+    for k in range(p.shape[0] - 1, -1, -1):
+        p[k] = r % sizes[k] + pmin[k]
+        r //= sizes[k]
+    return flat, e
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _move(geo, fp, fs, ip, p, a, e, fine, work):
+    """0 if the move of digit a at exponent e from coarse point p is blocked, 1 if it is
+    made, 2 if it enters the goal (the engine's test, on its fine lattice)."""
+    x, xc, lo, hi, isc, _ = work
+    shift = ip[1]
+    for k in range(p.shape[0]):
+        fine[k] = p[k] * (np.int64(1) << shift)
+    _point_of(fp, fs, fine, xc)
+    _point_of(fp, fs, fine, x)
+    step = np.int64(1) << (ip[3] - e)
+    if not _try_move(geo, fp, fs, ip[0], fine, a, step, x, xc, lo, hi, isc):
+        return 0
+    return 2 if _in_goal(fp, fs, x) else 1
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _push(mark, queue, tail, t):
+    if mark[t] & REACHED:
+        return tail
+    mark[t] |= REACHED
+    queue[tail] = t
+    return tail + 1
+
+
+@njit(cache=True, nogil=True)
+def forward(geo, fp, fs, ip, pmin, sizes, strides, mark, moved, queue, head, tail, pops):
+    """Breadth-first search from the states in ``queue[head:tail]`` for at most ``pops``
+    states, while ``queue`` has room for their successors; returns (head, tail)."""
+    d = pmin.shape[0]
+    m1 = ip[2] + 1
+    work = _scratch(d)
+    p = np.empty(d, dtype=np.int64)
+    fine = np.empty(d, dtype=np.int64)
+    while head < tail and pops > 0 and tail + 4 * d <= queue.shape[0]:
+        s = queue[head]
+        flat, e = _decode(s, m1, pmin, sizes, p)
+        down, up = max(e - 1, 0), min(e + 1, ip[2])
+        for a in range(2 * d):
+            code = _move(geo, fp, fs, ip, p, a, e, fine, work)
+            if code == 2:
+                mark[s] |= ENTERS_GOAL
+                continue
+            q = flat
+            if code == 1:
+                q += _sign(a) * (np.int64(1) << (ip[2] - e)) * strides[a >> 1]
+                moved[s, a >> 3] |= np.uint8(1 << (a & 7))
+            tail = _push(mark, queue, tail, q * m1 + down)
+            tail = _push(mark, queue, tail, q * m1 + up)
+        head += 1
+        pops -= 1
+    return head, tail
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _mark_good(mark, queue, tail, t):
+    if (mark[t] & REACHED) and not (mark[t] & GOOD):
+        mark[t] |= GOOD
+        queue[tail] = t
+        return tail + 1
+    return tail
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _made(moved, t, a):
+    return (moved[t, a >> 3] >> (a & 7)) & 1
+
+
+@njit(cache=True, nogil=True)
+def backward(ip, pmin, sizes, strides, mark, moved, queue, head, tail, pops):
+    """From the good states in ``queue[head:tail]``, mark their reached predecessors good
+    (bit 4) for at most ``pops`` states; returns (head, tail). ``queue`` holds one entry
+    per good state, so it never overflows when sized to the reached count."""
+    d = pmin.shape[0]
+    cap = ip[2]
+    m1 = cap + 1
+    p = np.empty(d, dtype=np.int64)
+    before = np.empty(3, dtype=np.int64)
+    while head < tail and pops > 0:
+        flat, e2 = _decode(queue[head], m1, pmin, sizes, p)
+        n = 0  # the exponents e whose size update can give e2
+        if e2 + 1 <= cap:
+            before[n] = e2 + 1
+            n += 1
+        if e2 >= 1:
+            before[n] = e2 - 1
+            n += 1
+        if e2 == 0 or e2 == cap:
+            before[n] = e2
+            n += 1
+        for i in range(n):
+            e = before[i]
+            step = np.int64(1) << (cap - e)
+            for a in range(2 * d):
+                ax = a >> 1
+                # made: from p - step * dir(a), whose move of digit a lands on p
+                rel = p[ax] - _sign(a) * step - pmin[ax]
+                if 0 <= rel < sizes[ax]:
+                    t = (flat - _sign(a) * step * strides[ax]) * m1 + e
+                    if (mark[t] & REACHED) and not (mark[t] & GOOD) and _made(moved, t, a):
+                        tail = _mark_good(mark, queue, tail, t)
+                # blocked: staying on p (a move into X_G makes the state good already)
+                t = flat * m1 + e
+                if (mark[t] & REACHED) and not (mark[t] & GOOD) and not _made(moved, t, a):
+                    tail = _mark_good(mark, queue, tail, t)
+        head += 1
+        pops -= 1
+    return head, tail
+
+
+@njit(cache=True, nogil=True)
+def seed_good(mark, queue):
+    """Put every reached state with a letter into X_G into ``queue`` (marked good);
+    returns their count."""
+    tail = 0
+    for t in range(mark.shape[0]):
+        if (mark[t] & REACHED) and (mark[t] & ENTERS_GOAL):
+            mark[t] |= GOOD
+            queue[tail] = t
+            tail += 1
+    return tail
+
+
+@njit(cache=True, nogil=True)
+def first_trapped(mark, queue, n):
+    """The first queue index (BFS order) of a reached state that is not good, else -1."""
+    for i in range(n):
+        if not (mark[queue[i]] & GOOD):
+            return i
+    return -1
