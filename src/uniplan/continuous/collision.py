@@ -9,7 +9,9 @@ so a bridge (the Gymnasium environment, the OMPL comparison) and
 :meth:`uniplan.continuous.ContinuousProblem.in_goal`.
 
 Moves are axis-aligned (the plans' and the environment's actions are the 2d directions
-times a step length); :func:`segment_free` refuses any other segment.
+times a step length); :func:`segment_free` refuses any other segment. Straight segments of
+any direction (shortcuts between visited points, visibility edges) are tested by
+:func:`line_free` and, many at once, :func:`lines_free`.
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from uniplan.continuous.geometry import CompiledSpace
 from uniplan.continuous.problem import COLLISION_MODES
 from uniplan.errors import InputError
 
-__all__ = ["move_allowed", "point_free", "segment_free"]
+__all__ = ["line_free", "lines_free", "move_allowed", "point_free", "segment_free"]
 
 
 def _compiled(geo: Any) -> CompiledSpace:
@@ -105,3 +107,51 @@ def move_allowed(geo: Any, source: Any, target: Any, collision: str = "endpoint"
     if collision == "endpoint":
         return point_free(geo, target)
     return segment_free(geo, source, target)
+
+
+def _points(geo: CompiledSpace, points: Any, what: str) -> np.ndarray:
+    d = geo.box.shape[1]
+    try:
+        x = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise InputError(f"{what}: expected an (n, {d}) array of points, got {points!r}") from None
+    x = x.reshape(-1, d) if x.ndim == 1 and x.size % d == 0 and x.size else x
+    if x.ndim != 2 or x.shape[1] != d or not np.isfinite(x).all():
+        raise InputError(f"{what}: expected an (n, {d}) array of finite points, got {x.shape}")
+    return np.ascontiguousarray(x)
+
+
+def lines_free(geo: Any, sources: Any, targets: Any) -> np.ndarray:
+    """Whether each closed straight segment ``sources[i]`` -> ``targets[i]`` lies in int X.
+
+    Any direction (not only axis-aligned moves): a segment is free when both end points
+    are free and it meets no closed ball (centre-to-segment distance <= r), box or blocked
+    voxel (slab test) or polygon (an end inside, or an edge crossed). Exact up to
+    floating-point rounding; broadphase cells are grown by 2^-30 of their side, so a
+    rounding error can only make the answer conservative (blocked).
+
+    Parameters
+    ----------
+    geo : CompiledSpace or ContinuousProblem
+    sources, targets : (n, d) arrays of points
+
+    Returns
+    -------
+    numpy.ndarray
+        bool[n].
+    """
+    from uniplan.continuous._segment_kernels import lines_free as kernel
+
+    geo = _compiled(geo)
+    a, b = _points(geo, sources, "sources"), _points(geo, targets, "targets")
+    if a.shape != b.shape:
+        raise InputError(f"targets: expected {a.shape[0]} points like sources, got {b.shape[0]}")
+    return kernel(geo, a, b).astype(bool)
+
+
+def line_free(geo: Any, source: Any, target: Any) -> bool:
+    """True if the closed straight segment ``source`` -> ``target`` (any direction) lies in
+    int X (:func:`lines_free` for one segment)."""
+    geo = _compiled(geo)
+    a, b = _point(geo, source, "source"), _point(geo, target, "target")
+    return bool(lines_free(geo, a[None, :], b[None, :])[0])
