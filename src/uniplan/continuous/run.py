@@ -32,7 +32,7 @@ from uniplan.continuous.results import ContinuousRunResult
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 
-__all__ = ["check_depth_cap", "lattice_depth", "run_continuous", "trials_at"]
+__all__ = ["check_depth_cap", "lattice_depth", "run_continuous", "trials_at", "walk_through_goal"]
 
 _FIRST_CHUNK = 1 << 12
 _MAX_CHUNK = 1 << 22
@@ -151,11 +151,13 @@ WALKS: dict[str, Callable] = {
 }
 
 
-def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
+def _execute(setup: _Setup, plan, source, max_steps: int, record: bool, on_chunk=None):
     """Walk the plan chunk by chunk; returns the run state, position and trajectory chunks.
 
     The dynamic plan counts distinct positions by recording them and sorting
     (:class:`DistinctPoints`) rather than in the kernel's hash set (cache misses).
+    With ``on_chunk``, each chunk's trajectory rows go to ``on_chunk(rows)`` instead of
+    being kept.
     """
     d = setup.d
     state = np.zeros(8, dtype=np.int64)
@@ -186,7 +188,9 @@ def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
         before = int(state[2])
         keys = walk(setup, ip, digits, state, pos, keys, traj, lt)
         taken = traj[: int(state[2]) - before]
-        if record:
+        if on_chunk is not None:
+            on_chunk(taken)
+        elif record:
             chunks.append(taken)
         if distinct is not None:
             distinct.add(taken[:, :d])
@@ -233,6 +237,30 @@ def run_continuous(
         chunks, max_steps, record_trajectory,
     )  # fmt: skip
     return dataclasses.replace(result, problem=problem)
+
+
+def walk_through_goal(
+    problem: ContinuousProblem,
+    plan: ContinuousPlan,
+    max_steps: int,
+    on_chunk: Callable[[np.ndarray], None],
+) -> tuple[float, float]:
+    """Execute ``max_steps`` steps of the plan without stopping at X_G (the Section 5
+    robot keeps executing after its goal detector fires), passing the trajectory on.
+
+    ``on_chunk(rows)`` receives, chunk by chunk in order, int64 rows (p_1..p_d, e): the
+    lattice position p after each step (x = x_I + p h) and the step exponent. The moves
+    are those of :func:`run_continuous` (same collision model and digits); only the goal
+    test is switched off, so the walk always runs the full budget (or stops at the depth
+    limit). Returns (h, s0): the lattice unit and the unit step.
+    """
+    _check(problem, plan)
+    max_steps = check_max_steps(max_steps)
+    setup = _Setup(problem, plan, max_steps, True, False, plan.walk == "schedule")
+    setup.fs[1] = -1.0  # r^2 < 0: no point is in the goal ball
+    setup.start_in_goal = False
+    _execute(setup, plan, resolve_source(plan.source), max_steps, True, on_chunk)
+    return setup.h, setup.s0
 
 
 class LockedSource:
