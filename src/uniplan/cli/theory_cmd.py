@@ -286,49 +286,68 @@ def _print_certificate(cert) -> None:
 def learn_command(
     world: WorldOpt,
     start: Annotated[
-        str | None, typer.Option("--start", help="Start x,y (default: the map's S).")
+        str | None, typer.Option("--start", help="Start x,y (default: the map's S or the world's).")
     ] = None,
     goal: Annotated[
-        str | None, typer.Option("--goal", help="Goal x,y (default: the map's G).")
+        str | None, typer.Option("--goal", help="Goal x,y (default: the map's G or the world's).")
     ] = None,
     source: SourceOpt = "pi",
     offset: OffsetOpt = 0,
     max_steps: Annotated[int, typer.Option("--max-steps", help="Steps M to execute.")] = 1_000_000,
     seed: SeedOpt = None,
+    plan: Annotated[
+        str | None,
+        typer.Option("--plan", help="The plan run (default: rich; continuous: scale-free)."),
+    ] = None,
+    collision: Annotated[
+        Collision | None,
+        typer.Option("--collision", help="Continuous: endpoint (default) or segment."),
+    ] = None,
+    goal_radius: Annotated[
+        float | None, typer.Option("--goal-radius", help="Continuous: goal radius r.")
+    ] = None,
+    neighbours: Annotated[
+        int | None,
+        typer.Option("--neighbours", min=1, max=1000, help="Continuous: shortcuts per point (k)."),
+    ] = None,
+    checkpoints: Annotated[
+        str | None,
+        typer.Option("--checkpoints", help="Continuous: how many graph searches (geometric)."),
+    ] = None,
+    compare_ompl: Annotated[
+        bool,
+        typer.Option("--compare-ompl", help="Continuous: OMPL RRT*, InformedRRT* at equal checks."),
+    ] = False,
+    ompl_runs: Annotated[
+        int | None,
+        typer.Option("--ompl-runs", min=1, max=100, help="Seeds per OMPL budget (median)."),
+    ] = None,
     figure: Annotated[
         Path | None, typer.Option("--figure", help="PNG: best length vs steps.")
     ] = None,
     as_json: JsonOption = False,
 ) -> None:
-    """Learn an optimal plan while executing a universal one (Section 5)."""
-    from uniplan.analysis.learn import learn_optimal_plan
-    from uniplan.problem import Problem
+    """Learn an optimal plan while executing a universal one (Section 5); on a continuous
+    world, the shortest path through the points visited so far."""
+    from uniplan.cli._learn import LEARNERS
+    from uniplan.cli.run_cmd import _setup
 
-    w = _discrete_world(world)
-    problem = Problem(
-        w,
-        parse_cell(start, "--start", w) if start else None,
-        parse_cell(goal, "--goal", w) if goal else None,
-    )
-    plan = _plan(source, offset, seed)
     check_output(figure, "--figure", figure=True)
-    with ProgressBar(label="learning", enabled=not as_json) as progress:
-        result = learn_optimal_plan(problem, plan, max_steps, progress=progress)
-    out = result.to_json()
-    if figure is not None:
-        from uniplan.figures.theory import plot_learning
-
-        out["figure"] = str(plot_learning(result, figure))
-    if as_json:
-        print_json(out)
-    else:
-        console = stdout_console()
-        console.print(result.summary())
-        if result.best_plan is not None:
-            console.print(f"best plan: {out['best_plan']}", soft_wrap=True)
-        if figure is not None:
-            console.print(f"figure: {out['figure']}")
-    _exit_if_interrupted(result.interrupted)
+    if offset < 0:
+        raise InputError(f"--offset: expected an integer >= 0, got {offset}")
+    problem, the_plan, _ = _setup(
+        world, start, goal, goal_radius, collision, plan, source, seed, offset, None, None
+    )
+    options = {
+        "max_steps": max_steps,
+        "figure": figure,
+        "neighbours": neighbours,
+        "checkpoints": checkpoints,
+        "compare_ompl": compare_ompl,
+        "ompl_runs": ompl_runs,
+    }
+    interrupted = LEARNERS[problem.family](problem, the_plan, options, as_json)
+    _exit_if_interrupted(interrupted)
 
 
 DEFAULT_SOURCES = "pi,e,sqrt2,ln2,golden,champernowne,random"

@@ -100,7 +100,7 @@ def checkpoint_steps(max_steps: int, count: int = 24, first: int = 256) -> list[
     count = check_int(count, "checkpoints", low=1, high=10_000)
     lo = min(first, max_steps)
     grid = np.geomspace(lo, max_steps, count) if count > 1 else np.array([max_steps])
-    return sorted({int(round(v)) for v in grid} | {max_steps})
+    return sorted({round(float(v)) for v in grid} | {max_steps})
 
 
 class _Graph:
@@ -194,9 +194,9 @@ class _Graph:
         cost[inside] = 0.0
         near = np.flatnonzero(~inside & (gap - self.radius <= reach))
         if near.size:
-            target = self.goal + (pts[near] - self.goal) * (
-                self.radius * _INSIDE / gap[near]
-            )[:, None]
+            target = (
+                self.goal + (pts[near] - self.goal) * (self.radius * _INSIDE / gap[near])[:, None]
+            )
             free = lines_free(self.geo, pts[near], target)
             self.checks += int(near.size)
             cost[near[free]] = gap[near[free]] - self.radius * _INSIDE

@@ -82,7 +82,8 @@ def _vertices(world, polys, table, verts, eps):
     pts, prev, nxt = [], [], []
     lo, hi = np.asarray(world.lo), np.asarray(world.hi)
     for q, poly in enumerate(polys):
-        area = 0.5 * np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1])
+        nxt_v = np.roll(poly, -1, axis=0)
+        area = 0.5 * np.sum(poly[:, 0] * nxt_v[:, 1] - nxt_v[:, 0] * poly[:, 1])
         for k in range(len(poly)):
             u, v, w = poly[k - 1], poly[k], poly[(k + 1) % len(poly)]
             turn = (v[0] - u[0]) * (w[1] - v[1]) - (v[1] - u[1]) * (w[0] - v[0])
