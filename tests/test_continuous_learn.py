@@ -131,3 +131,11 @@ def test_cli_learn_bad_input_is_one_line(args, message):
     assert out.exit_code == 2
     assert message in out.stderr and len(out.stderr.strip().splitlines()) == 1
     assert "error" in json.loads(out.stdout)
+
+
+def test_fine_reference_is_an_upper_bound_close_to_the_optimum():
+    from uniplan.continuous.optimum import reference_length
+
+    ref = reference_length(WALLS.make_problem(), 10_000)
+    assert WALLS_OPTIMUM <= ref.length <= 1.01 * WALLS_OPTIMUM
+    assert ref.lower is None and ref.method.startswith("fine reference")

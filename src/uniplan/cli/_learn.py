@@ -56,10 +56,11 @@ def learn_discrete(problem, plan, options: dict[str, Any], as_json: bool) -> boo
 
 
 def _optimum(problem) -> tuple[Any, str | None]:
-    from uniplan.continuous.optimum import shortest_length
+    from uniplan.continuous.optimum import reference_length, shortest_length
 
     if problem.d != 2 or problem.world.voxels is not None:
-        return None, "no exact optimum here (a 2-D world of discs, rectangles, polygons)"
+        note = "no exact optimum (d > 2 or voxels): a fine reference, an upper bound"
+        return reference_length(problem), note
     return shortest_length(problem), None
 
 

@@ -335,7 +335,9 @@ def learn_path(
     return PathLearnResult(history, path, max_steps, meta)
 
 
-def _checkpoint(graph: _Graph, state: dict, history: list) -> None:
+def _search(graph: _Graph) -> tuple[float | None, list[int]]:
+    """Connect the new nodes, search, and pull the best path's string until it stops
+    shortening; (length, nodes)."""
     graph.connect()
     best, nodes = graph.shortest()
     while nodes:
@@ -344,6 +346,11 @@ def _checkpoint(graph: _Graph, state: dict, history: list) -> None:
         if again is None or again >= best * (1 - 1e-12):
             break
         best, nodes = again, again_nodes
+    return best, nodes
+
+
+def _checkpoint(graph: _Graph, state: dict, history: list) -> None:
+    best, nodes = _search(graph)
     if best is not None and (state["best"] is None or best < state["best"]):
         state["best"], state["nodes"] = best, nodes
     history.append(

@@ -16,7 +16,12 @@ falls like 1/m^2.
 
 ``exact`` is False when an obstacle meets the closed goal ball: the path may then end on
 an obstacle's boundary inside the ball, which the graph does not model. Worlds in d > 2
-and voxel worlds have no visibility graph here: :func:`shortest_length` refuses them.
+and voxel worlds have no visibility graph here: :func:`shortest_length` refuses them, and
+:func:`reference_length` gives a fine reference instead: the shortest path of the graph
+learned from a regular grid of points (about ``points`` of them) in place of the visited
+ones (the same shortcuts, goal edges and string pulling as
+:func:`uniplan.continuous.learn.learn_path`). It is a real free path, so an upper bound
+on the optimum, not the optimum.
 """
 
 from __future__ import annotations
@@ -30,9 +35,10 @@ import numpy as np
 from uniplan.continuous.problem import ContinuousProblem
 from uniplan.errors import InputError
 
-__all__ = ["DISC_SIDES", "Optimum", "shortest_length"]
+__all__ = ["DISC_SIDES", "REFERENCE_POINTS", "Optimum", "reference_length", "shortest_length"]
 
 DISC_SIDES = 128
+REFERENCE_POINTS = 100_000
 _BLOCK = 512  # vertices per block of the tangency test (memory ~ block x n)
 
 
@@ -225,3 +231,30 @@ def shortest_length(problem: ContinuousProblem, disc_sides: int = DISC_SIDES) ->
         return Optimum(upper, upper, "visibility graph", exact, n)
     lower, _ = _graph_length(problem, _polygons(world, 1.0, m), eps)
     return Optimum(upper, lower, f"visibility graph, discs as {m}-gons (bracket)", exact, n)
+
+
+def reference_length(problem: ContinuousProblem, points: int = REFERENCE_POINTS) -> Optimum:
+    """A fine reference (an upper bound) in any dimension: the learned graph's shortest
+    path over a regular grid of about ``points`` free points, 3^d - 1 + d neighbours each.
+    """
+    from uniplan.checks import check_int
+    from uniplan.continuous.learn import _Graph, _search
+
+    if not isinstance(problem, ContinuousProblem):
+        raise InputError(f"problem: expected a ContinuousProblem, got {type(problem).__name__}")
+    points = check_int(points, "points", low=16, high=10_000_000)
+    world = problem.world
+    ext = np.asarray(world.extents)
+    side = (np.prod(ext) / points) ** (1.0 / world.d)
+    axes = [
+        lo + side * (np.arange(max(2, round(e / side))) + 0.5)
+        for lo, e in zip(world.lo, ext, strict=True)
+    ]
+    grid = np.stack(np.meshgrid(*axes, indexing="ij"), axis=-1).reshape(-1, world.d)
+    grid = grid[world.points_free(grid)]
+    graph = _Graph(problem, 1.0, 3**world.d - 1 + world.d)
+    graph.points.append(grid)
+    graph.n_points += len(grid)
+    best, _ = _search(graph)
+    label = f"fine reference: grid of {len(grid):,} points at spacing {side:.3g}"
+    return Optimum(best, None, label, False, graph.n_points)

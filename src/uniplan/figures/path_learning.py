@@ -27,7 +27,9 @@ def _optimum(ax, data: dict[str, Any]) -> None:
     best, lower = data.get("optimal_length"), data.get("optimal_lower")
     if best is None:
         return
-    ax.axhline(best, ls="--", color="tab:green", label="optimum (visibility graph)")
+    method = (data.get("optimum") or {}).get("method", "optimum")
+    label = "optimum (visibility graph)" if method.startswith("visibility") else "fine reference"
+    ax.axhline(best, ls="--", color="tab:green", label=label)
     if lower is not None and lower < best:
         ax.axhspan(lower, best, color="tab:green", alpha=0.2, lw=0)
 
