@@ -50,7 +50,7 @@ def table_of(problem):
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_free_and_blocked_classes_agree_with_the_point_test(seed):
     world = random_world(seed)
-    setup, (tab, _tbl, lb, geom) = table_of(world.make_problem())
+    setup, (tab, _tbl, lb, geom, _runs) = table_of(world.make_problem())
     assert tab.size > 0
     rng = np.random.default_rng(seed)
     pts = [rng.uniform((0, 0), (2, 1), (20000, 2))]
@@ -83,10 +83,14 @@ def test_free_and_blocked_classes_agree_with_the_point_test(seed):
 
 @pytest.mark.parametrize("seed", [4, 5, 6])
 @pytest.mark.parametrize("budget", [40_000, 2_000_000])
-def test_walk_through_the_table_equals_the_direct_tests(seed, budget):
+@pytest.mark.parametrize("collision", ["endpoint", "segment"])
+def test_walk_through_the_table_equals_the_direct_tests(seed, budget, collision):
     world = random_world(seed)
     goal = (world.goal[0] + 1e-7, world.goal[1])
-    for problem in (world.make_problem(), world.make_problem(goal=goal, goal_radius=1e-9)):
+    for problem in (
+        world.make_problem(collision=collision),
+        world.make_problem(goal=goal, goal_radius=1e-9, collision=collision),
+    ):
         rng = np.random.default_rng(seed)
         digits = rng.integers(0, 4, 120_002, dtype=np.uint8)
         digits[1:81:2] = 3  # a run of halvings: steps finer than a block
@@ -102,8 +106,9 @@ def test_walk_through_the_table_equals_the_direct_tests(seed, budget):
         np.testing.assert_array_equal(a.step_sizes, b.step_sizes)
 
 
-def test_trials_through_the_table_equal_the_direct_trials():
-    problem = random_world(7).make_problem()
+@pytest.mark.parametrize("collision", ["endpoint", "segment"])
+def test_trials_through_the_table_equal_the_direct_trials(collision):
+    problem = random_world(7).make_problem(collision=collision)
     plan = DynamicStepPlan(ArraySource(np.random.default_rng(5).integers(0, 4, 300_000)))
     kw = dict(offsets=np.arange(0, 150_000, 3_000), spacing=None, max_steps=40_000, threads=2)
     fast = planar.trials_at(problem, plan, **kw)

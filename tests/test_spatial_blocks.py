@@ -56,7 +56,7 @@ def table_of(problem, max_steps=10**6):
 
 def classes_at(bt, points_p):
     """Table class of lattice points p (n, d) (int64), -1 outside the box."""
-    tab, _tbl, lb, geom = bt
+    tab, _tbl, lb, geom, _runs = bt
     sh = geom[0, 0]
     out = np.full(points_p.shape[0], -1, dtype=np.int64)
     inside = np.all((points_p >= lb[0::2]) & (points_p <= lb[1::2]), axis=1)
@@ -132,10 +132,14 @@ def test_block_layout_respects_its_size_and_covers_the_box():
     [(2, 6, False), (3, 7, True), (3, 8, False), (4, 9, False), (5, 11, False)],
 )
 @pytest.mark.parametrize("budget", [50_000, 3_000_000])
-def test_walk_through_the_table_equals_the_direct_tests(d, seed, voxels, budget):
+@pytest.mark.parametrize("collision", ["endpoint", "segment"])
+def test_walk_through_the_table_equals_the_direct_tests(d, seed, voxels, budget, collision):
     world = random_world(d, seed, voxels=voxels)
     goal = tuple(np.asarray(world.goal) + 1e-7)
-    for problem in (world.make_problem(), world.make_problem(goal=goal, goal_radius=1e-9)):
+    for problem in (
+        world.make_problem(collision=collision),
+        world.make_problem(goal=goal, goal_radius=1e-9, collision=collision),
+    ):
         rng = np.random.default_rng(seed)
         steps = min(budget, 60_000)
         digits = rng.integers(0, 2 * d, 2 * steps + 2, dtype=np.uint8)
@@ -154,9 +158,10 @@ def test_walk_through_the_table_equals_the_direct_tests(d, seed, voxels, budget)
         np.testing.assert_array_equal(a.step_sizes, b.step_sizes)
 
 
-def test_trials_through_the_table_equal_the_direct_trials():
+@pytest.mark.parametrize("collision", ["endpoint", "segment"])
+def test_trials_through_the_table_equal_the_direct_trials(collision):
     world = random_world(3, 10)
-    problem = world.make_problem()
+    problem = world.make_problem(collision=collision)
     digits = np.random.default_rng(3).integers(0, 6, 400_000, dtype=np.uint8)
     plan = DynamicStepPlan(ArraySource(digits, 6))
     offsets = np.arange(0, 200_000, 4_000)
@@ -187,3 +192,26 @@ def test_unrecorded_walk_depth_limit_and_obstacles_outside_the_box():
             b.outcome, b.steps_taken, b.final_position,
         )  # fmt: skip
     assert a.outcome.name == "DEPTH_LIMIT"
+
+
+@pytest.mark.parametrize(("d", "seed"), [(2, 6), (3, 7)])
+def test_free_runs_equal_a_walk_along_every_axis(d, seed):
+    """_blocks.free_runs against counting FREE blocks one by one (segment model)."""
+    problem = random_world(d, seed).make_problem(collision="segment")
+    tab, _tbl, _lb, geom, runs = spatial._Setup(
+        problem, DynamicStepPlan(ArraySource([0], 2 * d)), 10**4, False, False, True
+    ).blocks
+    cells = [int(c) for c in geom[3]]
+    blocks = int(np.prod(cells))
+    cls = [int(_blocks._get(tab, b)) for b in range(blocks)]
+    assert runs.shape == (2 * d * blocks,) and _blocks.FREE in cls and _blocks.MIXED in cls
+    rng = np.random.default_rng(seed)
+    for b in rng.integers(0, blocks, 400):
+        index = np.unravel_index(b, cells)
+        for a in range(2 * d):
+            ax, sign = a >> 1, (-1 if a == 0 else 1 if a == 1 or a % 2 == 0 else -1)
+            count, at = 0, list(index)
+            while 0 <= at[ax] < cells[ax] and cls[np.ravel_multi_index(at, cells)] == 1:
+                count += 1
+                at[ax] += sign
+            assert runs[a * blocks + b] == min(count, 65535)

@@ -19,11 +19,17 @@ branch: its outcome f in {0, 1} masks the position update; only MIXED blocks and
 finer than a block take a branch.
 
 Table: 2 bits per block in uint64 words, read only by the walks (one table serves all
-trials of a setup). ``bt`` = (tab, tbl, lb, geom): tbl int64[4d (j + 1)] holds, for
+trials of a setup). ``bt`` = (tab, tbl, lb, geom, runs): tbl int64[4d (j + 1)] holds, for
 depth e <= j and digit a, the block index change and the lattice step (interleaved); lb
 int64[2d] the bounds (lo_k, hi_k); geom int64[4, d] = (sh, j, 0, ...), first block per
 axis, flat strides, blocks per axis. Blocks are s0 / 2^j wide, so a step of depth
 e <= j moves by exactly 2^(j - e) blocks; finer steps compute the change from p.
+
+Segment model: ``runs`` (:func:`free_runs`; empty in the endpoint model) gives, per
+block and direction, the length of the run of FREE blocks there. A move that crosses
+FREE blocks only is free and outside X_G (FREE blocks meet no obstacle and no goal
+ball); one whose first non-FREE block is BLOCKED is blocked (the segment crosses that
+block); any other is decided by exactly the direct segment test.
 """
 
 from __future__ import annotations
@@ -39,6 +45,7 @@ from uniplan.continuous._kernels import (
     _in_goal,
     _next_index,
     _point_free,
+    _segment_free,
     _voxels_meet,
 )
 
@@ -236,6 +243,51 @@ def classify_blocks(geo, fp, fs, geom, margin):
         a[k], b[k] = fp[1, k] - rg, fp[1, k] + rg
     _mark(geo, fp, fs, geom, tab, 4, 0, a, b, margin, work)
     return tab
+
+
+@njit(cache=True, nogil=True)
+def free_runs(tab, geom):
+    """uint16[2d * blocks]: at a * blocks + b, how many FREE blocks follow one another
+    from block b (itself included) in the direction of digit a, at most 65,535.
+
+    A segment move of k blocks from a block whose run exceeds k crosses FREE blocks
+    only; otherwise the first block after the run decides it when BLOCKED.
+    """
+    d = geom.shape[1]
+    blocks = np.int64(1)
+    for k in range(d):
+        blocks *= geom[3, k]
+    runs = np.zeros(2 * d * blocks, dtype=np.uint16)
+    for a in range(2 * d):
+        ax = a >> 1
+        stride, cells = geom[2, ax], geom[3, ax]
+        forward = a == 1 or (a >= 2 and a % 2 == 0)  # +e_ax: later blocks come first
+        for i in range(blocks):
+            b = blocks - 1 - i if forward else i
+            if _get(tab, b) != FREE:
+                continue
+            pos = (b // stride) % cells
+            nxt = b + stride if forward else b - stride
+            edge = pos == cells - 1 if forward else pos == 0
+            more = 0 if edge else np.int64(runs[a * blocks + nxt])
+            runs[a * blocks + b] = min(more + 1, 65535)
+    return runs
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _resolve_segment(geo, fp, fs, pos, ax, npa, work):
+    """The segment move to npa on axis ax by the direct test: 0 blocked, 1 free, 2 free
+    and in the goal (:func:`uniplan.continuous._kernels._segment_free`)."""
+    x, xc, lo, hi, isc, _ = work
+    h = fs[0]
+    for k in range(pos.shape[0]):
+        xc[k] = fp[0, k] + pos[k] * h
+        x[k] = xc[k]
+    x[ax] = fp[0, ax] + npa * h
+    code = 0
+    if _segment_free(geo, xc, x, lo, hi, isc):
+        code = 2 if _in_goal(fp, fs, x) else 1
+    return code
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")

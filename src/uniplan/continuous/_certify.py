@@ -1,4 +1,4 @@
-"""Private numba kernels of the capped dynamic plan's exact certificate (convention 12).
+"""Private numba kernels of the capped dynamic plan's exact certificate (convention 14).
 
 The capped plan ``dynamic:depth=M`` on a world is a finite automaton: state (p, e), p the
 coarse lattice point x_I + p * s0 * 2^-M (int64[d], dense index over ``pmin``/``sizes``)

@@ -14,7 +14,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from uniplan.continuous._blocks import _resolve
+from uniplan.continuous._blocks import BLOCKED, _get, _resolve, _resolve_segment
 from uniplan.continuous._kernels import _insert, _record, _try_move, grow
 from uniplan.continuous._walks import (
     BUDGET,
@@ -66,17 +66,39 @@ def _dynamic_steps(geo, fp, fs, ip, digits, t, pos, n, dep, keys, count, traj, w
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record):
-    """The endpoint-model walk through the block table (:mod:`uniplan.continuous._blocks`);
-    the results of :func:`_dynamic_steps` without the visited set, written to ``state``.
+def _segment_move(geo, fp, fs, pos, ax, a, npa, c, dc, dep, inside, bt, nb, work):
+    """0 blocked, 1 free, 2 into the goal: the segment move of digit a through the runs
+    of FREE blocks (:func:`uniplan.continuous._blocks.free_runs`), else directly."""
+    tab, _tbl, _lb, geom, runs = bt
+    j = geom[0, 1]
+    if inside == 0:
+        return np.int64(0)
+    if dep <= j:
+        k = np.int64(1) << (j - dep)
+    else:
+        k = abs(dc) // geom[2, ax]
+    r = np.int64(runs[np.uint64(a) * nb + np.uint64(c)])
+    if r > k:
+        return np.int64(1)
+    if _get(tab, c + _sign(a) * r * geom[2, ax]) == BLOCKED:
+        return np.int64(0)
+    return _resolve_segment(geo, fp, fs, pos, ax, npa, work)
 
-    Inlined with a constant ``record``, so that the walk without a trajectory has no
-    trace of it. Array indices are uint64 (known >= 0): numba then skips its
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record, segment):
+    """The walk through the block table (:mod:`uniplan.continuous._blocks`), endpoint or
+    (``segment``) segment model; the results of :func:`_dynamic_steps` without the
+    visited set, written to ``state``.
+
+    Inlined with constant ``record`` and ``segment``, so that each walk has no trace of
+    the other variants. Array indices are uint64 (known >= 0): numba then skips its
     negative-index fix-up.
     """
     x, _xc, _lo, _hi, isc, _ = work
-    tab, tbl, lb, geom = bt
+    tab, tbl, lb, geom, runs = bt
     d = pos.shape[0]
+    nb = np.uint64(runs.shape[0] // (2 * d))  # blocks (segment model)
     depth_max, max_steps, cap = ip[0], ip[1], ip[6]
     n, dep = state[2], state[3]
     sh, j = geom[0, 0], geom[0, 1]
@@ -104,19 +126,25 @@ def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record):
         npa = pos[ax] + st
         two = np.uint64(2) * ax
         inside = ~(((npa - lb[two]) | (lb[two + np.uint64(1)] - npa)) >> 63)  # -1 or 0
-        block = np.uint64(c + (dc & inside))
-        f = (
-            np.int64(
-                (tab[block >> np.uint64(5)] >> ((block & np.uint64(31)) << np.uint64(1)))
-                & np.uint64(3)
-            )
-            & inside
-        )
-        if f >= 2:
-            f = _resolve(geo, fp, fs, pos, ax, npa, x, isc)
+        if segment:
+            f = _segment_move(geo, fp, fs, pos, ax, a, npa, c, dc, dep, inside, bt, nb, work)
             if f == 2:
                 outcome = REACHED
                 f = 1
+        else:
+            block = np.uint64(c + (dc & inside))
+            f = (
+                np.int64(
+                    (tab[block >> np.uint64(5)] >> ((block & np.uint64(31)) << np.uint64(1)))
+                    & np.uint64(3)
+                )
+                & inside
+            )
+            if f >= 2:
+                f = _resolve(geo, fp, fs, pos, ax, npa, x, isc)
+                if f == 2:
+                    outcome = REACHED
+                    f = 1
         m = -f
         pos[ax] += st & m
         c += dc & m
@@ -135,12 +163,22 @@ def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record):
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
-    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, False)
+    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, False, False)
 
 
 @njit(cache=True, nogil=True, _nrt=False)
 def _block_walk_recorded(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
-    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, True)
+    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, True, False)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _segment_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
+    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, False, True)
+
+
+@njit(cache=True, nogil=True, _nrt=False)
+def _segment_walk_recorded(geo, fp, fs, ip, digits, state, pos, traj, work, bt):
+    _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, True, True)
 
 
 @njit(cache=True, nogil=True)
@@ -155,6 +193,18 @@ def walk_dynamic_blocks(geo, fp, fs, ip, digits, state, pos, traj, bt):
 def walk_dynamic_blocks_recorded(geo, fp, fs, ip, digits, state, pos, traj, bt):
     """:func:`walk_dynamic_blocks` writing the trajectory rows (p, depth) into ``traj``."""
     _block_walk_recorded(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt)
+
+
+@njit(cache=True, nogil=True)
+def walk_dynamic_segments(geo, fp, fs, ip, digits, state, pos, traj, bt):
+    """:func:`walk_dynamic_blocks` in the segment model (``bt`` with its runs)."""
+    _segment_walk(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt)
+
+
+@njit(cache=True, nogil=True)
+def walk_dynamic_segments_recorded(geo, fp, fs, ip, digits, state, pos, traj, bt):
+    """:func:`walk_dynamic_segments` writing the trajectory rows (p, depth) into ``traj``."""
+    _segment_walk_recorded(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt)
 
 
 @njit(cache=True, nogil=True)

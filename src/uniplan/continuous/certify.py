@@ -1,4 +1,4 @@
-"""Is the capped dynamic plan universal on a world? An exact answer (convention 12).
+"""Is the capped dynamic plan universal on a world? An exact answer (convention 14).
 
 With the step size bounded below, ``dynamic:depth=M`` on a problem is a finite
 automaton: state (x, e), x on the lattice x_I + p * s0 * 2^-M and e in 0..M the step

@@ -165,7 +165,7 @@ class DynamicStepPlan(ContinuousPlan):
     source, offset, s0
         As for every continuous plan.
     depth : int, optional
-        The cap M of ``dynamic:depth=M`` (convention 12): the size never goes below
+        The cap M of ``dynamic:depth=M`` (convention 14): the size never goes below
         s0 * 2^-M, a halving at depth M keeps it. Without it the plan is the paper's,
         and a run that asks for a step finer than the lattice stops with ``DEPTH_LIMIT``.
     """

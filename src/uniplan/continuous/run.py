@@ -107,9 +107,9 @@ class _Setup:
             self.depth if lazy and self.d <= _walks.TABLE_MAX_DIMENSION else -1,
             _walks.TABLE_MAX_POINTS,
         )  # fmt: skip
-        # the dynamic plan's block table (endpoint model only; direct tests otherwise)
+        # the dynamic plan's block table (with the runs of FREE blocks in the segment model)
         self.blocks = blocks.no_block_table(self.d)
-        if self.walk == "dynamic" and tables and mode == 0:
+        if self.walk == "dynamic" and tables:
             self.blocks = blocks.problem_block_table(
                 problem, s0=self.s0, depth=self.depth, d=self.d, max_steps=max_steps,
                 bounds=lambda: _blocks.lattice_bounds(self.fp, self.fs, self.geo.box),
@@ -117,6 +117,7 @@ class _Setup:
                     self.geo, self.fp, self.fs, geom,
                     blocks.classification_margin(self.geo.box, self.fp[0]),
                 ),
+                runs=_blocks.free_runs if mode == 1 else None,
             )  # fmt: skip
 
 
@@ -129,12 +130,21 @@ def _walk_schedule(setup, ip, digits, state, pos, keys, traj, lt):
 
 def _walk_dynamic(setup, ip, digits, state, pos, keys, traj, lt):
     if lt[0].size:  # the block table (the runs never count visits in this kernel)
-        walk = _dynamic.walk_dynamic_blocks_recorded if ip[3] else _dynamic.walk_dynamic_blocks
+        walk = _BLOCK_WALKS[int(ip[2]), int(ip[3])]
         walk(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, traj, lt)
         return keys
     return _dynamic.walk_dynamic(
         setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 2
     )
+
+
+#: (collision mode, record) -> the dynamic plan's walk through the block table
+_BLOCK_WALKS = {
+    (0, 0): _dynamic.walk_dynamic_blocks,
+    (0, 1): _dynamic.walk_dynamic_blocks_recorded,
+    (1, 0): _dynamic.walk_dynamic_segments,
+    (1, 1): _dynamic.walk_dynamic_segments_recorded,
+}
 
 
 def _walk_bump(setup, ip, digits, state, pos, keys, traj, lt):
