@@ -141,7 +141,7 @@ def test_lattice_file_and_spec_load_through_load_world(tmp_path):
         ({"primitives": '"bicycle"'}, "key 'primitives' expected a .mprim file or one of"),
         ({"primitives": '"none.mprim"'}, r"none.mprim: no such file"),
         ({"map": '"none.txt"'}, "none.txt"),
-        ({"headings": "2"}, "headings: expected an integer from 4 to 64"),
+        ({"headings": "2"}, "headings: expected an integer in 4..64"),
         ({"headings": "true"}, "key 'headings' expected a positive integer"),
         ({"colour": "1"}, "unknown key 'colour'"),
         (

@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import numbers
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -28,12 +29,16 @@ __all__ = [
     "check_probabilities",
     "check_quantiles",
     "check_real",
+    "check_seed",
+    "int_param",
     "is_int",
+    "is_real",
     "path_exists",
     "path_is_dir",
     "path_is_file",
     "path_os_error",
     "positive_real_param",
+    "text_int",
 ]
 
 COALESCE_MODES = ("auto", "merge", "off")
@@ -43,6 +48,11 @@ COALESCE_MODES = ("auto", "merge", "off")
 def is_int(value: Any) -> bool:
     """True for Python and numpy integers, False for bool and everything else."""
     return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
+def is_real(value: Any) -> bool:
+    """True for Python and numpy reals (integers included), False for bool and the rest."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
 def _bounds_text(low: int | float | None, high: int | float | None) -> str:
@@ -78,12 +88,49 @@ def check_seed(
     value: Any,
     name: str = "seed",
     *,
+    low: int = 0,
     high: int | None = None,
     error: type[InputError] = InputError,
 ) -> int:
-    """A generator seed: an integer >= 0 (numpy's seed sequences refuse negatives), the one
-    seed check of every world generator and random source (``3.0`` is refused everywhere)."""
-    return check_int(value, name, low=0, high=high, error=error)
+    """A generator seed: an integer >= 0 (numpy's seed sequences refuse negatives; OMPL's
+    start at ``low=1``), the one seed check of every world generator, random source and
+    bridge (``3.0``, ``True`` and ``"3"`` are refused everywhere)."""
+    return check_int(value, name, low=low, high=high, error=error)
+
+
+def int_param(
+    value: Any,
+    name: str,
+    *,
+    low: int | None = None,
+    high: int | None = None,
+    error: type[InputError] = InputError,
+) -> int:
+    """An integer given as a number or as decimal text (``"7"``, from a source name or a
+    spec field), in [low, high]: :func:`check_int` after reading the text, so ``"3.0"``
+    is refused as ``3.0`` is."""
+    if isinstance(value, str):
+        try:
+            value = text_int(value)
+        except ValueError:
+            bounds = _bounds_text(low, high)
+            raise error(f"{name}: expected an integer{bounds}, got {value!r}") from None
+    return check_int(value, name, low=low, high=high, error=error)
+
+
+_INT_TEXT = re.compile(r"\s*[+-]?[0-9]+\s*")
+
+
+def text_int(text: str) -> int:
+    """The integer written in ``text``: decimal digits with an optional sign and blanks
+    around, the one rule of every parser (specs, source names, files, ``x,y`` places).
+
+    Raises ValueError (as ``int`` does) for anything else: ``"3.0"``, ``"1_000"``, ``""``,
+    so callers keep their own located message.
+    """
+    if not isinstance(text, str) or not _INT_TEXT.fullmatch(text):
+        raise ValueError(f"not an integer: {text!r}")
+    return int(text)
 
 
 def check_offset(value: Any, name: str = "offset") -> int:
@@ -105,7 +152,7 @@ def check_real(
     low_open: bool = False,
 ) -> float:
     """A finite real in [low, high] (or (low, high] with ``low_open``)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    if not is_real(value):
         raise InputError(f"{name}: expected a real number, got {value!r}")
     try:
         out = float(value)

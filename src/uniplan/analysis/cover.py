@@ -39,6 +39,7 @@ from uniplan.analysis import _cover_kernels as kern
 from uniplan.analysis._inputs import table_of
 from uniplan.checks import check_int
 from uniplan.errors import InputError
+from uniplan.limits import DEFAULT_COVER_MAX_STEPS, DEFAULT_SPACING
 
 __all__ = ["MAX_MATTHEWS_STATES", "CoverBounds", "CoverTimes", "cover_bounds", "cover_times"]
 
@@ -85,8 +86,8 @@ def cover_times(
     problem: Any,
     plan: Any = "pi",
     n: int = 20,
-    spacing: int = 100_000,
-    max_steps: int = 10**8,
+    spacing: int = DEFAULT_SPACING,
+    max_steps: int = DEFAULT_COVER_MAX_STEPS,
     *,
     progress: Callable[[int, int], None] | None = None,
 ) -> CoverTimes:

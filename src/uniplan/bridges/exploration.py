@@ -58,7 +58,9 @@ from uniplan.bridges.rl_envs import (
     parse_env_spec,
     skip_observations,
 )
+from uniplan.checks import check_int, check_real, check_seed
 from uniplan.errors import InputError
+from uniplan.limits import DEFAULT_SPACING
 
 __all__ = [
     "DEFAULT_TASKS",
@@ -96,7 +98,7 @@ class ExploreConfig:
     trials: int = 10
     episode_steps: int = 500
     total_steps: int = 5000
-    spacing: int = 100_000
+    spacing: int = DEFAULT_SPACING
     seed: int = 0
     epsilon: float = 0.1
     alpha: float = 0.5
@@ -106,27 +108,18 @@ class ExploreConfig:
 
     def __post_init__(self) -> None:
         for name, low in (("trials", 1), ("episode_steps", 1), ("total_steps", 1)):
-            _check_int(getattr(self, name), name, low)
-        _check_int(self.spacing, "spacing", 0)
-        _check_int(self.seed, "seed", 0)
-        _check_int(self.n_checkpoints, "n_checkpoints", 1)
+            check_int(getattr(self, name), name, low=low)
+        check_int(self.spacing, "spacing", low=0)
+        check_seed(self.seed)
+        check_int(self.n_checkpoints, "n_checkpoints", low=1)
         for name, low_open in (("epsilon", False), ("alpha", True), ("gamma", False)):
-            value = getattr(self, name)
-            ok = isinstance(value, int | float) and not isinstance(value, bool)
-            if not ok or not (0 < value <= 1 if low_open else 0 <= value <= 1):
-                interval = "(0, 1]" if low_open else "[0, 1]"
-                raise InputError(f"{name}: expected a number in {interval}, got {value!r}")
+            check_real(getattr(self, name), name, low=0.0, high=1.0, low_open=low_open)
         unknown = [m for m in self.methods if m not in METHODS]
         if unknown or not self.methods:
             raise InputError(f"methods: expected some of {', '.join(METHODS)}, got {unknown}")
         from uniplan.digits import get_source
 
         get_source(self.source)  # an unknown source fails now, as one line
-
-
-def _check_int(value: Any, name: str, low: int) -> None:
-    if isinstance(value, bool) or not isinstance(value, int | np.integer) or value < low:
-        raise InputError(f"{name}: expected an integer >= {low}, got {value!r}")
 
 
 class _QTable:

@@ -25,6 +25,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from uniplan.checks import check_int, check_seed
 from uniplan.errors import InputError, UniplanError
 
 __all__ = [
@@ -287,18 +288,17 @@ def random_policy_steps(
     (default ``seed``): ``native=None`` samples MiniGrid's full ``action_space`` (its
     usual random agent), otherwise uniform over the given native actions.
     """
-    if int(max_steps) < 1:
-        raise InputError(f"max_steps: expected >= 1, got {max_steps}")
+    max_steps = check_int(max_steps, "max_steps", low=1)
     base = env.unwrapped
     env.reset(seed=seed)
-    base.max_steps = int(max_steps) + 1
-    action_seed = seed if action_seed is None else int(action_seed)
+    base.max_steps = max_steps + 1
+    action_seed = seed if action_seed is None else check_seed(action_seed, "action_seed")
     if native is None:
         env.action_space.seed(action_seed)
-        draw = (int(env.action_space.sample()) for _ in range(int(max_steps)))
+        draw = (int(env.action_space.sample()) for _ in range(max_steps))
     else:
         rng = np.random.default_rng(action_seed)
-        draw = iter(np.asarray(native)[rng.integers(0, len(native), int(max_steps))].tolist())
+        draw = iter(np.asarray(native)[rng.integers(0, len(native), max_steps)].tolist())
     return _steps_to_goal(base, draw)
 
 

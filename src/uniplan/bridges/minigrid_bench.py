@@ -23,6 +23,7 @@ from uniplan.bridges.minigrid import (
     run_native,
 )
 from uniplan.errors import UniplanError
+from uniplan.limits import DEFAULT_SPACING
 
 __all__ = ["MiniGridReport", "bench_env", "median_steps"]
 
@@ -105,7 +106,7 @@ def bench_env(
     env_id: str,
     source: Any = "pi",
     n_offsets: int = 3,
-    spacing: int = 100_000,
+    spacing: int = DEFAULT_SPACING,
     seed: int = 0,
     max_steps: int = 200_000,
     gym_max_steps: int = 50_000,

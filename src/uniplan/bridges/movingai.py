@@ -31,7 +31,7 @@ from uniplan.bridges.movingai_files import (
 )
 from uniplan.bridges.movingai_scenario import check_scenario_map, load_scenario, scenario_problem
 from uniplan.errors import InputError
-from uniplan.limits import DEFAULT_MAX_STEPS
+from uniplan.limits import DEFAULT_MAX_STEPS, DEFAULT_SPACING
 
 __all__ = [
     "BucketSummary",
@@ -284,7 +284,7 @@ def run_bench(
     folder: str | Path,
     source: Any = "pi",
     n_offsets: int = 3,
-    spacing: int = 100_000,
+    spacing: int = DEFAULT_SPACING,
     max_steps: int = DEFAULT_MAX_STEPS,
     per_bucket: int | None = 1,
     maps: Sequence[str] | None = None,

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from uniplan import checks
+from uniplan.checks import text_int
 from uniplan.errors import InputError, MapFormatError
 
 __all__ = ["SCENARIO_SUFFIXES", "MapResolver", "Scenario", "find_scenario_files", "read_scen"]
@@ -81,7 +82,9 @@ def read_scen(path: str | Path) -> list[Scenario]:
         if len(fields) != 9:
             raise MapFormatError(f"{path}, line {number}: expected 9 fields, got {len(fields)}")
         try:
-            bucket, width, height, sx, sy, gx, gy = (int(fields[i]) for i in (0, 2, 3, 4, 5, 6, 7))
+            bucket, width, height, sx, sy, gx, gy = (
+                text_int(fields[i]) for i in (0, 2, 3, 4, 5, 6, 7)
+            )
             optimal = float(fields[8])
         except ValueError:
             raise MapFormatError(f"{path}, line {number}: expected numbers, got {text!r}") from None
@@ -119,7 +122,7 @@ def _read_3d(path: Path, lines: list[str]) -> list[Scenario]:
                 f"(sx sy sz gx gy gz optimal [ratio]), got {len(fields)}"
             )
         try:
-            sx, sy, sz, gx, gy, gz = (int(f) for f in fields[:6])
+            sx, sy, sz, gx, gy, gz = (text_int(f) for f in fields[:6])
             optimal = float(fields[6])
         except ValueError:
             raise MapFormatError(f"{path}, line {number}: expected numbers, got {text!r}") from None

@@ -118,14 +118,14 @@ def load_scenario(
         why = checks.path_os_error(path)
         raise InputError(f"{path}: {why}" if why else f"{path}: no such file")
     rows = read_scen(path)
-    if isinstance(index, bool) or not isinstance(index, int) or not 0 <= index < len(rows):
+    if not checks.is_int(index) or not 0 <= index < len(rows):
         raise InputError(
             f"--scenario {index!r}: expected 0..{len(rows) - 1} ({path.name} has "
             f"{len(rows)} scenarios, numbered from 0 in file order)"
             if rows
             else f"{path}: the file holds no scenario"
         )
-    scenario = rows[index]
+    scenario = rows[int(index)]
     map_path = _map_path(scenario, path.parent, maps)
     world = _load_map(map_path)
     check_scenario_map(world, scenario)

@@ -26,7 +26,9 @@ from typing import Any
 
 import numpy as np
 
+from uniplan.checks import check_int, check_seed
 from uniplan.errors import InputError
+from uniplan.limits import DEFAULT_SPACING
 
 __all__ = [
     "OMPL_PLANNERS",
@@ -128,13 +130,12 @@ def run_ompl(
     """
     if planner not in OMPL_PLANNERS:
         raise InputError(f"planner: expected one of {', '.join(OMPL_PLANNERS)}, got {planner!r}")
-    if int(seed) < 1:
-        raise InputError(f"seed: OMPL seeds must be >= 1, got {seed}")
+    seed = check_seed(seed, low=1)  # OMPL's RNG takes seeds >= 1
     ob, og, ou = _require_ompl()
     previous = ou.getLogLevel()
     ou.setLogLevel(ou.LogLevel.LOG_NONE)  # re-seeding logs an error line; restored below
     try:
-        return _solve(ob, og, ou, problem, planner, int(seed), float(time_limit))
+        return _solve(ob, og, ou, problem, planner, seed, float(time_limit))
     finally:
         ou.setLogLevel(previous)
 
@@ -242,7 +243,7 @@ def compare(
     world: Any,
     n: int = 20,
     source: Any = "pi",
-    spacing: int = 100_000,
+    spacing: int = DEFAULT_SPACING,
     max_steps: int = 100_000,
     time_limit: float = 1.0,
     planners: Sequence[str] = OMPL_PLANNERS,
@@ -255,14 +256,13 @@ def compare(
     OMPL planner runs use seeds 1..n; uniplan runs use offsets ``(i - 1) * spacing``.
     ``progress``, if given, is called with ``(done, total)`` after each run.
     """
-    if int(n) < 1:
-        raise InputError(f"n: expected at least one run, got {n}")
+    n, spacing = check_int(n, "n", low=1), check_int(spacing, "spacing", low=0)
     base = world.make_problem()
     jobs: list[Any] = [(run_ompl, (base, p, i + 1, time_limit)) for p in planners for i in range(n)]
     for collision in collisions:
         problem = dataclasses.replace(base, collision=collision)
         jobs += [
-            (run_uniplan, (problem, kind, source, i * int(spacing), max_steps))
+            (run_uniplan, (problem, kind, source, i * spacing, max_steps))
             for kind in plans
             for i in range(n)
         ]
@@ -289,7 +289,7 @@ def compare_worlds(
     specs: Sequence[Any],
     n: int = 20,
     source: Any = "pi",
-    spacing: int = 100_000,
+    spacing: int = DEFAULT_SPACING,
     max_steps: int = 100_000,
     time_limit: float = 1.0,
     progress: Any = None,

@@ -28,7 +28,9 @@ from typing import Any
 
 import numpy as np
 
+from uniplan.checks import check_int, check_seed
 from uniplan.errors import InputError
+from uniplan.limits import DEFAULT_SPACING
 
 __all__ = [
     "EpisodeOutcome",
@@ -97,12 +99,10 @@ class UniversalPlanPolicy:
     ) -> None:
         from uniplan.plans import RichPlan
 
-        if isinstance(n_actions, bool) or int(n_actions) < 2:
-            raise InputError(f"n_actions: expected k >= 2, got {n_actions}")
-        self.n_actions = int(n_actions)
+        self.n_actions = check_int(n_actions, "n_actions", low=2)
         self.plan = RichPlan(source, offset=offset, action_map=action_map)
         self.plan.map_for(self.n_actions)  # validates c against k now, not at the first step
-        self.action_start = int(action_start)
+        self.action_start = check_int(action_start, "action_start")
         self.position = 0
         self._buffer = np.empty(0, dtype=np.int64)
         self._buffer_start = 0
@@ -218,8 +218,7 @@ def run_episode(env: Any, policy: Any, seed: int | None = None, max_steps: int =
     The environment is reset with ``seed``; a :class:`UniversalPlanPolicy` is reset to its
     offset first. Returns an :class:`EpisodeResult`.
     """
-    if int(max_steps) < 0:
-        raise InputError(f"max_steps: expected >= 0, got {max_steps}")
+    max_steps = check_int(max_steps, "max_steps", low=0)
     if hasattr(policy, "reset"):
         policy.reset()
     obs, _ = env.reset(seed=seed)
@@ -241,7 +240,7 @@ def run_episodes(
     env: Any,
     source: Any,
     n: int = 10,
-    spacing: int = 100_000,
+    spacing: int = DEFAULT_SPACING,
     seed: int | None = 0,
     max_steps: int = 100_000,
     seeds: Sequence[int] | None = None,
@@ -251,14 +250,13 @@ def run_episodes(
     Every trial resets ``env`` with ``seed`` (same problem, different digits), unless
     ``seeds`` gives one seed per trial.
     """
-    if int(n) < 1:
-        raise InputError(f"n: expected at least one trial, got {n}")
+    n, spacing = check_int(n, "n", low=1), check_int(spacing, "spacing", low=0)
     if seeds is not None and len(seeds) != n:
         raise InputError(f"seeds: expected {n} seeds, got {len(seeds)}")
     policy = UniversalPlanPolicy.for_env(env, source)
     results = []
-    for i in range(int(n)):
-        policy.reset(offset=i * int(spacing))
-        trial_seed = seed if seeds is None else int(seeds[i])
+    for i in range(n):
+        policy.reset(offset=i * spacing)
+        trial_seed = seed if seeds is None else check_seed(seeds[i], f"seeds[{i}]")
         results.append(run_episode(env, policy, seed=trial_seed, max_steps=max_steps))
     return results

@@ -219,13 +219,14 @@ def parse_cell(text: str, what: str = "cell", world: Any = None) -> Any:
     """A start or goal from command-line text: the world parses its own places
     (``world.parse_place``: a cell of a grid, a state of an automaton, a point of a
     continuous world); without a world, integers ``"x,y"`` (at least two)."""
+    from uniplan.checks import text_int
     from uniplan.errors import InputError
 
     place = getattr(world, "parse_place", None)
     if place is not None:
         return place(text, what)
     try:
-        parts = tuple(int(p) for p in text.split(","))
+        parts = tuple(text_int(p) for p in text.split(","))
     except ValueError:
         raise InputError(f"{what} {text!r}: expected integers 'x,y'") from None
     if len(parts) < 2:

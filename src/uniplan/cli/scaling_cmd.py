@@ -11,10 +11,11 @@ from uniplan.cli._common import JsonOption, check_output, handle_errors, print_j
 
 
 def _ints(text: str, option: str) -> list[int]:
+    from uniplan.checks import text_int
     from uniplan.errors import InputError
 
     try:
-        return [int(p) for p in text.split(",") if p.strip()]
+        return [text_int(p) for p in text.split(",") if p.strip()]
     except ValueError:
         raise InputError(f"{option} {text!r}: expected integers separated by commas") from None
 

@@ -57,17 +57,13 @@ _VOXEL_KEYS = ("origin", "size", "shape", "blocked", "occupancy")
 MAX_RANDOM_BALLS = 100_000
 
 
-def _is_number(v) -> bool:
-    return not isinstance(v, bool) and isinstance(v, int | float)
-
-
 def _cut(value) -> str:
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _numbers(value, where: str, key: str, width: int | None = None) -> list:
-    if not isinstance(value, list) or not all(_is_number(v) for v in value):
+    if not isinstance(value, list) or not all(_checks.is_real(v) for v in value):
         raise MapFormatError(f"{where}, key {key!r}: expected a list of numbers, got {_cut(value)}")
     if width is not None and len(value) != width:
         raise MapFormatError(f"{where}, key {key!r}: expected {width} numbers, got {_cut(value)}")
@@ -103,7 +99,9 @@ def _voxels(spec, where: str) -> VoxelGrid:
         if key not in spec:
             raise MapFormatError(f"{where}, key 'voxels.{key}': missing")
     size = (
-        spec["size"] if _is_number(spec["size"]) else _numbers(spec["size"], where, "voxels.size")
+        spec["size"]
+        if _checks.is_real(spec["size"])
+        else _numbers(spec["size"], where, "voxels.size")
     )
     origin = _numbers(spec["origin"], where, "voxels.origin")
     try:

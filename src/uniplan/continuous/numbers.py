@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 
+from uniplan.checks import is_real
 from uniplan.errors import InputError
 
 __all__ = [
@@ -30,8 +31,8 @@ MIN_LENGTH = 2.0**-500  # about 3.1e-151
 
 
 def _real(value, what: str) -> float:
-    if isinstance(value, bool):
-        raise InputError(f"{what}: expected a real number, got {value!r}")
+    if not is_real(value):
+        raise InputError(f"{what}: expected a real number, got {_short(value)}")
     try:
         out = float(value)
     except OverflowError:

@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from uniplan.checks import check_int, is_int, is_real
 from uniplan.continuous.numbers import check_coordinate, check_length, check_vector
 from uniplan.errors import InputError
 
@@ -51,7 +52,7 @@ class VoxelGrid:
         d = occ.ndim
         origin = check_vector(self.origin, d, "voxels.origin")
         size = self.size
-        if isinstance(size, int | float | np.floating | np.integer):
+        if is_real(size):
             size = (size,) * d
         size = check_vector(size, d, "voxels.size")
         size = tuple(check_length(s, "voxels.size") for s in size)
@@ -64,17 +65,14 @@ class VoxelGrid:
     @classmethod
     def from_blocked(cls, shape, blocked, origin, size) -> VoxelGrid:
         """A grid of the given shape with the listed voxel indices blocked."""
-        shape = tuple(int(n) for n in shape)
-        if any(n < 1 for n in shape):
-            raise InputError(f"voxels.shape: expected positive sizes, got {list(shape)}")
+        shape = tuple(check_int(n, "voxels.shape", low=1) for n in shape)
         if math.prod(shape) > MAX_VOXELS:
             raise InputError(f"voxels.shape: {list(shape)} exceeds {MAX_VOXELS:,} voxels")
         occ = np.zeros(shape, dtype=bool)
         for t, index in enumerate(blocked):
             index = tuple(index)
             if len(index) != len(shape) or not all(
-                isinstance(v, int | np.integer) and 0 <= v < n
-                for v, n in zip(index, shape, strict=True)
+                is_int(v) and 0 <= v < n for v, n in zip(index, shape, strict=True)
             ):
                 raise InputError(
                     f"voxels.blocked[{t}]: {list(index)} lies outside the shape {list(shape)}"

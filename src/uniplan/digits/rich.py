@@ -26,6 +26,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from uniplan.checks import check_int, check_seed, int_param
 from uniplan.digits.sources import DigitSource
 from uniplan.digits.synthetic import champernowne_block
 from uniplan.errors import DigitSourceError
@@ -79,7 +80,7 @@ class PaddedChampernowneSource(DigitSource):
     """
 
     def __init__(self, r: int = 1) -> None:
-        self.r = _check_int(r, "r", 0, MAX_R, "padded")
+        self.r = check_int(r, "padded: r", low=0, high=MAX_R, error=DigitSourceError)
         self.name = f"padded:r={self.r}"
 
     def _digits(self, offset: int, count: int, base: int) -> np.ndarray:
@@ -113,7 +114,7 @@ class ListingSource(DigitSource):
     """
 
     def __init__(self, r: int = 1) -> None:
-        self.r = _check_int(r, "r", 1, MAX_R, "listing")
+        self.r = check_int(r, "listing: r", low=1, high=MAX_R, error=DigitSourceError)
         self.name = f"listing:r={self.r}"
 
     def _level(self, position: int, base: int) -> tuple[int, int]:
@@ -218,7 +219,7 @@ class BiasedSource(DigitSource):
         self.p, self.threshold = value, math.floor(value * (1 << 32))
         if self.threshold == 0:
             raise DigitSourceError(f"biased: p: {text} is below 2^-32, the resolution of p")
-        self.seed = _check_int(seed, "seed", 0, None, "biased")
+        self.seed = check_seed(seed, "biased: seed", error=DigitSourceError)
         self.name = f"biased:p={text}:seed={self.seed}"
 
     def _digits(self, offset: int, count: int, base: int) -> np.ndarray:
@@ -230,24 +231,19 @@ class BiasedSource(DigitSource):
         return np.where(hi < np.uint64(self.threshold), np.uint64(0), rest).astype(np.uint8)
 
 
-def _check_int(value: object, what: str, low: int, high: int | None, source: str) -> int:
-    if isinstance(value, str):
-        if not value.isdigit():
-            raise DigitSourceError(f"{source}: {what}: expected an integer, got {value!r}")
-        value = int(value)
-    if isinstance(value, bool) or not isinstance(value, int | np.integer):
-        raise DigitSourceError(f"{source}: {what}: expected an integer, got {value!r}")
-    if value < low or (high is not None and value > high):
-        bound = f"from {low} to {high}" if high is not None else f">= {low}"
-        raise DigitSourceError(f"{source}: {what}: expected an integer {bound}, got {value}")
-    return int(value)
+def _int_text(text: str, name: str) -> int:
+    return int_param(text, name, error=DigitSourceError)  # the class checks the range
 
 
-_KINDS = {
-    "padded": (PaddedChampernowneSource, ("r",)),
-    "listing": (ListingSource, ("r",)),
-    "sparse": (SparseSource, ()),
-    "biased": (BiasedSource, ("p", "seed")),
+def _text(text: str, name: str) -> str:
+    return text
+
+
+_KINDS = {  # kind -> (class, {parameter: reader of its text in a source name})
+    "padded": (PaddedChampernowneSource, {"r": _int_text}),
+    "listing": (ListingSource, {"r": _int_text}),
+    "sparse": (SparseSource, {}),
+    "biased": (BiasedSource, {"p": _text, "seed": _int_text}),
 }
 
 
@@ -266,7 +262,7 @@ def rich_source(name: str) -> DigitSource:
     """
     kind, *parts = name.strip().lower().split(":")
     cls, allowed = _KINDS[kind]
-    params: dict[str, str] = {}
+    params: dict[str, object] = {}
     for part in parts:
         key, eq, value = part.partition("=")
         if not eq or not value:
@@ -276,5 +272,5 @@ def rich_source(name: str) -> DigitSource:
             raise DigitSourceError(f"digit source {name!r}: unknown parameter {key!r} ({takes})")
         if key in params:
             raise DigitSourceError(f"digit source {name!r}: parameter {key!r} given twice")
-        params[key] = value
+        params[key] = allowed[key](value, f"{kind}: {key}")
     return cls(**params)

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import contextlib
 import math
-import operator
 import os
 import time
 from abc import ABC, abstractmethod
@@ -20,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from uniplan import limits as _limits
-from uniplan.checks import check_int
+from uniplan.checks import check_int, is_int
 from uniplan.digits import progress
 from uniplan.digits._child import (
     CHILD_MIN_BYTES,
@@ -62,12 +61,9 @@ def check_base(base: object) -> int:
 
 def check_index(value: object, what: str) -> int:
     """Validate an offset or count (a non-negative int)."""
-    if isinstance(value, bool):
+    if not is_int(value):
         raise DigitSourceError(f"{what}: expected a non-negative integer, got {value!r}")
-    try:
-        value = operator.index(value)  # type: ignore[arg-type]
-    except TypeError:
-        raise DigitSourceError(f"{what}: expected a non-negative integer, got {value!r}") from None
+    value = int(value)
     if value < 0:
         raise DigitSourceError(f"{what}: expected a non-negative integer, got {value}")
     if value > MAX_POSITION:

@@ -25,7 +25,7 @@ from uniplan.engine._common import CHUNK, DigitWindow, SourceReader, check_probl
 from uniplan.engine.results import Outcome, RunResult, TrialSet
 from uniplan.engine.rich_trials import TrialsInterrupted, numba_threads
 from uniplan.errors import DigitSourceError, InputError
-from uniplan.limits import DEFAULT_MAX_STEPS
+from uniplan.limits import DEFAULT_MAX_STEPS, DEFAULT_SPACING, DEFAULT_TRIALS
 from uniplan.plans.feedback import FEEDBACK_KINDS, FeedbackPlan, opposite_actions
 
 __all__ = ["DEFAULT_PLAN", "PLAN_KINDS", "FeedbackTrialSet", "hitting_times", "run", "trials"]
@@ -166,8 +166,8 @@ def trials(
     problem: Any,
     plan: FeedbackPlan,
     *,
-    n: int = 1000,
-    spacing: int = 100_000,
+    n: int = DEFAULT_TRIALS,
+    spacing: int = DEFAULT_SPACING,
     offsets: Sequence[int] | np.ndarray | None = None,
     max_steps: int = DEFAULT_MAX_STEPS,
     threads: int | None = None,

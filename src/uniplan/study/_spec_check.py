@@ -15,7 +15,13 @@ from typing import Any
 from uniplan import checks as _checks
 from uniplan.checks import COALESCE_MODES
 from uniplan.errors import SpecError
-from uniplan.limits import MAX_POSITION, MAX_TRIALS
+from uniplan.limits import (
+    DEFAULT_MAX_STEPS,
+    DEFAULT_SPACING,
+    DEFAULT_TRIALS,
+    MAX_POSITION,
+    MAX_TRIALS,
+)
 from uniplan.plans.registry import check_plan_params, plan_class
 from uniplan.study.spec import (
     _NAME_RE,
@@ -174,10 +180,12 @@ class SpecChecker:
             worlds=worlds,
             sources=sources,
             plans=plans,
-            trials=self.positive_int(data, "trials", top("trials"), 1000, maximum=MAX_TRIALS),
-            spacing=self.positive_int(data, "spacing", top("spacing"), 100_000),
+            trials=self.positive_int(
+                data, "trials", top("trials"), DEFAULT_TRIALS, maximum=MAX_TRIALS
+            ),
+            spacing=self.positive_int(data, "spacing", top("spacing"), DEFAULT_SPACING),
             first_offset=self.positive_int(data, "first_offset", top("first_offset"), 0, 0),
-            max_steps=self.positive_int(data, "max_steps", top("max_steps"), 10_000_000),
+            max_steps=self.positive_int(data, "max_steps", top("max_steps"), DEFAULT_MAX_STEPS),
             batch=self.positive_int(data, "batch", top("batch"), 50),
             coalesce=self.coalesce(data),
             title=self.get(data, "title", (str,), top("title"), ""),
@@ -313,9 +321,7 @@ class SpecChecker:
             if value not in CORNERS:
                 raise self.error(where, f"expected [x, y] or one of {CORNERS}, got {value!r}")
             return value
-        if len(value) < 2 or not all(
-            isinstance(v, int | float) and not isinstance(v, bool) for v in value
-        ):
+        if len(value) < 2 or not all(_checks.is_real(v) for v in value):
             raise self.error(where, f"expected [x, y] with numbers, got {value!r}")
         if not all(math.isfinite(v) for v in value):
             raise self.error(where, f"expected finite coordinates, got {value!r}")
@@ -383,7 +389,7 @@ class SpecChecker:
 
         given = {k: v for k, v in item.items() if k not in ("kind", "name", "collision")}
         for key, value in given.items():
-            if isinstance(value, bool) or not isinstance(value, int | float | list | str):
+            if not (_checks.is_real(value) or isinstance(value, list | str)):
                 raise self.error(at(key), f"expected a number or a list, got {value!r}")
         try:
             return check_plan_params(kind, given)

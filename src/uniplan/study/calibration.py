@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Any
 
-from uniplan.checks import check_int
+from uniplan.checks import check_int, check_real
 from uniplan.errors import InputError
 
 __all__ = [
@@ -91,8 +91,7 @@ def _check(n_trials: int, replicates: int, spacing_ratio: float, seed: int) -> N
     check_int(seed, "seed", low=0, high=1 << 62)
     check_int(n_trials, "n_trials", low=2, high=10**6)
     check_int(replicates, "replicates", low=1, high=MAX_REPLICATES)
-    if not (isinstance(spacing_ratio, int | float) and 0 < spacing_ratio <= 1e6):
-        raise InputError(f"spacing_ratio: expected a number in (0, 1e6], got {spacing_ratio!r}")
+    check_real(spacing_ratio, "spacing_ratio", low=0.0, high=1e6, low_open=True)
 
 
 def _problem(world: str):

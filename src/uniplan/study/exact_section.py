@@ -20,6 +20,8 @@ from typing import Any
 
 import numpy as np
 
+from uniplan.limits import DEFAULT_MAX_STEPS
+
 __all__ = ["EXACT_NOTE", "LAW_WORK", "ExactRecord", "exact_blocks", "exact_claims",
            "exact_records", "study_law"]  # fmt: skip
 
@@ -66,7 +68,9 @@ def _exact(problem, probs: tuple[float, ...]) -> tuple[Any, Any]:
 
     ht = hitting_times(problem, probs=list(probs))
     nnz = int(ht._q.nnz) + ht.n_transient if ht._q is not None else 1
-    dist = ht.compute_distribution(rtol=1e-3, max_steps=max(1, min(10**7, LAW_WORK // nnz)))
+    dist = ht.compute_distribution(
+        rtol=1e-3, max_steps=max(1, min(DEFAULT_MAX_STEPS, LAW_WORK // nnz))
+    )
     return ht, dist
 
 

@@ -29,6 +29,7 @@ from typing import Any
 import numpy as np
 
 from uniplan.errors import InputError
+from uniplan.limits import DEFAULT_COVER_MAX_STEPS
 
 __all__ = ["FAMILIES", "Fit", "ScalingResult", "fit_power_law", "fit_series", "scaling_study"]
 
@@ -136,7 +137,7 @@ def scaling_study(
     *,
     spacing: int = 100_000,
     cover: bool = False,
-    cover_max_steps: int = 10**8,
+    cover_max_steps: int = DEFAULT_COVER_MAX_STEPS,
     matthews_max_states: int = 4096,
     progress: Callable[[int, int], None] | None = None,
 ) -> ScalingResult:
@@ -162,11 +163,10 @@ def scaling_study(
 
     if family not in FAMILIES:
         raise InputError(f"family: expected one of {', '.join(FAMILIES)}, got {family!r}")
-    sizes = [int(s) for s in sizes]
+    sizes = [check_int(s, "sizes") for s in sizes]
     if len(set(sizes)) < 3 or min(sizes) < 2 or max(sizes) > 4096:
         raise InputError(f"sizes: expected at least 3 distinct sizes in [2, 4096], got {sizes}")
-    if isinstance(n_trials, bool) or not isinstance(n_trials, int) or n_trials < 1:
-        raise InputError(f"trials: expected an integer >= 1, got {n_trials!r}")
+    n_trials = check_int(n_trials, "trials", low=1)
     cover_max_steps = check_int(cover_max_steps, "cover_max_steps", low=1)
     rows = []
     for i, n in enumerate(sizes):

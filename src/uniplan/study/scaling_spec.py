@@ -30,7 +30,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from uniplan import checks as _checks
 from uniplan.errors import SpecError
+from uniplan.limits import DEFAULT_COVER_MAX_STEPS, DEFAULT_SPACING
 from uniplan.study._spec_check import SpecChecker
 from uniplan.study.scaling import FAMILIES, ScalingResult
 from uniplan.study.spec import _NAME_RE
@@ -67,9 +69,9 @@ class ScalingSpec:
     name: str
     families: tuple[FamilySpec, ...]
     sources: tuple[str, ...]
-    spacing: int = 100_000
+    spacing: int = DEFAULT_SPACING
     cover: bool = True
-    cover_max_steps: int = 10**8
+    cover_max_steps: int = DEFAULT_COVER_MAX_STEPS
     matthews_max_states: int = 4096
     title: str = ""
     description: str = ""
@@ -154,10 +156,10 @@ class _Checker(SpecChecker):
         families = tuple(self.family(item, i, trials) for i, item in enumerate(items))
         return ScalingSpec(
             name=name, families=families, sources=sources,
-            spacing=self.positive_int(data, "spacing", top("spacing"), 100_000),
+            spacing=self.positive_int(data, "spacing", top("spacing"), DEFAULT_SPACING),
             cover=self.get(data, "cover", (bool,), top("cover"), True),
             cover_max_steps=self.positive_int(data, "cover_max_steps", top("cover_max_steps"),
-                                              10**8, maximum=10**12),
+                                              DEFAULT_COVER_MAX_STEPS, maximum=10**12),
             matthews_max_states=self.positive_int(
                 data, "matthews_max_states", top("matthews_max_states"), 4096, maximum=20_000),
             title=self.get(data, "title", (str,), top("title"), ""),
@@ -173,9 +175,7 @@ class _Checker(SpecChecker):
         if family not in FAMILIES:
             raise self.error(at("family"), f"expected one of {', '.join(FAMILIES)}, got {family!r}")
         sizes = self.get(item, "sizes", (list,), at("sizes"), required=True)
-        if not all(
-            isinstance(s, int) and not isinstance(s, bool) and 2 <= s <= 4096 for s in sizes
-        ):
+        if not all(_checks.is_int(s) and 2 <= s <= 4096 for s in sizes):
             raise self.error(at("sizes"), f"expected integers in [2, 4096], got {sizes!r}")
         if len(set(sizes)) < 3:
             raise self.error(at("sizes"), f"expected at least 3 distinct sizes, got {sizes!r}")

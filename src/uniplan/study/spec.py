@@ -46,6 +46,7 @@ from pathlib import Path
 from typing import Any
 
 from uniplan.errors import SpecError
+from uniplan.limits import DEFAULT_MAX_STEPS, DEFAULT_SPACING, DEFAULT_TRIALS
 from uniplan.plans.registry import PLAN_CLASSES
 
 __all__ = [
@@ -129,10 +130,10 @@ class StudySpec:
     worlds: tuple[WorldSpec, ...]
     sources: tuple[str, ...]
     plans: tuple[PlanSpec, ...]
-    trials: int = 1000
-    spacing: int = 100_000
+    trials: int = DEFAULT_TRIALS
+    spacing: int = DEFAULT_SPACING
     first_offset: int = 0
-    max_steps: int = 10_000_000
+    max_steps: int = DEFAULT_MAX_STEPS
     batch: int = 50
     coalesce: str = "auto"
     title: str = ""

@@ -15,6 +15,7 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
+from uniplan import checks as _checks
 from uniplan.errors import InputError, SpecError
 from uniplan.study.spec import Condition, PlanSpec, StudySpec, WorldSpec
 from uniplan.study.store import TrialRow
@@ -152,7 +153,7 @@ def _one_trial(task: Task) -> tuple[TrialRow, int]:
     problem = problem_for(task.world, task.plan.collision)
     plan = _plan(task, offset)
     per_step = getattr(plan, "digits_per_step", None)
-    if not isinstance(per_step, int):
+    if not _checks.is_int(per_step):
         result = _trials(task)
         return _rows(task, result)[0], int(result.window_ends[0])
     r = run(problem, plan, task.max_steps)

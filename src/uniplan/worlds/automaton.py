@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from uniplan.checks import is_int
 from uniplan.errors import InputError, MapFormatError
 from uniplan.worlds.base import DiscreteWorldBase
 
@@ -145,7 +146,7 @@ AUTOMATON_KEYS = ("table", "names", "start", "goal", "name")
 
 
 def _file_state(where: str, key: str, value: Any, world: Automaton) -> Any:
-    if isinstance(value, bool) or not isinstance(value, int | str):
+    if not (is_int(value) or isinstance(value, str)):
         raise MapFormatError(f"{where}: key {key!r} expected a state index or name, got {value!r}")
     try:
         return world.cell_of(world.state_of(value, key))
@@ -167,7 +168,7 @@ def _file_table(where: str, table: Any) -> list[list[int]]:
             )
         width = len(row)
         for u, v in enumerate(row):
-            if isinstance(v, bool) or not isinstance(v, int) or not 0 <= v < len(table):
+            if not is_int(v) or not 0 <= v < len(table):
                 raise MapFormatError(
                     f"{where}: key 'table', row {i}, column {u}: expected a state in "
                     f"0..{len(table) - 1}, got {v!r}"

@@ -12,6 +12,7 @@ from typing import Any, Protocol, runtime_checkable
 import numpy as np
 
 from uniplan._repr import FigureRepr
+from uniplan.checks import text_int
 
 __all__ = ["DiscreteWorld", "DiscreteWorldBase", "is_discrete_world"]
 
@@ -67,7 +68,7 @@ class DiscreteWorldBase(FigureRepr):
         from uniplan.errors import InputError
 
         try:
-            parts = tuple(int(p) for p in text.split(","))
+            parts = tuple(text_int(p) for p in text.split(","))
         except ValueError:
             raise InputError(f"{what} {text!r}: expected integers 'x,y'") from None
         ndim = getattr(self, "ndim", None)

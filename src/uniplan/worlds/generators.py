@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from uniplan.checks import check_seed
+from uniplan.checks import check_int, check_seed
 from uniplan.errors import InputError
 from uniplan.worlds.grid import GridWorld
 from uniplan.worlds.mazes import maze
@@ -36,9 +36,7 @@ PAPER_WORLD_B_SPEC = "random:100x100:density=0.28:seed=61"
 
 
 def _check_extent(value: int, what: str) -> int:
-    if isinstance(value, bool) or int(value) != value or int(value) < 1:
-        raise InputError(f"{what}: expected a positive integer, got {value!r}")
-    return int(value)
+    return check_int(value, what, low=1)
 
 
 #: Most cells of a generated grid (the maze generator's room limit gives as many cells).

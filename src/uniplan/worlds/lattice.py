@@ -23,6 +23,7 @@ from typing import Any
 
 import numpy as np
 
+from uniplan.checks import is_int, text_int
 from uniplan.errors import InputError
 from uniplan.worlds.base import DiscreteWorldBase
 from uniplan.worlds.grid import GridWorld
@@ -219,7 +220,7 @@ class LatticeWorld(DiscreteWorldBase):
     def parse_place(self, text: str, what: str = "pose") -> tuple[int, ...]:
         """A pose from text ``"x,y,h"``; a goal may also be ``"x,y"`` (any heading)."""
         try:
-            parts = tuple(int(p) for p in text.split(","))
+            parts = tuple(text_int(p) for p in text.split(","))
         except ValueError:
             raise InputError(f"{what} {text!r}: expected integers 'x,y,heading'") from None
         if len(parts) == 3 or (len(parts) == 2 and "goal" in what):
@@ -230,7 +231,7 @@ class LatticeWorld(DiscreteWorldBase):
     def make_problem(self, start: Any = None, goal: Any = None, **options: Any):
         """The problem on this lattice; a goal ``(x, y)`` is that cell at every heading."""
         if goal is not None and not isinstance(goal, str) and len(goal) == 2:
-            if all(isinstance(v, int | np.integer) for v in goal):
+            if all(is_int(v) for v in goal):
                 goal = list(self.goal_poses(tuple(goal)))
         return super().make_problem(start, goal, **options)
 

@@ -21,7 +21,7 @@ import math
 from pathlib import Path
 from typing import Any
 
-from uniplan.checks import path_exists, path_is_file
+from uniplan.checks import is_int, is_real, path_exists, path_is_file, text_int
 from uniplan.errors import MapFormatError, SpecError
 
 __all__ = ["LATTICE_KEYS", "load_lattice_file", "load_lattice_spec", "read_keyed_file"]
@@ -47,7 +47,7 @@ def read_keyed_file(path: str | Path) -> dict[str, Any]:
 def _ints(where: str, key: str, value: Any, sizes: tuple[int, ...]) -> tuple[int, ...]:
     ok = isinstance(value, list | tuple) and len(value) in sizes
     if ok:
-        ok = all(isinstance(v, int) and not isinstance(v, bool) for v in value)
+        ok = all(is_int(v) for v in value)
     if not ok:
         want = " or ".join(str(s) for s in sizes)
         raise MapFormatError(f"{where}: key {key!r} expected {want} integers, got {value!r}")
@@ -55,9 +55,7 @@ def _ints(where: str, key: str, value: Any, sizes: tuple[int, ...]) -> tuple[int
 
 
 def _number(where: str, key: str, value: Any, *, integer: bool = False) -> float | int:
-    good = isinstance(value, int | float) and not isinstance(value, bool)
-    if good and integer:
-        good = isinstance(value, int)
+    good = is_int(value) if integer else is_real(value)
     if not good or not math.isfinite(value) or value <= 0:
         noun = "a positive integer" if integer else "a positive number"
         raise MapFormatError(f"{where}: key {key!r} expected {noun}, got {value!r}")
@@ -141,7 +139,7 @@ def load_lattice_file(path: str | Path):
 def _spec_value(spec: str, key: str, value: str) -> Any:
     if key in ("start", "goal"):
         try:
-            return [int(v) for v in value.split(",")]
+            return [text_int(v) for v in value.split(",")]
         except ValueError:
             raise SpecError(f"world spec {spec!r}: key {key!r} expected integers x,y[,h]") from None
     if key == "footprint":
@@ -151,7 +149,7 @@ def _spec_value(spec: str, key: str, value: str) -> Any:
             raise SpecError(f"world spec {spec!r}: key 'footprint' expected LxW") from None
     if key in ("headings", "radius", "resolution"):
         try:
-            return int(value) if key == "headings" else float(value)
+            return text_int(value) if key == "headings" else float(value)
         except ValueError:
             raise SpecError(f"world spec {spec!r}: key {key!r} expected a number") from None
     return value

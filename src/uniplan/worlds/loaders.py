@@ -11,6 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
+from uniplan.checks import text_int
 from uniplan.errors import MapFormatError
 from uniplan.worlds.generators import MAX_CELLS
 from uniplan.worlds.grid import GridWorld
@@ -157,7 +158,7 @@ def _header_value(lines: list[str], index: int, key: str, where: str) -> str:
 def _header_int(lines: list[str], index: int, key: str, where: str) -> int:
     value = _header_value(lines, index, key, where)
     try:
-        number = int(value)
+        number = text_int(value)
     except ValueError:
         raise MapFormatError(
             f"{where}, line {index + 1}: expected an integer {key}, got {value!r}"

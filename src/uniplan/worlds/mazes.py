@@ -19,7 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from uniplan.checks import check_seed
+from uniplan.checks import check_int, check_seed
 from uniplan.errors import InputError
 from uniplan.worlds.grid import GridWorld
 
@@ -160,9 +160,7 @@ def _open(free: np.ndarray, top: np.ndarray, left: np.ndarray, h: int, w: int) -
 
 
 def _positive(value: int, what: str) -> int:
-    if isinstance(value, bool) or int(value) != value or int(value) < 1:
-        raise InputError(f"maze {what}: expected a positive integer, got {value!r}")
-    return int(value)
+    return check_int(value, f"maze {what}", low=1)
 
 
 def maze(

@@ -32,6 +32,7 @@ from pathlib import Path
 
 import numpy as np
 
+from uniplan.checks import text_int
 from uniplan.errors import MapFormatError
 
 __all__ = [
@@ -164,13 +165,11 @@ class _Lines:
 
 
 def _parse(text: str, kind: type) -> float | int:
+    if kind is int:
+        return text_int(text)
     value = float(text)
     if not math.isfinite(value):
         raise ValueError(text)
-    if kind is int:
-        if value != int(value):
-            raise ValueError(text)
-        return int(value)
     return value
 
 

@@ -27,6 +27,7 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
+from uniplan.checks import check_int, check_positive_real, check_real
 from uniplan.errors import InputError
 from uniplan.worlds.mprim import Primitive, PrimitiveSet
 
@@ -51,14 +52,10 @@ def _wrap(a: float) -> float:
 
 
 def _check(n_headings: int, resolution: float, samples: int, radius: float) -> None:
-    if isinstance(n_headings, bool) or not isinstance(n_headings, int) or not 4 <= n_headings <= 64:
-        raise InputError(f"headings: expected an integer from 4 to 64, got {n_headings!r}")
-    if not (isinstance(resolution, int | float) and math.isfinite(resolution) and resolution > 0):
-        raise InputError(f"resolution: expected a positive real, got {resolution!r}")
-    if isinstance(samples, bool) or not isinstance(samples, int) or not 2 <= samples <= 1000:
-        raise InputError(f"samples: expected an integer from 2 to 1000, got {samples!r}")
-    if not (isinstance(radius, int | float) and math.isfinite(radius) and 0 <= radius <= 1000):
-        raise InputError(f"radius: expected a real from 0 to 1000, got {radius!r}")
+    check_int(n_headings, "headings", low=4, high=64)
+    check_positive_real(resolution, "resolution")
+    check_int(samples, "samples", low=2, high=1000)
+    check_real(radius, "radius", low=0.0, high=1000.0)
 
 
 def _line(h, n, offset, samples, res, heading_of=None) -> np.ndarray:
@@ -139,11 +136,9 @@ def _build(name, n, res, samples, lengths, radius, reverse, reverse_arcs, in_pla
 
 
 def _lengths(lengths: Sequence[int]) -> tuple[int, ...]:
-    out = tuple(lengths)
-    if not out or any(
-        isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= 64 for v in out
-    ):
-        raise InputError(f"lengths: expected integers from 1 to 64, got {lengths!r}")
+    out = tuple(check_int(v, "lengths", low=1, high=64) for v in lengths)
+    if not out:
+        raise InputError(f"lengths: expected integers in 1..64, got {lengths!r}")
     return out
 
 

@@ -17,6 +17,7 @@ import re
 from collections.abc import Callable
 from typing import Any
 
+from uniplan.checks import text_int
 from uniplan.errors import SpecError
 
 __all__ = ["DISCRETE_KINDS", "generate", "parse_spec"]
@@ -27,7 +28,7 @@ _SIZE = re.compile(r"^\d+(x\d+)*$")
 
 def _int(spec: str, key: str, value: str) -> int:
     try:
-        return int(value)
+        return text_int(value)
     except ValueError:
         raise SpecError(
             f"world spec {spec!r}: key {key!r} expected an integer, got {value!r}"

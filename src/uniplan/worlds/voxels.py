@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from uniplan.checks import check_seed
+from uniplan.checks import check_int, check_seed, text_int
 from uniplan.errors import InputError, MapFormatError
 from uniplan.worlds.generators import MAX_CELLS, corner_marks, largest_component
 from uniplan.worlds.grid import GridWorld
@@ -43,7 +43,7 @@ def _header(path: Path, lines: list[str]) -> tuple[int, int, int]:
         got = lines[0] if lines else "an empty file"
         raise MapFormatError(f"{path}, line 1: expected 'voxel W H D', got {got!r}")
     try:
-        size = tuple(int(p) for p in parts[1:])
+        size = tuple(text_int(p) for p in parts[1:])
     except ValueError:
         raise MapFormatError(f"{path}, line 1: expected integers W H D, got {lines[0]!r}") from None
     if min(size) < 1:
@@ -76,7 +76,7 @@ def load_3dmap(path: str | Path) -> GridWorld:
         if len(parts) != 3:
             raise MapFormatError(f"{path}, line {number}: expected 'x y z', got {text!r}")
         try:
-            x, y, z = (int(p) for p in parts)
+            x, y, z = (text_int(p) for p in parts)
         except ValueError:
             raise MapFormatError(
                 f"{path}, line {number}: expected integers 'x y z', got {text!r}"
@@ -93,11 +93,12 @@ def load_3dmap(path: str | Path) -> GridWorld:
 
 
 def _check_size(size: tuple[int, ...], what: str) -> tuple[int, int, int]:
-    if len(size) != 3 or any(isinstance(s, bool) or int(s) != s or s < 1 for s in size):
+    if len(size) != 3:
         raise InputError(f"{what}: expected three extents >= 1 (WxHxD), got {size!r}")
-    if int(np.prod([int(s) for s in size], dtype=object)) > MAX_CELLS:
+    size = tuple(check_int(s, f"{what} extent", low=1) for s in size)
+    if int(np.prod(size, dtype=object)) > MAX_CELLS:
         raise InputError(f"{what} {'x'.join(map(str, size))}: too many cells (limit {MAX_CELLS:,})")
-    return tuple(int(s) for s in size)  # type: ignore[return-value]
+    return size  # type: ignore[return-value]
 
 
 def random_voxels(
