@@ -11,6 +11,7 @@ import pytest
 from naive_engine import ArraySource
 from uniplan.engine import (
     Outcome,
+    TrialSet,
     TrialsInterrupted,
     _independent,
     _merging,
@@ -176,3 +177,12 @@ class ArraySourceProblem:
     problem = Problem(
         GridWorld.from_text("S" + "." * 59 + "\n" + ("." * 60 + "\n") * 58 + "." * 59 + "G\n")
     )
+
+
+@pytest.mark.parametrize("bad", [False, True, "auto", "sweep", None])
+def test_coalesced_is_the_engine_that_ran_as_a_string(bad):
+    arrays = (np.zeros(1, np.int64), np.zeros(1, np.int64), np.ones(1, bool), np.ones(1, np.int64))
+    for mode in ("merge", "off"):
+        assert TrialSet(*arrays, coalesced=mode).to_json()["coalesced"] == mode
+    with pytest.raises(InputError, match="coalesced: expected one of 'merge', 'off'"):
+        TrialSet(*arrays, coalesced=bad)

@@ -21,7 +21,9 @@ from uniplan.limits import MAX_POSITION
 
 __all__ = [
     "COALESCE_MODES",
+    "check_choice",
     "check_coalesce",
+    "check_coalesced",
     "check_int",
     "check_max_steps",
     "check_offset",
@@ -174,12 +176,22 @@ def check_positive_real(value: Any, name: str) -> float:
     return check_real(value, name, low=0.0, low_open=True)
 
 
-def check_coalesce(value: Any, name: str = "coalesce") -> str:
-    """One of ``"auto"``, ``"merge"``, ``"off"``."""
-    if value not in COALESCE_MODES or not isinstance(value, str):
-        expected = ", ".join(repr(m) for m in COALESCE_MODES)
+def check_choice(value: Any, name: str, choices: Sequence[str]) -> str:
+    """One of the strings ``choices`` (a bool or a number is never one of them)."""
+    if not isinstance(value, str) or value not in choices:
+        expected = ", ".join(repr(m) for m in choices)
         raise InputError(f"{name}: expected one of {expected}, got {value!r}")
     return value
+
+
+def check_coalesce(value: Any, name: str = "coalesce") -> str:
+    """One of ``"auto"``, ``"merge"``, ``"off"``."""
+    return check_choice(value, name, COALESCE_MODES)
+
+
+def check_coalesced(value: Any, name: str = "coalesced") -> str:
+    """The engine that ran a study: ``"merge"`` or ``"off"`` (``"auto"`` is resolved)."""
+    return check_choice(value, name, COALESCE_MODES[1:])
 
 
 def check_probabilities(values: Sequence[Any], k: int, name: str = "probs") -> tuple[float, ...]:

@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from uniplan._repr import FigureRepr
+from uniplan.checks import check_coalesced
 from uniplan.engine.stats import (
     IndependentSample,
     TrialSummary,
@@ -145,6 +146,9 @@ class TrialSet(FigureRepr):
     coalesced: str = "off"
     extra: dict[str, Any] = field(default_factory=dict)
     digits_per_step: int = 1
+
+    def __post_init__(self) -> None:
+        check_coalesced(self.coalesced)  # a string everywhere: "merge" or "off", never a bool
 
     def __len__(self) -> int:
         return int(self.offsets.size)
