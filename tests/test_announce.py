@@ -153,6 +153,22 @@ def test_progress_bar_phase_restores_label_and_total(total):
         bar.__exit__(None, None, None)
 
 
+def test_bench_bars_are_the_one_progress_bar_showing_the_detail():
+    from uniplan.cli import bench_cmd
+    from uniplan.cli._progress import ProgressBar
+
+    bar = bench_cmd._progress("ompl")
+    assert isinstance(bar, ProgressBar)
+    bar.enabled = True
+    try:
+        bar(1, 4, "discs:n=4:seed=1")
+        task = bar._bar.tasks[0]
+        assert task.description == "ompl discs:n=4:seed=1" and task.completed == 1
+        assert task.total == 4
+    finally:
+        bar.__exit__(None, None, None)
+
+
 def test_announcements_can_be_silenced(tmp_path, monkeypatch):
     monkeypatch.setenv("UNIPLAN_CACHE_DIR", str(tmp_path / "cache"))
     monkeypatch.setenv("UNIPLAN_ANNOUNCE", "0")

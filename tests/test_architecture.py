@@ -107,3 +107,15 @@ def test_the_picture_lists_the_same_layers():
         drawn.append(tuple(names))
     drawn = drawn[::-1]
     assert tuple(drawn) == LAYERS
+
+
+def test_one_progress_bar_module():
+    """The library reports progress through callbacks; only cli/_progress.py draws bars."""
+    drawing = re.compile(r"rich\.progress|\bProgress\(|\btqdm\b")
+    home = SRC / "cli" / "_progress.py"
+    offenders = [
+        str(path.relative_to(SRC))
+        for path in _sources()
+        if path != home and drawing.search(path.read_text(encoding="utf-8"))
+    ]
+    assert not offenders, f"progress bars drawn outside cli/_progress.py: {offenders}"

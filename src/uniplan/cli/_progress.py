@@ -18,15 +18,23 @@ __all__ = ["ProgressBar", "StudyBars", "TrialsBar"]
 
 
 class ProgressBar:
-    """A transient bar fed by ``callback(done, total, *_)``: label, bar, done/total, time.
+    """A transient bar fed by ``callback(done, total, *detail)``: label, bar, done/total, time.
 
     With ``total`` given the bar shows from the start of the ``with`` block (trials: the
     first batch may take a while to compile); without, from the first report, so work
-    that fails before reporting (bad input) leaves stderr holding only its error.
+    that fails before reporting (bad input) leaves stderr holding only its error. With
+    ``detail`` the first extra argument of a report (the benches pass the map or env
+    being run) is shown after the label.
     """
 
-    def __init__(self, total: int | None = None, label: str = "trials", enabled: bool = True):
-        self.label, self.total = label, total
+    def __init__(
+        self,
+        total: int | None = None,
+        label: str = "trials",
+        enabled: bool = True,
+        detail: bool = False,
+    ):
+        self.label, self.total, self.detail = label, total, detail
         self.enabled = bars_enabled(enabled)
         self._bar: Any = None
         self._task: Any = None
@@ -71,7 +79,7 @@ class ProgressBar:
             self._start(self.total)
         return self
 
-    def __call__(self, done: int, total: int | None = None, *_: object) -> None:
+    def __call__(self, done: int, total: int | None = None, *detail: object) -> None:
         """Show ``done`` of ``total`` (the total given at construction, if any, stays)."""
         if not self.enabled:
             return
@@ -79,7 +87,8 @@ class ProgressBar:
             self._start(total if self.total is None else self.total)
         if self.total is None and total is not None:
             self._total = total
-        self._bar.update(self._task, completed=done, total=self._total, description=self.label)
+        label = f"{self.label} {detail[0]}" if self.detail and detail else self.label
+        self._bar.update(self._task, completed=done, total=self._total, description=label)
 
     def __exit__(self, *exc: object) -> None:
         from uniplan.cli._announce import unregister_display

@@ -14,12 +14,12 @@ import typer
 
 from uniplan.cli._common import (
     JsonOption,
-    bars_enabled,
     check_output,
     handle_errors,
     print_json,
     stderr_console,
 )
+from uniplan.cli._progress import ProgressBar
 from uniplan.limits import DEFAULT_MAX_STEPS
 
 bench_app = typer.Typer(
@@ -35,34 +35,10 @@ OffsetsOption = Annotated[
 SpacingOption = Annotated[int, typer.Option("--spacing", min=0, help="Offset spacing D.")]
 
 
-def _progress(label: str):
-    """A rich progress bar on stderr; returns (bar, callback(done, total, *_)).
-
-    Off a terminal, the bar is a no-op context (see ``bars_enabled``).
-    """
-    import contextlib
-
-    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TimeElapsedColumn
-
-    if not bars_enabled():
-        return contextlib.nullcontext(), lambda *args: None
-
-    bar = Progress(
-        "[progress.description]{task.description}",
-        BarColumn(),
-        MofNCompleteColumn(),
-        TimeElapsedColumn(),
-        console=stderr_console(),
-        transient=True,
-    )
-    task = bar.add_task(label, total=None)
-
-    def update(done: int, total: int, *rest: object) -> None:
-        bar.update(
-            task, completed=done, total=total, description=f"{label} {rest[0] if rest else ''}"
-        )
-
-    return bar, update
+def _progress(label: str) -> ProgressBar:
+    """The benches' bar (:class:`uniplan.cli._progress.ProgressBar`, the CLI's one bar),
+    showing the map or env each report names; off a terminal it draws nothing."""
+    return ProgressBar(label=label, detail=True)
 
 
 def _fmt(value: object, digits: int = 1) -> str:
@@ -123,8 +99,7 @@ def movingai(
     from uniplan.bridges.movingai import run_bench
 
     check_output(figure, "--figure", figure=True)
-    bar, update = _progress("movingai")
-    with bar:
+    with _progress("movingai") as update:
         bench = run_bench(
             folder, source, offsets, spacing, max_steps, per_bucket or None, maps, update,
             maps_dir=maps_dir,
@@ -222,9 +197,8 @@ def minigrid(
     from uniplan.bridges.minigrid_bench import bench_env
 
     ids = list(env_ids or (registered_env_ids() if all_envs else DEFAULT_ENV_IDS))
-    bar, update = _progress("minigrid")
     reports = []
-    with bar:
+    with _progress("minigrid") as update:
         for done, env_id in enumerate(ids, start=1):
             reports.append(
                 bench_env(env_id, source, offsets, spacing, seed, max_steps, gym_max_steps)
@@ -272,8 +246,7 @@ def ompl(
 
     check_output(figure, "--figure", figure=True)
     specs = list(worlds or ["discs:n=4:seed=1", "discs:n=20:seed=1"])
-    bar, update = _progress("ompl")
-    with bar:
+    with _progress("ompl") as update:
         table = compare_worlds(specs, n, source, spacing, max_steps, time_limit, update)
     if figure is not None:
         from uniplan.figures.bridges import ompl_figure
@@ -348,9 +321,8 @@ def explore(
     specs = list(envs or DEFAULT_TASKS)
     for spec in specs:  # every env is checked before the first trial runs
         make_task_env(spec).close()
-    bar, update = _progress("explore")
     results = []
-    with bar:
+    with _progress("explore") as update:
         for spec in specs:
             results.append(explore_task(spec, config, lambda d, t, s=spec: update(d, t, s)))
     if figure is not None:
