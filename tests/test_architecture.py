@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import itertools
 import pathlib
 import re
 
@@ -38,6 +39,19 @@ def _module_level_targets(path: pathlib.Path):
     for node in tree.body:
         names = []
         if isinstance(node, ast.ImportFrom) and node.module:
+            names = [node.module]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        for name in names:
+            if name.startswith("uniplan."):
+                yield node.lineno, name
+
+
+def _all_targets(path: pathlib.Path):
+    """Every ``uniplan.X`` an import statement of the module names (function-local too)."""
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        names = []
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             names = [node.module]
         elif isinstance(node, ast.Import):
             names = [a.name for a in node.names]
@@ -119,3 +133,38 @@ def test_one_progress_bar_module():
         if path != home and drawing.search(path.read_text(encoding="utf-8"))
     ]
     assert not offenders, f"progress bars drawn outside cli/_progress.py: {offenders}"
+
+
+def _package_graph() -> dict[str, dict[str, str]]:
+    """Package -> imported package -> the first place (``path:line``) that imports it."""
+    graph: dict[str, dict[str, str]] = {}
+    for path in _sources():
+        own = _package(path)
+        for line, name in _all_targets(path):
+            target = name.split(".")[1]
+            if target != own:
+                graph.setdefault(own, {}).setdefault(target, f"{path.relative_to(SRC)}:{line}")
+    return graph
+
+
+def test_no_import_cycle_between_packages():
+    """No package imports (at module level or inside a function) a package that imports it
+    back, directly or through others: upward references go through "module:name" tables
+    (registries, loaders, routers), so e.g. worlds and problem no longer import each other."""
+    graph = _package_graph()
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+
+    def visit(node: str, path: list[str]) -> None:
+        state[node] = 1
+        for target in sorted(graph.get(node, {})):
+            if state.get(target) == 1:
+                cycle = [*path[path.index(target) :], target]
+                hops = [f"{a} -> {b} ({graph[a][b]})" for a, b in itertools.pairwise(cycle)]
+                raise AssertionError("import cycle between packages: " + "; ".join(hops))
+            if state.get(target) is None:
+                visit(target, [*path, target])
+        state[node] = 2
+
+    for package in sorted(graph):
+        if state.get(package) is None:
+            visit(package, [package])

@@ -45,7 +45,7 @@ from uniplan.analysis._inputs import (
     table_of,
 )
 from uniplan.errors import UnreachableGoalError
-from uniplan.problem import goal_mask_of
+from uniplan.worlds.problem import goal_mask_of
 from uniplan.worlds.search import bfs_distances_to
 
 __all__ = ["MAX_COVER_STATES", "MAX_LENGTH", "Certificate", "CertificateOutcome", "certify"]

@@ -17,7 +17,7 @@ from uniplan.analysis.certify import MAX_LENGTH, Certificate, _require_reachable
 from uniplan.engine.feedback import hitting_times
 from uniplan.errors import InputError
 from uniplan.plans.feedback import FeedbackPlan
-from uniplan.problem import goal_mask_of
+from uniplan.worlds.problem import goal_mask_of
 
 __all__ = ["certify_feedback"]
 

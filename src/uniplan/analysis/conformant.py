@@ -16,7 +16,7 @@ from uniplan.analysis import _kernels
 from uniplan.analysis._inputs import cell_of, table_of, word_text
 from uniplan.analysis.sync import SyncResult, synchronizing_word
 from uniplan.errors import UnreachableGoalError
-from uniplan.problem import goal_mask_of
+from uniplan.worlds.problem import goal_mask_of
 from uniplan.worlds.search import nearest_goal
 
 __all__ = ["ConformantPlan", "conformant_plan"]

@@ -15,7 +15,7 @@ names such a state.
 
 Example
 -------
->>> from uniplan.problem import Problem
+>>> from uniplan.worlds.problem import Problem
 >>> from uniplan.loading import load_world
 >>> ht = hitting_times(Problem(load_world("grid:5x5"), (0, 0), (4, 4)))
 >>> round(ht.expected_steps, 3), ht.method

@@ -90,7 +90,7 @@ class GridEnv(HumanRendering, gym.Env):
     def __init__(
         self, world: Any, start: Any = None, goal: Any = None, render_mode: str | None = None
     ) -> None:
-        from uniplan.problem import Problem
+        from uniplan.worlds.problem import Problem
 
         self.world = _load(world)
         if not hasattr(self.world, "table"):

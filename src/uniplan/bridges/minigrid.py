@@ -214,8 +214,8 @@ def native_automaton(layout: MiniGridLayout, full: bool = False) -> NativeAutoma
     ``full=True`` uses all seven MiniGrid actions (pickup, drop and done change nothing in
     supported layouts), the action set of MiniGrid's usual random agent.
     """
-    from uniplan.problem import Problem
     from uniplan.worlds import Automaton
+    from uniplan.worlds.problem import Problem
 
     native = ALL_ACTIONS if full else (LEFT, RIGHT, FORWARD, TOGGLE)[: layout.n_native_actions]
     door_index = {cell: i for i, cell in enumerate(layout.doors)}
@@ -252,8 +252,8 @@ def absolute_gridworld(layout: MiniGridLayout):
     Walls are blocked; doors are passable (a robot with absolute moves has no toggle);
     lava is blocked (a ``GridWorld`` has no deadly cells: this robot is told where lava is).
     """
-    from uniplan.problem import Problem
     from uniplan.worlds import GridWorld
+    from uniplan.worlds.problem import Problem
 
     world = GridWorld(
         (layout.kind != 1) & (layout.kind != 4), name=f"minigrid-absolute:{layout.env_id}"

@@ -239,7 +239,7 @@ def _summarise(key: tuple[str, int], results: list[ScenarioResult]) -> BucketSum
 
 def _run_scenario(world: Any, scenario: Scenario, source: Any, offsets, max_steps: int):
     from uniplan.engine import trials
-    from uniplan.problem import Problem
+    from uniplan.worlds.problem import Problem
 
     check_scenario_map(world, scenario)
     problem = Problem(world, scenario.start, scenario.goal)

@@ -38,7 +38,7 @@ def _floats(text: str, option: str) -> list[float]:
 
 def _problem(world: str, start: str | None, goal: str | None):
     from uniplan.cli.theory_cmd import _discrete_world
-    from uniplan.problem import Problem
+    from uniplan.worlds.problem import Problem
 
     w = _discrete_world(world)
     return Problem(

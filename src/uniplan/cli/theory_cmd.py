@@ -91,7 +91,7 @@ def sync_command(
     """
     from uniplan.analysis.conformant import conformant_plan
     from uniplan.analysis.sync import synchronizing_word
-    from uniplan.problem import goal_mask_of
+    from uniplan.worlds.problem import goal_mask_of
 
     w = _discrete_world(world)
     goal_mask = None if goal is None else goal_mask_of(w, parse_cell(goal, "--goal", w))
@@ -251,7 +251,7 @@ def learn_command(
 ) -> None:
     """Learn an optimal plan while executing a universal one (Section 5)."""
     from uniplan.analysis.learn import learn_optimal_plan
-    from uniplan.problem import Problem
+    from uniplan.worlds.problem import Problem
 
     w = _discrete_world(world)
     problem = Problem(

@@ -123,7 +123,7 @@ class ScalingResult:
 
 def _problem(family: str, n: int):
     from uniplan.loading import load_world
-    from uniplan.problem import Problem
+    from uniplan.worlds.problem import Problem
 
     world = load_world(FAMILIES[family](n))
     return Problem(world, world.cell_of(0), world.cell_of(world.n_states - 1))

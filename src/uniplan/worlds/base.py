@@ -58,7 +58,7 @@ class DiscreteWorldBase(FigureRepr):
 
     A discrete world class (GridWorld, Automaton, a lattice world) subclasses this and
     implements the :class:`DiscreteWorld` protocol; :func:`uniplan.problem.make_problem`
-    then builds its :class:`~uniplan.problem.Problem`.
+    then builds its :class:`~uniplan.worlds.problem.Problem`.
     """
 
     family = "discrete"
@@ -84,6 +84,6 @@ class DiscreteWorldBase(FigureRepr):
         self, start: Any = None, goal: Any = None, *, goal_radius: Any = None, collision: Any = None
     ):
         """P = (X, U, f, x_I, X_G) on this world (goal_radius/collision are refused)."""
-        from uniplan.problem import discrete_problem
+        from uniplan.worlds.problem import discrete_problem
 
         return discrete_problem(self, start, goal, goal_radius=goal_radius, collision=collision)
