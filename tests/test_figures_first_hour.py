@@ -24,7 +24,7 @@ def _grid_run(spec: str, start=None, goal=None, max_steps=10**6):
 
 
 def test_notebook_picture_of_a_grid_run_is_the_walk_on_the_map():
-    from uniplan.figures.notebook import figure_of
+    from uniplan.figures.dispatch import figure_of
 
     problem, result = _grid_run("maze:6x6:seed=1")
     assert result.problem is problem
@@ -102,7 +102,7 @@ def test_continuous_run_picture_draws_the_world_and_the_walk():
     """Issue 22 item 5: a continuous run's notebook picture shows its obstacles and goal,
     not the path alone (d = 2 and d = 3)."""
     from uniplan.engine import run
-    from uniplan.figures.notebook import figure_of
+    from uniplan.figures.dispatch import figure_of
     from uniplan.loading import load_world
     from uniplan.plans import make_plan
     from uniplan.problem import make_problem

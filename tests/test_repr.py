@@ -1,8 +1,9 @@
 """Notebook display: worlds, problems, run results and trial sets draw themselves.
 
-``_repr_png_`` (uniplan._repr.FigureRepr, drawn by uniplan.figures.notebook) returns PNG
-bytes, or None for what cannot be drawn (IPython then shows the text repr); importing
-uniplan's core does not import matplotlib, only displaying an object does.
+``_repr_png_`` (uniplan._repr.FigureRepr, drawn by the one figure router
+uniplan.figures.dispatch) returns PNG bytes, or None for what cannot be drawn (IPython
+then shows the text repr); importing uniplan's core does not import matplotlib, only
+displaying an object does.
 """
 
 from __future__ import annotations
@@ -35,6 +36,32 @@ def test_worlds_and_problems_draw_themselves(maze_problem):
     discs = load_world("discs:n=4:seed=1")
     for obj in (maze_problem.world, maze_problem, discs, make_problem(discs)):
         assert _is_png(obj._repr_png_()), type(obj).__name__
+
+
+@pytest.mark.parametrize(
+    "spec",
+    ["discs:n=4:seed=1", "balls:d=3:n=5:r=0.05..0.1:seed=1", "balls:d=4:n=3:r=0.05..0.1:seed=2"],
+)
+def test_continuous_worlds_problems_and_runs_of_any_dimension_draw_themselves(spec):
+    world = load_world(spec)
+    problem = make_problem(world)
+    walk = run(problem, make_plan("dynamic", "pi"), max_steps=2_000, record_trajectory=True)
+    for obj in (world, problem, walk, trials(problem, "pi", n=3, spacing=1000, max_steps=500)):
+        assert _is_png(obj._repr_png_()), (spec, type(obj).__name__)
+    assert run(problem, make_plan("dynamic", "pi"), max_steps=50)._repr_png_() is None  # no path
+
+
+def test_one_router_draws_the_command_line_and_the_notebook(tmp_path):
+    from uniplan.figures import dispatch
+
+    lattice = load_world("lattice:map=grid:8x8:primitives=unicycle:start=1,1,0:goal=6,6")
+    for world in (load_world("maze:4x4:seed=2"), load_world("discs:n=4:seed=1"), lattice):
+        assert (
+            type(world).__name__ in dispatch.WORLD_FIGURES or world.family in dispatch.WORLD_FIGURES
+        )
+        out = tmp_path / f"{type(world).__name__}.png"
+        dispatch.plot_world_of(world, make_problem(world), out=out)
+        assert out.read_bytes().startswith(PNG) and _is_png(world._repr_png_())
 
 
 def test_runs_and_trial_sets_draw_themselves(maze_problem):

@@ -15,7 +15,7 @@ import importlib
 
 __all__ = ["NOTEBOOK_FIGURE", "FigureRepr"]
 
-NOTEBOOK_FIGURE = "uniplan.figures.notebook:png_of"
+NOTEBOOK_FIGURE = "uniplan.figures.dispatch:png_of"
 """The function ``(obj) -> PNG bytes or None`` that draws an object for a notebook."""
 
 

@@ -29,12 +29,15 @@ from uniplan.errors import InputError
 from uniplan.figures.steps import PATH, _save, compare_sources, plot_steps_ecdf, plot_steps_hist
 
 __all__ = [
+    "RUN_PATH_LIMIT",
     "animate_walk",
     "compare_sources",
     "plot_run",
     "plot_steps_ecdf",
     "plot_steps_hist",
     "plot_world",
+    "run_figure",
+    "world_figure",
     "world_image",
 ]
 
@@ -234,6 +237,33 @@ def plot_run(
 
 
 # -- animation ------------------------------------------------------------------------
+RUN_PATH_LIMIT = 20_000
+"""Longer grid walks are drawn as their visited cells only (a path would hide them)."""
+
+
+def world_figure(world: Any, problem: Any = None, title: str | None = None, out: Any = None):
+    """The router's picture of a grid world (:mod:`uniplan.figures.dispatch`): 2-D only."""
+    if getattr(world, "ndim", None) != 2:
+        raise InputError(f"{world.name}: only 2-D grid worlds can be drawn (use 'world info')")
+    return plot_world(problem if problem is not None else world, title=title, out=out)
+
+
+def run_figure(problem: Any, result: Any, title: str | None = None, out: Any = None):
+    """The router's picture of a discrete run: on a 2-D grid the walk on the map (the path
+    only up to :data:`RUN_PATH_LIMIT` steps), elsewhere (automata, voxels) the distinct
+    states visited against steps."""
+    if getattr(result, "trajectory", None) is None:
+        raise InputError("run: no trajectory recorded (run with record_trajectory=True)")
+    if getattr(problem.world, "ndim", None) != 2 or not hasattr(problem.world, "free"):
+        from uniplan.figures.automaton import visited_curve
+
+        return _save(visited_curve(result, title), out)
+    steps = len(result.trajectory) - 1
+    return plot_run(
+        problem, result, path=steps <= RUN_PATH_LIMIT, steps=steps, title=title, out=out
+    )
+
+
 def _frame_times(n_steps: int, frames: int) -> np.ndarray:
     return np.unique(
         np.linspace(0, n_steps, max(2, min(frames, n_steps + 1))).round().astype(np.int64)

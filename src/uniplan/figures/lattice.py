@@ -26,11 +26,11 @@ from uniplan.figures.steps import _save
 
 __all__ = [
     "animate_lattice",
-    "draw_lattice_problem",
     "lattice_curve",
     "plot_lattice",
     "plot_lattice_run",
     "trap_cells",
+    "world_figure",
 ]
 
 TRAP = (1.0, 0.62, 0.25)
@@ -181,9 +181,10 @@ def animate_lattice(
     return out
 
 
-def draw_lattice_problem(world: Any, problem: Any = None, *, title=None, out=None) -> None:
-    """``world show``: the lattice, its start and goal, and with a problem the trap region
-    and a cheapest path (:func:`uniplan.worlds.lattice_optimal.optimal_path`)."""
+def world_figure(world: Any, problem: Any = None, title=None, out=None):
+    """The router's picture of a lattice (``world show``, notebooks): the lattice, its start
+    and goal, and with a problem the trap region and a cheapest path
+    (:func:`uniplan.worlds.lattice_optimal.optimal_path`)."""
     traps = path = start = goal = None
     if problem is not None:
         from uniplan.worlds.lattice_optimal import optimal_path
@@ -192,8 +193,7 @@ def draw_lattice_problem(world: Any, problem: Any = None, *, title=None, out=Non
         traps = trap_states(world, problem.start_state, problem.goal_mask)
         path = optimal_path(world, problem.start_state, problem.goal_mask).states
         start, goal = problem.start_cell, list(problem.goal_cells)
-    fig = plot_lattice(world, start, goal, path=path, traps=traps, title=title, out=out)
-    plt.close(fig)
+    return plot_lattice(world, start, goal, path=path, traps=traps, title=title, out=out)
 
 
 def plot_lattice_run(problem: Any, result: Any, title: str | None = None, out: Any = None):

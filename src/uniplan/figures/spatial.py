@@ -19,7 +19,7 @@ from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
 from uniplan.errors import InputError
 
-__all__ = ["animate_spatial_run", "plot_spatial_run", "plot_spatial_world", "plot_world_of"]
+__all__ = ["animate_spatial_run", "plot_spatial_run", "plot_spatial_world", "world_figure"]
 
 _GREY = {"facecolor": "0.6", "edgecolor": "0.35", "lw": 0.3}
 
@@ -194,17 +194,24 @@ def animate_spatial_run(problem, result, out, frames: int = 60, axes=None, fps: 
     return Path(out)
 
 
-def plot_world_of(world, problem, title, out) -> None:
-    """The ``world show`` entry of :mod:`uniplan.figures.dispatch`."""
-    if world.d == 2:
-        from uniplan.figures.planar import plot_world
-
-        problem = problem if problem is not None else world.make_problem()
-        plot_world(world, problem.start, problem.goal, problem.goal_radius,
-                   title=title, out=out)  # fmt: skip
-        return
+def world_figure(world, problem=None, title=None, out=None):
+    """The router's picture of a continuous world (``world show``, notebooks): obstacles,
+    start and goal ball of ``problem`` (default the world's own); the plane flat, d = 3 as
+    a 3-D view, d > 3 projected on x1, x2."""
     problem = problem if problem is not None else world.make_problem()
-    plot_spatial_world(world, problem, title=title, out=out)
+    if title is None:
+        title = _world_title(world, problem)
+    if world.d != 2:
+        return plot_spatial_world(world, problem, title=title, out=out)
+    from uniplan.figures.planar import plot_world
+
+    return plot_world(world, problem.start, problem.goal, problem.goal_radius,
+                      title=title, out=out)  # fmt: skip
+
+
+def _world_title(world, problem) -> str:
+    point = "(" + ", ".join(f"{v:g}" for v in problem.start) + ")"
+    return f"{world.name}: start {point}, goal ball r = {problem.goal_radius:g}"
 
 
 def _finish(fig, out):

@@ -16,7 +16,7 @@ import numpy as np
 
 from uniplan.errors import InputError
 
-__all__ = ["compare_sources", "plot_steps_ecdf", "plot_steps_hist"]
+__all__ = ["compare_sources", "plot_steps_ecdf", "plot_steps_hist", "trials_figure"]
 
 #: Colour of a single study (the path colour of :mod:`uniplan.figures.grid`).
 PATH = "#1f4e9c"
@@ -92,6 +92,12 @@ def plot_steps_hist(
     if title:
         ax.set_title(title, fontsize=9)
     return _save(fig, out)
+
+
+def trials_figure(trials: Any, title: str | None = None, out: str | Path | None = None):
+    """The router's picture of a study (:mod:`uniplan.figures.dispatch`), for every kind:
+    :func:`plot_steps_hist`."""
+    return plot_steps_hist(trials, title=title, out=out)
 
 
 def _ecdf_line(ax, trials: Any, label: str, **style) -> None:

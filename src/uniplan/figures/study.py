@@ -16,7 +16,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
 
-__all__ = ["continuous_run_png", "grid_run_png", "ompl_png", "png_bytes", "steps_ecdf_png"]
+__all__ = ["ompl_png", "png_bytes", "run_png", "steps_ecdf_png"]
 
 
 def png_bytes(fig, dpi: int = 110) -> bytes:
@@ -27,29 +27,13 @@ def png_bytes(fig, dpi: int = 110) -> bytes:
     return buf.getvalue()
 
 
-def grid_run_png(problem, result, title: str, path_limit: int = 20_000) -> bytes:
-    """A grid run as in Figure 5a-d, drawn by :func:`uniplan.figures.grid.plot_run`
-    (visited cells shaded, start x_I red, goal X_G green); the path itself is drawn only
-    for runs of at most ``path_limit`` steps (longer ones would hide the shading)."""
-    from uniplan.figures.grid import plot_run
-
-    steps = len(result.trajectory) - 1
-    fig = plot_run(problem, result, path=steps <= path_limit, steps=steps, title=title)
-    return png_bytes(fig)
-
-
-def continuous_run_png(problem, result, title: str) -> bytes:
-    """A continuous run as in Figure 5e-f (moves coloured by step size), drawn by
-    :func:`uniplan.figures.spatial.plot_spatial_run` (the plane: the planar figure)."""
-    from uniplan.figures.spatial import plot_spatial_run
-
-    return png_bytes(plot_spatial_run(problem, result, title=title))
-
-
 def run_png(problem, result, title: str) -> bytes:
-    """The drawing of one run for any kind of problem (grid or continuous)."""
-    draw = {"uniplan.continuous.runner": continuous_run_png}.get(problem.runner, grid_run_png)
-    return draw(problem, result, title)
+    """The drawing of one run for any kind of problem, as the one figure router draws it
+    (:func:`uniplan.figures.dispatch.run_figure`: a grid run as in Figure 5a-d, a
+    continuous one as in Figure 5e-f)."""
+    from uniplan.figures.dispatch import run_figure
+
+    return png_bytes(run_figure(problem, result, title))
 
 
 def steps_ecdf_png(
