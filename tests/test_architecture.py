@@ -98,10 +98,12 @@ def test_no_cross_package_private_imports():
 
 def test_consumers_never_test_the_world_kind():
     kind_tests = re.compile(
-        r"is_planar|isinstance\([^)]*(ContinuousWorld|ContinuousProblem|GridWorld)"
+        r"is_planar|DISCRETE_KINDS|isinstance\([^)]*(ContinuousWorld|ContinuousProblem|GridWorld)"
+        r"|(world|problem)[\w.]*\.family|(world|problem), \"family\""
     )
     names = ("cli/run_cmd.py", "cli/world_cmd.py", "study/tasks.py", "study/reproduce.py",
-             "study/execute.py", "study/ompl_section.py")  # fmt: skip
+             "study/execute.py", "study/ompl_section.py", "study/_spec_check.py",
+             "study/spec.py")  # fmt: skip
     consumers = [SRC / name for name in names]
     for path in consumers:
         text = path.read_text(encoding="utf-8")

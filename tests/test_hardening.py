@@ -197,8 +197,24 @@ def test_d2_fractional_cell_in_a_grid_world_is_refused(key):
     _refused(_spec(world_keys=f"{key} = [1.5, 2]"), rf"key 'worlds\[0\].{key}': .*integers")
     _refused(
         _spec(world="maze:3x3", world_keys=f"{key} = [1, 0.25]"),
-        rf"worlds\[0\].{key}.*a grid world",
+        rf"worlds\[0\].{key}': {key} '1,0.25': expected integers 'x,y'",
     )
+
+
+def test_the_spec_checker_asks_the_world_for_its_places():
+    """Coordinates are the world's to read (its parse_place), not guessed from the spec."""
+    from uniplan.study import parse_spec
+
+    _refused(
+        _spec(world="balls:d=3:n=2:seed=1", world_keys="start = [0.1, 0.2]"),
+        r"worlds\[0\].start': start '0.1,0.2': expected 3 coordinates",
+    )
+    three = _spec(world="balls:d=3:n=2:seed=1", world_keys="start = [0.1, 0.2, 0.3]")
+    assert parse_spec(three).worlds[0].start == (0.1, 0.2, 0.3)
+    lattice = "lattice:map=grid:8x8:primitives=unicycle"
+    pose = parse_spec(_spec(world=lattice, world_keys="start = [1, 1, 0]\ngoal = [6, 6]"))
+    assert pose.worlds[0].start == (1, 1, 0) and pose.worlds[0].goal == (6, 6)
+    _refused(_spec(world=lattice, world_keys="start = [1, 1]"), r"expected 'x,y,heading'")
 
 
 def test_d2_integral_and_planar_places_are_still_accepted():

@@ -219,16 +219,13 @@ def parse_cell(text: str, what: str = "cell", world: Any = None) -> Any:
     """A start or goal from command-line text: the world parses its own places
     (``world.parse_place``: a cell of a grid, a state of an automaton, a point of a
     continuous world); without a world, integers ``"x,y"`` (at least two)."""
-    from uniplan.checks import text_int
     from uniplan.errors import InputError
+    from uniplan.worlds.base import parse_cell_text
 
     place = getattr(world, "parse_place", None)
     if place is not None:
         return place(text, what)
-    try:
-        parts = tuple(text_int(p) for p in text.split(","))
-    except ValueError:
-        raise InputError(f"{what} {text!r}: expected integers 'x,y'") from None
+    parts = parse_cell_text(text, what, "x,y")
     if len(parts) < 2:
         raise InputError(f"{what} {text!r}: expected at least two coordinates 'x,y'")
     return parts

@@ -69,25 +69,9 @@ def _info(spec: str, start: str | None, goal: str | None) -> tuple[Any, Any, dic
         problem = make_problem(world, start_v, goal_v)
     except MissingPlaceError:  # a grid without marks: describe the world alone
         problem = None
-    if problem is not None:
-        info.update(problem.to_json())
-        if getattr(problem, "family", None) == "discrete":
-            info.update(_universality(problem))
+    if problem is not None:  # the problem's own checks: traps, a start cut off, ...
+        info.update({**problem.to_json(), **problem.diagnose()})
     return world, problem, info
-
-
-def _universality(problem: Any) -> dict[str, Any]:
-    """Traps (reachable states that cannot reach the goal) and the sentence about them."""
-    from uniplan.worlds.traps import universality
-
-    world = problem.world
-    diag = universality(world, problem.start_state, problem.goal_mask)
-    out = diag.to_json()
-    trap = None if diag.example_trap is None else list(world.cell_of(diag.example_trap))
-    out["example_trap"] = trap
-    shown = None if trap is None else "(" + ",".join(str(c) for c in trap) + ")"
-    out["universality"] = diag.sentence(shown)
-    return out
 
 
 def _print_info(info: dict[str, Any]) -> None:
@@ -122,9 +106,10 @@ def info_cmd(
         print_json(info)
         return
     sentence = info.pop("universality", None)
+    warnings = info.pop("warnings", ())
     _print_info(info)
-    if sentence:
-        typer.echo(sentence)
+    for line in [sentence] if sentence else warnings:  # the sentence says what they warn
+        typer.echo(line)
 
 
 @world_app.command("show")

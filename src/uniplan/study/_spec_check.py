@@ -277,16 +277,37 @@ class SpecChecker:
         radius = self.real(item, "goal_radius", at("goal_radius"))
         if radius is not None and not radius > 0:
             raise self.error(at("goal_radius"), f"expected a radius > 0, got {radius}")
-        discrete = not _is_planar_spec(spec)
         spec, digest = self.resolve_world_file(spec, at("spec"))
+        places = {key: self.place(item, key, at(key)) for key in ("start", "goal")}
+        self.ask_world(spec, places, at)
         return WorldSpec(
             name=name,
             spec=spec,
-            start=self.place(item, "start", at("start"), discrete),
-            goal=self.place(item, "goal", at("goal"), discrete),
+            start=places["start"],
+            goal=places["goal"],
             goal_radius=None if radius is None else float(radius),
             file_sha256=digest,
         )
+
+    def ask_world(self, spec: str, places: dict, at) -> None:
+        """Coordinates are checked by the world itself (``world.parse_place``: integers of a
+        grid cell, d reals of a continuous point, a lattice pose, ...), loaded only when a
+        place is given as coordinates (corner names are resolved at run time)."""
+        given = {key: value for key, value in places.items() if isinstance(value, tuple)}
+        if not given:
+            return
+        from uniplan.errors import InputError
+        from uniplan.loading import load_world
+
+        try:
+            world = load_world(spec)
+        except InputError as exc:
+            raise self.error(at("spec"), str(exc)) from None
+        for key, value in given.items():
+            try:
+                world.parse_place(",".join(_number_text(v) for v in value), key)
+            except InputError as exc:
+                raise self.error(at(key), str(exc)) from None
 
     def resolve_world_file(self, spec: str, where) -> tuple[str, str | None]:
         """A spec naming an existing file becomes an absolute path plus a content hash."""
@@ -310,10 +331,8 @@ class SpecChecker:
                 raise self.error(where, str(exc)) from None
         return str(path.resolve()), hashlib.sha256(path.read_bytes()).hexdigest()
 
-    def place(
-        self, item: dict, key: str, where, discrete: bool = False
-    ) -> tuple[float, ...] | str | None:
-        """A start or goal: a corner name, or a point (a cell of integers if ``discrete``)."""
+    def place(self, item: dict, key: str, where) -> tuple[float, ...] | str | None:
+        """A start or goal: a corner name, or finite coordinates (which the world checks)."""
         value = self.get(item, key, (list, str), where)
         if value is None:
             return None
@@ -325,13 +344,6 @@ class SpecChecker:
             raise self.error(where, f"expected [x, y] with numbers, got {value!r}")
         if not all(math.isfinite(v) for v in value):
             raise self.error(where, f"expected finite coordinates, got {value!r}")
-        if discrete:
-            if not all(float(v).is_integer() for v in value):
-                raise self.error(
-                    where, f"expected a cell [x, y] of integers (a grid world), got {value!r}"
-                )
-            if not all(abs(v) <= MAX_POSITION for v in value):
-                raise self.error(where, f"expected 64-bit cell coordinates, got {value!r}")
         return tuple(value)
 
     def plans(self, data: dict) -> tuple[PlanSpec, ...]:
@@ -398,19 +410,12 @@ class SpecChecker:
             raise self.error(at(key if key in given else "kind"), str(exc)) from None
 
 
-def _is_planar_spec(spec: str) -> bool:
-    """Whether a world spec may name a continuous world (its places may be reals).
-
-    Discrete generator kinds and map/image/text files hold cells of integers; JSON/TOML
-    documents and the other generator kinds (``discs:``) are continuous.
-    """
-    from uniplan.loading import DOCUMENT_SUFFIXES, SPEC_KINDS
-    from uniplan.worlds.spec import DISCRETE_KINDS
-
-    kind = spec.split(":", 1)[0]
-    if ":" in spec and kind in SPEC_KINDS:
-        return kind not in DISCRETE_KINDS
-    return Path(spec).suffix.lower() in DOCUMENT_SUFFIXES or spec == "discs"
+def _number_text(value: float) -> str:
+    """A TOML number as the text a world parses: an integral value as an integer (the
+    TOML float ``1.0`` is the cell coordinate 1), any other exactly (``repr``)."""
+    if isinstance(value, float) and value.is_integer():
+        return str(int(value))
+    return repr(value)
 
 
 def _first_repeat(values: list) -> int | None:

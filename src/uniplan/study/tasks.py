@@ -244,12 +244,13 @@ def problem_for(world: WorldSpec, collision: str = "endpoint"):
 
 
 def _warn_traps(world: WorldSpec, problem) -> None:
-    """Issue 13: say when no universal plan exists (traps), once per world and process."""
-    if getattr(problem, "family", None) == "discrete":
-        import warnings
+    """Say what the problem's own checks find (``problem.diagnose()``: traps, where no
+    universal plan exists, or a start cut off from the goal ball), once per world and
+    process, for every kind of world."""
+    import warnings
 
-        for text in problem.diagnose().get("warnings", ()):
-            warnings.warn(f"world {world.name!r}: {text}", UserWarning, stacklevel=3)
+    for text in problem.diagnose().get("warnings", ()):
+        warnings.warn(f"world {world.name!r}: {text}", UserWarning, stacklevel=3)
 
 
 def _place(loaded, place):

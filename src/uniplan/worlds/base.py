@@ -13,8 +13,9 @@ import numpy as np
 
 from uniplan._repr import FigureRepr
 from uniplan.checks import text_int
+from uniplan.limits import MAX_POSITION
 
-__all__ = ["DiscreteWorld", "DiscreteWorldBase", "is_discrete_world"]
+__all__ = ["DiscreteWorld", "DiscreteWorldBase", "is_discrete_world", "parse_cell_text"]
 
 
 @runtime_checkable
@@ -53,6 +54,20 @@ def is_discrete_world(obj: object) -> bool:
     return isinstance(obj, DiscreteWorld)
 
 
+def parse_cell_text(text: str, what: str, form: str) -> tuple[int, ...]:
+    """The integers of a place written ``"x,y[,...]"`` (cells and poses of discrete worlds
+    are 64-bit integers), else one InputError naming ``what`` and the expected ``form``."""
+    from uniplan.errors import InputError
+
+    try:
+        parts = tuple(text_int(p) for p in str(text).split(","))
+    except ValueError:
+        raise InputError(f"{what} {text!r}: expected integers '{form}'") from None
+    if any(abs(p) > MAX_POSITION for p in parts):
+        raise InputError(f"{what} {text!r}: expected 64-bit cell coordinates")
+    return parts
+
+
 class DiscreteWorldBase(FigureRepr):
     """What every uniplan discrete world shares: its family and its problem builder.
 
@@ -67,10 +82,7 @@ class DiscreteWorldBase(FigureRepr):
         """A cell from text ``"x,y"`` (one integer per axis of the world)."""
         from uniplan.errors import InputError
 
-        try:
-            parts = tuple(text_int(p) for p in text.split(","))
-        except ValueError:
-            raise InputError(f"{what} {text!r}: expected integers 'x,y'") from None
+        parts = parse_cell_text(text, what, "x,y")
         ndim = getattr(self, "ndim", None)
         if ndim is not None and len(parts) != ndim:
             axes = ",".join("xyzw"[i] if i < 4 else f"x{i}" for i in range(ndim))

@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from uniplan.checks import is_int, text_int
+from uniplan.checks import is_int
 from uniplan.errors import InputError
-from uniplan.worlds.base import DiscreteWorldBase
+from uniplan.worlds.base import DiscreteWorldBase, parse_cell_text
 from uniplan.worlds.grid import GridWorld
 from uniplan.worlds.mprim import Primitive, PrimitiveSet
 
@@ -219,10 +219,7 @@ class LatticeWorld(DiscreteWorldBase):
 
     def parse_place(self, text: str, what: str = "pose") -> tuple[int, ...]:
         """A pose from text ``"x,y,h"``; a goal may also be ``"x,y"`` (any heading)."""
-        try:
-            parts = tuple(text_int(p) for p in text.split(","))
-        except ValueError:
-            raise InputError(f"{what} {text!r}: expected integers 'x,y,heading'") from None
+        parts = parse_cell_text(text, what, "x,y,heading")
         if len(parts) == 3 or (len(parts) == 2 and "goal" in what):
             return parts
         want = "'x,y,heading' or 'x,y' (any heading)" if "goal" in what else "'x,y,heading'"

@@ -145,18 +145,19 @@ def universality(world: DiscreteWorld, start_state: int, goal_mask: Any) -> Univ
 
 
 def trap_diagnosis(problem: Any) -> dict[str, Any]:
-    """The JSON keys a discrete problem's ``diagnose`` reports: ``traps``, ``example_trap``
-    (a cell), ``universal_possible`` and ``warnings`` (one sentence when traps > 0)."""
+    """The JSON keys a discrete problem's ``diagnose`` reports: :class:`Universality`'s
+    (``traps``, ``universal_possible``, ...) with ``example_trap`` as a cell, the
+    ``universality`` sentence, and ``warnings`` (one sentence when traps > 0)."""
     world = problem.world
     diag = universality(world, problem.start_state, problem.goal_mask)
     trap = None if diag.example_trap is None else list(world.cell_of(diag.example_trap))
+    shown = None if trap is None else "(" + ",".join(str(c) for c in trap) + ")"
     warnings = []
     if diag.goal_reachable and diag.traps:
-        shown = "(" + ",".join(str(c) for c in trap) + ")"
         warnings.append(diag.sentence(shown) + "; a run may end in a trap and use its whole budget")
     return {
-        "warnings": warnings,
-        "traps": diag.traps,
+        **diag.to_json(),
         "example_trap": trap,
-        "universal_possible": diag.universal_possible,
+        "universality": diag.sentence(shown),
+        "warnings": warnings,
     }
