@@ -10,33 +10,37 @@ kind a bare digit source stands for), ``COALESCE`` (whether exact coalescing app
 
 from __future__ import annotations
 
+import importlib
 from typing import Any
 
-from uniplan.engine.rich_run import run_rich
-from uniplan.engine.rich_trials import rich_trials
+__all__ = ["COALESCE", "DEFAULT_PLAN", "EXECUTORS", "PLAN_KINDS", "run", "trials"]
 
-__all__ = ["COALESCE", "DEFAULT_PLAN", "PLAN_KINDS", "run", "trials"]
-
-FEEDBACK_KINDS = ("bump-skip", "bump-reflect", "bump-run")
-"""Plan kinds run by :mod:`uniplan.engine.feedback` (which refuses ``coalesce="merge"``)."""
-PLAN_KINDS = ("rich", *FEEDBACK_KINDS)
+_RICH = ("uniplan.engine.rich_run:run_rich", "uniplan.engine.rich_trials:rich_trials")
+_FEEDBACK = ("uniplan.engine.feedback:run", "uniplan.engine.feedback:trials")
+EXECUTORS: dict[str, tuple[str, str]] = {
+    "rich": _RICH,
+    "bump-skip": _FEEDBACK,
+    "bump-reflect": _FEEDBACK,
+    "bump-run": _FEEDBACK,
+}
+"""Plan kind -> its ``(run, trials)`` executors as ``"module:function"`` (the feedback
+runner :mod:`uniplan.engine.feedback` refuses ``coalesce="merge"``)."""
+PLAN_KINDS = tuple(EXECUTORS)
 DEFAULT_PLAN = "rich"
 COALESCE = True
 
 
-def run(problem: Any, plan: Any, max_steps: int, **options: Any):
-    """:func:`~uniplan.engine.rich_run.run_rich`, or the feedback runner for its kinds."""
-    if getattr(plan, "kind", None) in FEEDBACK_KINDS:
-        from uniplan.engine import feedback
+def _executor(plan: Any, which: int):
+    entry = EXECUTORS[getattr(plan, "kind", DEFAULT_PLAN)][which]
+    module, _, name = entry.partition(":")
+    return getattr(importlib.import_module(module), name)
 
-        return feedback.run(problem, plan, max_steps, **options)
-    return run_rich(problem, plan, max_steps, **options)
+
+def run(problem: Any, plan: Any, max_steps: int, **options: Any):
+    """Run ``plan`` on ``problem`` with its kind's executor (:data:`EXECUTORS`)."""
+    return _executor(plan, 0)(problem, plan, max_steps, **options)
 
 
 def trials(problem: Any, plan: Any, **options: Any):
-    """:func:`~uniplan.engine.rich_trials.rich_trials`, or the feedback runner's."""
-    if getattr(plan, "kind", None) in FEEDBACK_KINDS:
-        from uniplan.engine import feedback
-
-        return feedback.trials(problem, plan, **options)
-    return rich_trials(problem, plan, **options)
+    """Trials of ``plan`` on ``problem`` with its kind's executor (:data:`EXECUTORS`)."""
+    return _executor(plan, 1)(problem, plan, **options)
