@@ -170,3 +170,115 @@ def test_no_import_cycle_between_packages():
     for package in sorted(graph):
         if state.get(package) is None:
             visit(package, [package])
+
+
+# ------------------------------------------------------------------ docs/architecture.md
+DOC = SRC.parents[1] / "docs" / "architecture.md"
+
+
+def _doc_section(title: str) -> str:
+    text = DOC.read_text(encoding="utf-8")
+    return text.split(f"## {title}", 1)[1].split("\n## ", 1)[0]
+
+
+def _resolve(dotted: str):
+    """The module or attribute ``uniplan.a.b.c`` names (ImportError/AttributeError if none)."""
+    import importlib
+
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for name in parts[cut:]:
+            obj = getattr(obj, name)
+        return obj
+    raise ImportError(dotted)
+
+
+GONE = {"uniplan.planar", "uniplan.spatial"}
+"""The engines folded into uniplan.continuous (issue 21): the page says so."""
+
+
+def test_every_name_and_path_the_architecture_page_gives_exists():
+    text = DOC.read_text(encoding="utf-8")
+    names = set(re.findall(r"`(uniplan(?:\.\w+)+)", text)) - GONE - {"uniplan.X._y"}
+    missing = []
+    for name in sorted(names):
+        try:
+            _resolve(name)
+        except (ImportError, AttributeError):
+            missing.append(name)
+    paths = set(re.findall(r"`(uniplan/[\w/]+\.py)`", text))
+    missing += [p for p in sorted(paths) if not (SRC.parent / p).is_file()]
+    assert not missing, f"docs/architecture.md names what does not exist: {missing}"
+
+
+RECIPE_TABLES = {  # the tables a contributor must touch, each named by a recipe
+    "How to add a world kind": {
+        ("uniplan/loading.py", "SPEC_KINDS"),
+        ("uniplan/loading.py", "FILE_SUFFIXES"),
+        ("uniplan/loading.py", "DOCUMENT_KINDS"),
+        ("uniplan/worlds/spec.py", "DISCRETE_KINDS"),
+        ("uniplan/figures/dispatch.py", "WORLD_FIGURES"),
+        ("uniplan/figures/dispatch.py", "RUN_FIGURES"),
+    },
+    "How to add a plan kind": {
+        ("uniplan/plans/registry.py", "PLAN_CLASSES"),
+        ("uniplan/engine/discrete.py", "EXECUTORS"),
+        ("uniplan/continuous/runner.py", "PLAN_KINDS"),
+        ("uniplan/continuous/run.py", "WALKS"),
+    },
+}
+
+
+@pytest.mark.parametrize("section", sorted(RECIPE_TABLES))
+def test_the_recipes_name_every_table_and_each_exists(section):
+    text = _doc_section(section)
+    named = {
+        (path, table) for table, path in re.findall(r"`(\w+)`\s+in\s+`(uniplan/[\w/]+\.py)`", text)
+    }
+    assert RECIPE_TABLES[section] <= named, f"{section} omits {RECIPE_TABLES[section] - named}"
+    for path, table in sorted(named):
+        module = "uniplan." + path.removeprefix("uniplan/").removesuffix(".py").replace("/", ".")
+        value = getattr(_resolve(module), table)
+        assert isinstance(value, dict | tuple) and value, f"{module}.{table} is no table"
+
+
+def test_the_runner_list_is_every_runner_and_each_keeps_the_protocol():
+    text = _doc_section("One interface for every kind of world")
+    listed = set(re.findall(r"^\| `(uniplan\.[\w.]+)` \|", text, re.M))
+    named = set()
+    for path in _sources():
+        named |= set(re.findall(r'^\s+runner = "(uniplan\.[\w.]+)"', path.read_text(), re.M))
+    assert listed == named, f"runner list {sorted(listed)} != problem runners {sorted(named)}"
+    for name in sorted(named):
+        runner = _resolve(name)
+        for attribute in ("PLAN_KINDS", "DEFAULT_PLAN", "COALESCE", "run", "trials"):
+            assert hasattr(runner, attribute), f"{name} has no {attribute}"
+        row = next(line for line in text.splitlines() if line.startswith(f"| `{name}` |"))
+        for kind in runner.PLAN_KINDS:
+            assert f"`{kind}`" in row, f"the runner list omits {kind} of {name}"
+
+
+def test_the_cli_table_lists_every_command_module():
+    from uniplan.cli.main import _COMMAND_MODULES
+
+    listed = set(
+        re.findall(r"^\| `(\w+_cmd)` \|", _doc_section("Errors and the CLI boundary"), re.M)
+    )
+    assert listed == set(_COMMAND_MODULES)
+
+
+def test_no_module_names_the_removed_engines():
+    """uniplan.planar and uniplan.spatial were folded into uniplan.continuous (issue 21)."""
+    assert not (SRC / "planar").exists() and not (SRC / "spatial").exists()
+    pattern = re.compile(r"uniplan[./](planar|spatial)\b")
+    tests = SRC.parents[1] / "tests"
+    offenders = [
+        str(path)
+        for path in [*_sources(), *tests.glob("*.py")]
+        if path.name != "test_architecture.py" and pattern.search(path.read_text(encoding="utf-8"))
+    ]
+    assert not offenders, offenders
