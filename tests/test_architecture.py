@@ -34,22 +34,9 @@ def _package(path: pathlib.Path) -> str:
     return parts[0]
 
 
-def _module_level_targets(path: pathlib.Path):
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    for node in tree.body:
-        names = []
-        if isinstance(node, ast.ImportFrom) and node.module:
-            names = [node.module]
-        elif isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        for name in names:
-            if name.startswith("uniplan."):
-                yield node.lineno, name
-
-
-def _all_targets(path: pathlib.Path):
-    """Every ``uniplan.X`` an import statement of the module names (function-local too)."""
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+def _targets(nodes):
+    """``(line, "uniplan.X...")`` of every import statement among ``nodes``."""
+    for node in nodes:
         names = []
         if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             names = [node.module]
@@ -58,6 +45,15 @@ def _all_targets(path: pathlib.Path):
         for name in names:
             if name.startswith("uniplan."):
                 yield node.lineno, name
+
+
+def _module_level_targets(path: pathlib.Path):
+    return _targets(ast.parse(path.read_text(encoding="utf-8")).body)
+
+
+def _all_targets(path: pathlib.Path):
+    """Every ``uniplan.X`` an import statement of the module names (function-local too)."""
+    return _targets(ast.walk(ast.parse(path.read_text(encoding="utf-8"))))
 
 
 def _sources():
