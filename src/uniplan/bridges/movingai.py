@@ -30,6 +30,7 @@ from uniplan.bridges.movingai_files import (
     read_scen,
 )
 from uniplan.bridges.movingai_scenario import check_scenario_map, load_scenario, scenario_problem
+from uniplan.checks import check_int
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS, DEFAULT_SPACING
 
@@ -51,8 +52,7 @@ def select_scenarios(scenarios: Sequence[Scenario], per_bucket: int | None) -> l
     """The first ``per_bucket`` scenarios of each bucket (all if None), in file order."""
     if per_bucket is None:
         return list(scenarios)
-    if int(per_bucket) < 1:
-        raise InputError(f"per_bucket: expected at least 1, got {per_bucket}")
+    per_bucket = check_int(per_bucket, "per_bucket", low=1)
     taken: dict[int, int] = {}
     out = []
     for scenario in scenarios:
@@ -313,8 +313,7 @@ def run_bench(
 
     from uniplan.plans.rich import resolve_source, source_name
 
-    if int(n_offsets) < 0:
-        raise InputError(f"n_offsets: expected >= 0, got {n_offsets}")
+    n_offsets = check_int(n_offsets, "n_offsets", low=0)
     folder = Path(folder)
     resolver = MapResolver(folder, maps_dir)
     jobs = _selected_scenarios(folder, per_bucket, maps)

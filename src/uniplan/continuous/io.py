@@ -68,7 +68,7 @@ def _numbers(value, where: str, key: str, width: int | None = None) -> list:
     if width is not None and len(value) != width:
         raise MapFormatError(f"{where}, key {key!r}: expected {width} numbers, got {_cut(value)}")
     for v in value:
-        if isinstance(v, int) and abs(v) > MAX_COORDINATE:  # float(v) would overflow
+        if _checks.is_int(v) and abs(v) > MAX_COORDINATE:  # float(v) would overflow
             raise MapFormatError(
                 f"{where}, key {key!r}: a {len(str(abs(v)))}-digit integer is too large "
                 "for the lattice (|x| <= 2^500)"
@@ -202,7 +202,7 @@ def _toml_value(value) -> str:
         return "{" + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + "}"
     if isinstance(value, list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    return str(value) if isinstance(value, int) else repr(float(value))
+    return str(value) if _checks.is_int(value) else repr(float(value))
 
 
 def write_world_file(world: ContinuousWorld, path) -> None:

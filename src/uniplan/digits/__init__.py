@@ -20,6 +20,7 @@ from __future__ import annotations
 import os
 from typing import Any
 
+from uniplan.checks import text_int
 from uniplan.digits.cache import DigitCache, default_cache_dir, get_cache
 from uniplan.digits.constants import CONSTANTS
 from uniplan.digits.filesource import FileSource
@@ -112,9 +113,12 @@ def _random_seed(name: str, key: str, seed: Any) -> int:
     if key == "random":
         return 0 if seed is None else seed
     text = key[len("random:") :]
-    if not text.startswith("seed=") or not text[5:].isdigit():
-        raise DigitSourceError(f"digit source {name!r}: expected random:seed=N")
-    parsed = int(text[5:])
+    try:
+        if not text.startswith("seed="):
+            raise ValueError(text)
+        parsed = text_int(text[5:])
+    except ValueError:
+        raise DigitSourceError(f"digit source {name!r}: expected random:seed=N") from None
     if seed is not None and seed != parsed:
         raise DigitSourceError(f"digit source {name!r} contradicts seed={seed!r}")
     return parsed

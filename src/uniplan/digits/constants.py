@@ -19,6 +19,8 @@ import os
 from collections.abc import Callable
 from dataclasses import dataclass
 
+from uniplan.checks import text_int
+
 __all__ = ["CONSTANTS", "Constant", "fraction_bytes", "thread_count"]
 
 _GUARD_BITS = 64
@@ -36,9 +38,12 @@ class Constant:
 
 def thread_count() -> int:
     """Threads FLINT may use: ``$UNIPLAN_THREADS`` or every core this process may use."""
-    env = os.environ.get("UNIPLAN_THREADS", "").strip()
-    if env.isdigit() and int(env) > 0:
-        return int(env)
+    try:
+        threads = text_int(os.environ.get("UNIPLAN_THREADS", ""))
+    except ValueError:  # unset or not a number: every core
+        threads = 0
+    if threads > 0:
+        return threads
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not on Linux

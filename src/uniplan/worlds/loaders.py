@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from uniplan.checks import text_int
+from uniplan.checks import is_int, text_int
 from uniplan.errors import MapFormatError
 from uniplan.worlds.generators import MAX_CELLS
 from uniplan.worlds.grid import GridWorld
@@ -320,7 +320,7 @@ def _free_pixels(img, threshold: int) -> np.ndarray:
         values = np.asarray(img).astype(np.int64)
         free = values >= 257 * threshold
         transparent = img.info.get("transparency")
-        if isinstance(transparent, int):
+        if is_int(transparent):
             free |= values == transparent
         return free
     if mode == "F":
