@@ -35,6 +35,7 @@ __all__ = [
     "int_param",
     "is_int",
     "is_real",
+    "nonnegative_int_param",
     "path_exists",
     "path_is_dir",
     "path_is_file",
@@ -221,6 +222,12 @@ def check_quantiles(values: Sequence[Any], name: str = "quantiles") -> tuple[flo
             raise InputError(f"{name}: expected levels in (0, 1), got {level!r}")
         out.append(level)
     return tuple(out)
+
+
+def nonnegative_int_param(value: Any, name: str) -> int:
+    """A plan or world parameter in 0..2^63 - 1 given as an integer or as text (``"8"``):
+    :func:`int_param` with those bounds."""
+    return int_param(value, name, low=0, high=MAX_POSITION)
 
 
 def positive_real_param(value: Any, name: str) -> float:
