@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import itertools
 import pathlib
 import re
 
@@ -33,17 +34,26 @@ def _package(path: pathlib.Path) -> str:
     return parts[0]
 
 
-def _module_level_targets(path: pathlib.Path):
-    tree = ast.parse(path.read_text(encoding="utf-8"))
-    for node in tree.body:
+def _targets(nodes):
+    """``(line, "uniplan.X...")`` of every import statement among ``nodes``."""
+    for node in nodes:
         names = []
-        if isinstance(node, ast.ImportFrom) and node.module:
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             names = [node.module]
         elif isinstance(node, ast.Import):
             names = [a.name for a in node.names]
         for name in names:
             if name.startswith("uniplan."):
                 yield node.lineno, name
+
+
+def _module_level_targets(path: pathlib.Path):
+    return _targets(ast.parse(path.read_text(encoding="utf-8")).body)
+
+
+def _all_targets(path: pathlib.Path):
+    """Every ``uniplan.X`` an import statement of the module names (function-local too)."""
+    return _targets(ast.walk(ast.parse(path.read_text(encoding="utf-8"))))
 
 
 def _sources():
@@ -84,10 +94,12 @@ def test_no_cross_package_private_imports():
 
 def test_consumers_never_test_the_world_kind():
     kind_tests = re.compile(
-        r"is_planar|isinstance\([^)]*(ContinuousWorld|ContinuousProblem|GridWorld)"
+        r"is_planar|DISCRETE_KINDS|isinstance\([^)]*(ContinuousWorld|ContinuousProblem|GridWorld)"
+        r"|(world|problem)[\w.]*\.family|(world|problem), \"family\""
     )
     names = ("cli/run_cmd.py", "cli/world_cmd.py", "study/tasks.py", "study/reproduce.py",
-             "study/execute.py", "study/ompl_section.py")  # fmt: skip
+             "study/execute.py", "study/ompl_section.py", "study/_spec_check.py",
+             "study/spec.py")  # fmt: skip
     consumers = [SRC / name for name in names]
     for path in consumers:
         text = path.read_text(encoding="utf-8")
@@ -107,3 +119,162 @@ def test_the_picture_lists_the_same_layers():
         drawn.append(tuple(names))
     drawn = drawn[::-1]
     assert tuple(drawn) == LAYERS
+
+
+def test_one_progress_bar_module():
+    """The library reports progress through callbacks; only cli/_progress.py draws bars."""
+    drawing = re.compile(r"rich\.progress|\bProgress\(|\btqdm\b")
+    home = SRC / "cli" / "_progress.py"
+    offenders = [
+        str(path.relative_to(SRC))
+        for path in _sources()
+        if path != home and drawing.search(path.read_text(encoding="utf-8"))
+    ]
+    assert not offenders, f"progress bars drawn outside cli/_progress.py: {offenders}"
+
+
+def _package_graph() -> dict[str, dict[str, str]]:
+    """Package -> imported package -> the first place (``path:line``) that imports it."""
+    graph: dict[str, dict[str, str]] = {}
+    for path in _sources():
+        own = _package(path)
+        for line, name in _all_targets(path):
+            target = name.split(".")[1]
+            if target != own:
+                graph.setdefault(own, {}).setdefault(target, f"{path.relative_to(SRC)}:{line}")
+    return graph
+
+
+def test_no_import_cycle_between_packages():
+    """No package imports (at module level or inside a function) a package that imports it
+    back, directly or through others: upward references go through "module:name" tables
+    (registries, loaders, routers), so e.g. worlds and problem no longer import each other."""
+    graph = _package_graph()
+    state: dict[str, int] = {}  # 1: on the current path, 2: done
+
+    def visit(node: str, path: list[str]) -> None:
+        state[node] = 1
+        for target in sorted(graph.get(node, {})):
+            if state.get(target) == 1:
+                cycle = [*path[path.index(target) :], target]
+                hops = [f"{a} -> {b} ({graph[a][b]})" for a, b in itertools.pairwise(cycle)]
+                raise AssertionError("import cycle between packages: " + "; ".join(hops))
+            if state.get(target) is None:
+                visit(target, [*path, target])
+        state[node] = 2
+
+    for package in sorted(graph):
+        if state.get(package) is None:
+            visit(package, [package])
+
+
+# ------------------------------------------------------------------ docs/architecture.md
+DOC = SRC.parents[1] / "docs" / "architecture.md"
+
+
+def _doc_section(title: str) -> str:
+    text = DOC.read_text(encoding="utf-8")
+    return text.split(f"## {title}", 1)[1].split("\n## ", 1)[0]
+
+
+def _resolve(dotted: str):
+    """The module or attribute ``uniplan.a.b.c`` names (ImportError/AttributeError if none)."""
+    import importlib
+
+    parts = dotted.split(".")
+    for cut in range(len(parts), 0, -1):
+        try:
+            obj = importlib.import_module(".".join(parts[:cut]))
+        except ImportError:
+            continue
+        for name in parts[cut:]:
+            obj = getattr(obj, name)
+        return obj
+    raise ImportError(dotted)
+
+
+GONE = {"uniplan.planar", "uniplan.spatial"}
+"""The engines folded into uniplan.continuous (issue 21): the page says so."""
+
+
+def test_every_name_and_path_the_architecture_page_gives_exists():
+    text = DOC.read_text(encoding="utf-8")
+    names = set(re.findall(r"`(uniplan(?:\.\w+)+)", text)) - GONE - {"uniplan.X._y"}
+    missing = []
+    for name in sorted(names):
+        try:
+            _resolve(name)
+        except (ImportError, AttributeError):
+            missing.append(name)
+    paths = set(re.findall(r"`(uniplan/[\w/]+\.py)`", text))
+    missing += [p for p in sorted(paths) if not (SRC.parent / p).is_file()]
+    assert not missing, f"docs/architecture.md names what does not exist: {missing}"
+
+
+RECIPE_TABLES = {  # the tables a contributor must touch, each named by a recipe
+    "How to add a world kind": {
+        ("uniplan/loading.py", "SPEC_KINDS"),
+        ("uniplan/loading.py", "FILE_SUFFIXES"),
+        ("uniplan/loading.py", "DOCUMENT_KINDS"),
+        ("uniplan/worlds/spec.py", "DISCRETE_KINDS"),
+        ("uniplan/figures/dispatch.py", "WORLD_FIGURES"),
+        ("uniplan/figures/dispatch.py", "RUN_FIGURES"),
+    },
+    "How to add a plan kind": {
+        ("uniplan/plans/registry.py", "PLAN_CLASSES"),
+        ("uniplan/engine/discrete.py", "EXECUTORS"),
+        ("uniplan/continuous/runner.py", "PLAN_KINDS"),
+        ("uniplan/continuous/run.py", "WALKS"),
+    },
+}
+
+
+@pytest.mark.parametrize("section", sorted(RECIPE_TABLES))
+def test_the_recipes_name_every_table_and_each_exists(section):
+    text = _doc_section(section)
+    named = {
+        (path, table) for table, path in re.findall(r"`(\w+)`\s+in\s+`(uniplan/[\w/]+\.py)`", text)
+    }
+    assert RECIPE_TABLES[section] <= named, f"{section} omits {RECIPE_TABLES[section] - named}"
+    for path, table in sorted(named):
+        module = "uniplan." + path.removeprefix("uniplan/").removesuffix(".py").replace("/", ".")
+        value = getattr(_resolve(module), table)
+        assert isinstance(value, dict | tuple) and value, f"{module}.{table} is no table"
+
+
+def test_the_runner_list_is_every_runner_and_each_keeps_the_protocol():
+    text = _doc_section("One interface for every kind of world")
+    listed = set(re.findall(r"^\| `(uniplan\.[\w.]+)` \|", text, re.M))
+    named = set()
+    for path in _sources():
+        named |= set(re.findall(r'^\s+runner = "(uniplan\.[\w.]+)"', path.read_text(), re.M))
+    assert listed == named, f"runner list {sorted(listed)} != problem runners {sorted(named)}"
+    for name in sorted(named):
+        runner = _resolve(name)
+        for attribute in ("PLAN_KINDS", "DEFAULT_PLAN", "COALESCE", "run", "trials"):
+            assert hasattr(runner, attribute), f"{name} has no {attribute}"
+        row = next(line for line in text.splitlines() if line.startswith(f"| `{name}` |"))
+        for kind in runner.PLAN_KINDS:
+            assert f"`{kind}`" in row, f"the runner list omits {kind} of {name}"
+
+
+def test_the_cli_table_lists_every_command_module():
+    from uniplan.cli.main import _COMMAND_MODULES
+
+    listed = set(
+        re.findall(r"^\| `(\w+_cmd)` \|", _doc_section("Errors and the CLI boundary"), re.M)
+    )
+    assert listed == set(_COMMAND_MODULES)
+
+
+def test_no_module_names_the_removed_engines():
+    """uniplan.planar and uniplan.spatial were folded into uniplan.continuous (issue 21)."""
+    assert not (SRC / "planar").exists() and not (SRC / "spatial").exists()
+    pattern = re.compile(r"uniplan[./](planar|spatial)\b")
+    tests = SRC.parents[1] / "tests"
+    offenders = [
+        str(path)
+        for path in [*_sources(), *tests.glob("*.py")]
+        if path.name != "test_architecture.py" and pattern.search(path.read_text(encoding="utf-8"))
+    ]
+    assert not offenders, offenders

@@ -25,6 +25,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
+from uniplan.checks import check_int, check_seed
 from uniplan.errors import InputError, UniplanError
 
 __all__ = [
@@ -213,8 +214,8 @@ def native_automaton(layout: MiniGridLayout, full: bool = False) -> NativeAutoma
     ``full=True`` uses all seven MiniGrid actions (pickup, drop and done change nothing in
     supported layouts), the action set of MiniGrid's usual random agent.
     """
-    from uniplan.problem import Problem
     from uniplan.worlds import Automaton
+    from uniplan.worlds.problem import Problem
 
     native = ALL_ACTIONS if full else (LEFT, RIGHT, FORWARD, TOGGLE)[: layout.n_native_actions]
     door_index = {cell: i for i, cell in enumerate(layout.doors)}
@@ -251,8 +252,8 @@ def absolute_gridworld(layout: MiniGridLayout):
     Walls are blocked; doors are passable (a robot with absolute moves has no toggle);
     lava is blocked (a ``GridWorld`` has no deadly cells: this robot is told where lava is).
     """
-    from uniplan.problem import Problem
     from uniplan.worlds import GridWorld
+    from uniplan.worlds.problem import Problem
 
     world = GridWorld(
         (layout.kind != 1) & (layout.kind != 4), name=f"minigrid-absolute:{layout.env_id}"
@@ -287,18 +288,17 @@ def random_policy_steps(
     (default ``seed``): ``native=None`` samples MiniGrid's full ``action_space`` (its
     usual random agent), otherwise uniform over the given native actions.
     """
-    if int(max_steps) < 1:
-        raise InputError(f"max_steps: expected >= 1, got {max_steps}")
+    max_steps = check_int(max_steps, "max_steps", low=1)
     base = env.unwrapped
     env.reset(seed=seed)
-    base.max_steps = int(max_steps) + 1
-    action_seed = seed if action_seed is None else int(action_seed)
+    base.max_steps = max_steps + 1
+    action_seed = seed if action_seed is None else check_seed(action_seed, "action_seed")
     if native is None:
         env.action_space.seed(action_seed)
-        draw = (int(env.action_space.sample()) for _ in range(int(max_steps)))
+        draw = (int(env.action_space.sample()) for _ in range(max_steps))
     else:
         rng = np.random.default_rng(action_seed)
-        draw = iter(np.asarray(native)[rng.integers(0, len(native), int(max_steps))].tolist())
+        draw = iter(np.asarray(native)[rng.integers(0, len(native), max_steps)].tolist())
     return _steps_to_goal(base, draw)
 
 

@@ -30,8 +30,9 @@ from uniplan.bridges.movingai_files import (
     read_scen,
 )
 from uniplan.bridges.movingai_scenario import check_scenario_map, load_scenario, scenario_problem
+from uniplan.checks import check_int
 from uniplan.errors import InputError
-from uniplan.limits import DEFAULT_MAX_STEPS
+from uniplan.limits import DEFAULT_MAX_STEPS, DEFAULT_SPACING
 
 __all__ = [
     "BucketSummary",
@@ -51,8 +52,7 @@ def select_scenarios(scenarios: Sequence[Scenario], per_bucket: int | None) -> l
     """The first ``per_bucket`` scenarios of each bucket (all if None), in file order."""
     if per_bucket is None:
         return list(scenarios)
-    if int(per_bucket) < 1:
-        raise InputError(f"per_bucket: expected at least 1, got {per_bucket}")
+    per_bucket = check_int(per_bucket, "per_bucket", low=1)
     taken: dict[int, int] = {}
     out = []
     for scenario in scenarios:
@@ -239,7 +239,7 @@ def _summarise(key: tuple[str, int], results: list[ScenarioResult]) -> BucketSum
 
 def _run_scenario(world: Any, scenario: Scenario, source: Any, offsets, max_steps: int):
     from uniplan.engine import trials
-    from uniplan.problem import Problem
+    from uniplan.worlds.problem import Problem
 
     check_scenario_map(world, scenario)
     problem = Problem(world, scenario.start, scenario.goal)
@@ -284,7 +284,7 @@ def run_bench(
     folder: str | Path,
     source: Any = "pi",
     n_offsets: int = 3,
-    spacing: int = 100_000,
+    spacing: int = DEFAULT_SPACING,
     max_steps: int = DEFAULT_MAX_STEPS,
     per_bucket: int | None = 1,
     maps: Sequence[str] | None = None,
@@ -313,8 +313,7 @@ def run_bench(
 
     from uniplan.plans.rich import resolve_source, source_name
 
-    if int(n_offsets) < 0:
-        raise InputError(f"n_offsets: expected >= 0, got {n_offsets}")
+    n_offsets = check_int(n_offsets, "n_offsets", low=0)
     folder = Path(folder)
     resolver = MapResolver(folder, maps_dir)
     jobs = _selected_scenarios(folder, per_bucket, maps)
