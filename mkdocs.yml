@@ -32,6 +32,7 @@ nav:
   - Studies: studies.md
   - Reproducing the paper: reproduction.md
   - Theory tools: theory.md
+  - Is the dynamic plan universal?: universality.md
   - Bridges: bridges.md
   - Benchmarks: benchmarks.md
 plugins:

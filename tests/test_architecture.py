@@ -269,7 +269,8 @@ def test_the_cli_table_lists_every_command_module():
 
 def test_no_module_names_the_removed_engines():
     """uniplan.planar and uniplan.spatial were folded into uniplan.continuous (issue 21)."""
-    assert not (SRC / "planar").exists() and not (SRC / "spatial").exists()
+    # (a checkout that predates the fold may keep their __pycache__ folders: no sources)
+    assert not [*(SRC / "planar").glob("*.py"), *(SRC / "spatial").glob("*.py")]
     pattern = re.compile(r"uniplan[./](planar|spatial)\b")
     tests = SRC.parents[1] / "tests"
     offenders = [

@@ -13,7 +13,7 @@ matplotlib.use("Agg", force=False)
 import matplotlib.pyplot as plt
 
 from uniplan.figures.planar import draw_world
-from uniplan.figures.spatial import _draw_projection
+from uniplan.figures.spatial import draw_projection
 
 __all__ = ["plot_dynamic_certificate"]
 
@@ -23,7 +23,7 @@ def _draw_base(ax, problem) -> None:
     if world.d == 2:
         draw_world(ax, world, problem.goal, problem.goal_radius, problem.start)
     else:  # the shadows of the obstacles on the (x1, x2) plane
-        _draw_projection(ax, world, (0, 1), problem.start, problem.goal, problem.goal_radius)
+        draw_projection(ax, world, (0, 1), problem.start, problem.goal, problem.goal_radius)
 
 
 def _draw_trap(ax, cert) -> None:

@@ -19,7 +19,13 @@ from mpl_toolkits.mplot3d.art3d import Line3DCollection, Poly3DCollection
 
 from uniplan.errors import InputError
 
-__all__ = ["animate_spatial_run", "plot_spatial_run", "plot_spatial_world", "world_figure"]
+__all__ = [
+    "animate_spatial_run",
+    "draw_projection",
+    "plot_spatial_run",
+    "plot_spatial_world",
+    "world_figure",
+]
 
 _GREY = {"facecolor": "0.6", "edgecolor": "0.35", "lw": 0.3}
 
@@ -83,7 +89,7 @@ def _draw_3d(ax, world, axes, start=None, goal=None, goal_radius=None) -> None:
     ax.tick_params(labelsize=6)
 
 
-def _draw_projection(ax, world, axes, start=None, goal=None, goal_radius=None) -> None:
+def draw_projection(ax, world, axes, start=None, goal=None, goal_radius=None) -> None:
     """The shadow of every obstacle on the plane of two axes (balls project to discs)."""
     d, (a, b) = world.d, axes
     ax.add_patch(
@@ -113,7 +119,7 @@ def _figure(world, axes, problem):
         _draw_3d(ax, world, axes, *args)
     else:
         ax = fig.add_subplot()
-        _draw_projection(ax, world, axes, *args)
+        draw_projection(ax, world, axes, *args)
     return fig, ax
 
 
