@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 import numbers
 import os
+import re
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -20,7 +21,9 @@ from uniplan.limits import MAX_POSITION
 
 __all__ = [
     "COALESCE_MODES",
+    "check_choice",
     "check_coalesce",
+    "check_coalesced",
     "check_int",
     "check_max_steps",
     "check_offset",
@@ -28,13 +31,17 @@ __all__ = [
     "check_probabilities",
     "check_quantiles",
     "check_real",
+    "check_seed",
+    "int_param",
     "is_int",
+    "is_real",
     "nonnegative_int_param",
     "path_exists",
     "path_is_dir",
     "path_is_file",
     "path_os_error",
     "positive_real_param",
+    "text_int",
 ]
 
 COALESCE_MODES = ("auto", "merge", "off")
@@ -44,6 +51,11 @@ COALESCE_MODES = ("auto", "merge", "off")
 def is_int(value: Any) -> bool:
     """True for Python and numpy integers, False for bool and everything else."""
     return isinstance(value, numbers.Integral) and not isinstance(value, bool)
+
+
+def is_real(value: Any) -> bool:
+    """True for Python and numpy reals (integers included), False for bool and the rest."""
+    return isinstance(value, numbers.Real) and not isinstance(value, bool)
 
 
 def _bounds_text(low: int | float | None, high: int | float | None) -> str:
@@ -79,12 +91,49 @@ def check_seed(
     value: Any,
     name: str = "seed",
     *,
+    low: int = 0,
     high: int | None = None,
     error: type[InputError] = InputError,
 ) -> int:
-    """A generator seed: an integer >= 0 (numpy's seed sequences refuse negatives), the one
-    seed check of every world generator and random source (``3.0`` is refused everywhere)."""
-    return check_int(value, name, low=0, high=high, error=error)
+    """A generator seed: an integer >= 0 (numpy's seed sequences refuse negatives; OMPL's
+    start at ``low=1``), the one seed check of every world generator, random source and
+    bridge (``3.0``, ``True`` and ``"3"`` are refused everywhere)."""
+    return check_int(value, name, low=low, high=high, error=error)
+
+
+def int_param(
+    value: Any,
+    name: str,
+    *,
+    low: int | None = None,
+    high: int | None = None,
+    error: type[InputError] = InputError,
+) -> int:
+    """An integer given as a number or as decimal text (``"7"``, from a source name or a
+    spec field), in [low, high]: :func:`check_int` after reading the text, so ``"3.0"``
+    is refused as ``3.0`` is."""
+    if isinstance(value, str):
+        try:
+            value = text_int(value)
+        except ValueError:
+            bounds = _bounds_text(low, high)
+            raise error(f"{name}: expected an integer{bounds}, got {value!r}") from None
+    return check_int(value, name, low=low, high=high, error=error)
+
+
+_INT_TEXT = re.compile(r"\s*[+-]?[0-9]+\s*")
+
+
+def text_int(text: str) -> int:
+    """The integer written in ``text``: decimal digits with an optional sign and blanks
+    around, the one rule of every parser (specs, source names, files, ``x,y`` places).
+
+    Raises ValueError (as ``int`` does) for anything else: ``"3.0"``, ``"1_000"``, ``""``,
+    so callers keep their own located message.
+    """
+    if not isinstance(text, str) or not _INT_TEXT.fullmatch(text):
+        raise ValueError(f"not an integer: {text!r}")
+    return int(text)
 
 
 def check_offset(value: Any, name: str = "offset") -> int:
@@ -106,7 +155,7 @@ def check_real(
     low_open: bool = False,
 ) -> float:
     """A finite real in [low, high] (or (low, high] with ``low_open``)."""
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+    if not is_real(value):
         raise InputError(f"{name}: expected a real number, got {value!r}")
     try:
         out = float(value)
@@ -128,12 +177,22 @@ def check_positive_real(value: Any, name: str) -> float:
     return check_real(value, name, low=0.0, low_open=True)
 
 
-def check_coalesce(value: Any, name: str = "coalesce") -> str:
-    """One of ``"auto"``, ``"merge"``, ``"off"``."""
-    if value not in COALESCE_MODES or not isinstance(value, str):
-        expected = ", ".join(repr(m) for m in COALESCE_MODES)
+def check_choice(value: Any, name: str, choices: Sequence[str]) -> str:
+    """One of the strings ``choices`` (a bool or a number is never one of them)."""
+    if not isinstance(value, str) or value not in choices:
+        expected = ", ".join(repr(m) for m in choices)
         raise InputError(f"{name}: expected one of {expected}, got {value!r}")
     return value
+
+
+def check_coalesce(value: Any, name: str = "coalesce") -> str:
+    """One of ``"auto"``, ``"merge"``, ``"off"``."""
+    return check_choice(value, name, COALESCE_MODES)
+
+
+def check_coalesced(value: Any, name: str = "coalesced") -> str:
+    """The engine that ran a study: ``"merge"`` or ``"off"`` (``"auto"`` is resolved)."""
+    return check_choice(value, name, COALESCE_MODES[1:])
 
 
 def check_probabilities(values: Sequence[Any], k: int, name: str = "probs") -> tuple[float, ...]:
@@ -166,13 +225,9 @@ def check_quantiles(values: Sequence[Any], name: str = "quantiles") -> tuple[flo
 
 
 def nonnegative_int_param(value: Any, name: str) -> int:
-    """A plan or world parameter in 0..2^63 - 1 given as an integer or as text (``"8"``)."""
-    if isinstance(value, str):
-        text = value.strip()
-        if not (text.isascii() and text.isdigit()) or len(text) > 19:
-            raise InputError(f"{name}: expected an integer in 0..2^63 - 1, got {value!r}")
-        value = int(text)
-    return check_int(value, name, low=0, high=MAX_POSITION)
+    """A plan or world parameter in 0..2^63 - 1 given as an integer or as text (``"8"``):
+    :func:`int_param` with those bounds."""
+    return int_param(value, name, low=0, high=MAX_POSITION)
 
 
 def positive_real_param(value: Any, name: str) -> float:

@@ -92,7 +92,7 @@ def sync_command(
     """
     from uniplan.analysis.conformant import conformant_plan
     from uniplan.analysis.sync import synchronizing_word
-    from uniplan.problem import goal_mask_of
+    from uniplan.worlds.problem import goal_mask_of
 
     w = _discrete_world(world)
     goal_mask = None if goal is None else goal_mask_of(w, parse_cell(goal, "--goal", w))

@@ -57,22 +57,18 @@ _VOXEL_KEYS = ("origin", "size", "shape", "blocked", "occupancy")
 MAX_RANDOM_BALLS = 100_000
 
 
-def _is_number(v) -> bool:
-    return not isinstance(v, bool) and isinstance(v, int | float)
-
-
 def _cut(value) -> str:
     text = repr(value)
     return text if len(text) <= 60 else text[:57] + "..."
 
 
 def _numbers(value, where: str, key: str, width: int | None = None) -> list:
-    if not isinstance(value, list) or not all(_is_number(v) for v in value):
+    if not isinstance(value, list) or not all(_checks.is_real(v) for v in value):
         raise MapFormatError(f"{where}, key {key!r}: expected a list of numbers, got {_cut(value)}")
     if width is not None and len(value) != width:
         raise MapFormatError(f"{where}, key {key!r}: expected {width} numbers, got {_cut(value)}")
     for v in value:
-        if isinstance(v, int) and abs(v) > MAX_COORDINATE:  # float(v) would overflow
+        if _checks.is_int(v) and abs(v) > MAX_COORDINATE:  # float(v) would overflow
             raise MapFormatError(
                 f"{where}, key {key!r}: a {len(str(abs(v)))}-digit integer is too large "
                 "for the lattice (|x| <= 2^500)"
@@ -103,7 +99,9 @@ def _voxels(spec, where: str) -> VoxelGrid:
         if key not in spec:
             raise MapFormatError(f"{where}, key 'voxels.{key}': missing")
     size = (
-        spec["size"] if _is_number(spec["size"]) else _numbers(spec["size"], where, "voxels.size")
+        spec["size"]
+        if _checks.is_real(spec["size"])
+        else _numbers(spec["size"], where, "voxels.size")
     )
     origin = _numbers(spec["origin"], where, "voxels.origin")
     try:
@@ -204,7 +202,7 @@ def _toml_value(value) -> str:
         return "{" + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + "}"
     if isinstance(value, list):
         return "[" + ", ".join(_toml_value(v) for v in value) + "]"
-    return str(value) if isinstance(value, int) else repr(float(value))
+    return str(value) if _checks.is_int(value) else repr(float(value))
 
 
 def write_world_file(world: ContinuousWorld, path) -> None:
