@@ -12,10 +12,10 @@ import pytest
 from typer.testing import CliRunner
 
 from naive_lines import naive_line_free
+from uniplan.analysis.learn_continuous import learn_path
+from uniplan.analysis.optimum import shortest_length
 from uniplan.cli.main import app
 from uniplan.continuous import ContinuousWorld, run_continuous
-from uniplan.continuous.learn import learn_path
-from uniplan.continuous.optimum import shortest_length
 from uniplan.continuous.run import walk_through_goal
 from uniplan.errors import InputError
 from uniplan.plans import make_plan
@@ -134,7 +134,7 @@ def test_cli_learn_bad_input_is_one_line(args, message):
 
 
 def test_fine_reference_is_an_upper_bound_close_to_the_optimum():
-    from uniplan.continuous.optimum import reference_length
+    from uniplan.analysis.optimum import reference_length
 
     ref = reference_length(WALLS.make_problem(), 10_000)
     assert WALLS_OPTIMUM <= ref.length <= 1.01 * WALLS_OPTIMUM

@@ -1,6 +1,6 @@
 """OMPL's asymptotically optimal planners (RRT*, Informed RRT*) at a budget of collision checks.
 
-The comparison partner of :func:`uniplan.continuous.learn.learn_path`: both sides count
+The comparison partner of :func:`uniplan.analysis.learn_continuous.learn_path`: both sides count
 collision checks in the same unit, one call of an exact test. OMPL's state validity
 checker is the world's point test (:func:`uniplan.continuous.collision.point_free`) and
 its motion validator the exact straight-segment test

@@ -2,7 +2,7 @@
 
 Discrete worlds: the Section 5 robot records action sequences from x_I
 (:func:`uniplan.analysis.learn.learn_optimal_plan`). Continuous worlds: the robot keeps a
-graph of the points it visits (:func:`uniplan.continuous.learn.learn_path`), compared
+graph of the points it visits (:func:`uniplan.analysis.learn_continuous.learn_path`), compared
 with the visibility-graph optimum (2-D) and, on request, with OMPL's RRT* and Informed RRT* at
 equal collision checks. Each learner refuses the options that do not apply to it.
 """
@@ -56,7 +56,7 @@ def learn_discrete(problem, plan, options: dict[str, Any], as_json: bool) -> boo
 
 
 def _optimum(problem) -> tuple[Any, str | None]:
-    from uniplan.continuous.optimum import reference_length, shortest_length
+    from uniplan.analysis.optimum import reference_length, shortest_length
 
     if problem.d != 2 or problem.world.voxels is not None:
         note = "no exact optimum (d > 2 or voxels): a fine reference, an upper bound"
@@ -65,7 +65,7 @@ def _optimum(problem) -> tuple[Any, str | None]:
 
 
 def _checkpoints(text: str | None, max_steps: int):
-    from uniplan.continuous.learn import checkpoint_steps
+    from uniplan.analysis.learn_continuous import checkpoint_steps
 
     if text is None:
         return checkpoint_steps(max_steps)
@@ -112,7 +112,7 @@ def _ompl(problem, history: list[dict], runs: int, as_json: bool) -> dict[str, A
 
 def learn_continuous(problem, plan, options: dict[str, Any], as_json: bool) -> bool:
     """The path-learning robot on a continuous world; never interrupted (returns False)."""
-    from uniplan.continuous.learn import DEFAULT_NEIGHBOURS, learn_path
+    from uniplan.analysis.learn_continuous import DEFAULT_NEIGHBOURS, learn_path
 
     runs = options.get("ompl_runs") or 1
     if options.get("ompl_runs") and not options.get("compare_ompl"):

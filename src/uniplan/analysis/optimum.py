@@ -3,7 +3,7 @@
 Among closed polygonal obstacles (rectangles, polygons) the shortest path is found on the
 visibility graph: its nodes are x_I and the obstacle vertices (convex ones, inside the
 closed box, not inside another obstacle), its edges the segments that enter no
-obstacle's interior (:mod:`uniplan.continuous._visibility`), and the last edge goes from a
+obstacle's interior (:mod:`uniplan.analysis._visibility`), and the last edge goes from a
 node straight toward x_G, ending on the goal sphere (length |v - x_G| - r). The length is
 an infimum: free paths come arbitrarily close to it (they graze the obstacles), none
 attains it. Only edges tangent to the obstacles at their vertices are tested (a shortest
@@ -20,7 +20,7 @@ and voxel worlds have no visibility graph here: :func:`shortest_length` refuses 
 :func:`reference_length` gives a fine reference instead: the shortest path of the graph
 learned from a regular grid of points (about ``points`` of them) in place of the visited
 ones (the same shortcuts, goal edges and string pulling as
-:func:`uniplan.continuous.learn.learn_path`). It is a real free path, so an upper bound
+:func:`uniplan.analysis.learn_continuous.learn_path`). It is a real free path, so an upper bound
 on the optimum, not the optimum.
 """
 
@@ -83,7 +83,7 @@ def _pack(polys: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
 def _vertices(world, polys, table, verts, eps):
     """Usable vertices: (points, previous, next) of the convex vertices in the closed box
     that no obstacle's interior contains."""
-    from uniplan.continuous._visibility import _strictly_inside
+    from uniplan.analysis._visibility import _strictly_inside
 
     pts, prev, nxt = [], [], []
     lo, hi = np.asarray(world.lo), np.asarray(world.hi)
@@ -148,7 +148,7 @@ def _graph_length(problem, polys, eps) -> tuple[float | None, int]:
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import dijkstra
 
-    from uniplan.continuous._visibility import visible_pairs
+    from uniplan.analysis._visibility import visible_pairs
 
     table, verts = _pack(polys)
     v, prev, nxt = _vertices(problem.world, polys, table, verts, eps)
@@ -237,8 +237,8 @@ def reference_length(problem: ContinuousProblem, points: int = REFERENCE_POINTS)
     """A fine reference (an upper bound) in any dimension: the learned graph's shortest
     path over a regular grid of about ``points`` free points, 3^d - 1 + d neighbours each.
     """
+    from uniplan.analysis.learn_continuous import _Graph, _search
     from uniplan.checks import check_int
-    from uniplan.continuous.learn import _Graph, _search
 
     if not isinstance(problem, ContinuousProblem):
         raise InputError(f"problem: expected a ContinuousProblem, got {type(problem).__name__}")
