@@ -4,7 +4,8 @@ Dynamic plan: iteration k reads two base-2d digits: alpha_(2k) picks the directi
 the robot moves by 2^(M - depth) lattice units; alpha_(2k+1) = 2d - 1 increments the
 depth (halves the step) up to the cap ``ip[6]`` (M + 1 without a cap: the next step then
 ends the run with DEPTH), any other digit decrements it, never below 0 (the step never
-exceeds s0). ``bump-halve``: one digit per step for the direction; a blocked move
+exceeds s0). The block-table walks serve the uncapped plan only (the clamp in their loop
+cost 12 % of their speed): ``dynamic:depth=M`` runs by direct tests. ``bump-halve``: one digit per step for the direction; a blocked move
 increments the depth, a free one decrements it (never below 0). Array layouts as in
 :mod:`uniplan.continuous._walks`.
 """
@@ -99,7 +100,7 @@ def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record, se
     tab, tbl, lb, geom, runs = bt
     d = pos.shape[0]
     nb = np.uint64(runs.shape[0] // (2 * d))  # blocks (segment model)
-    depth_max, max_steps, cap = ip[0], ip[1], ip[6]
+    depth_max, max_steps = ip[0], ip[1]
     n, dep = state[2], state[3]
     sh, j = geom[0, 0], geom[0, 1]
     halve = 2 * d - 1
@@ -150,7 +151,7 @@ def _block_steps(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record, se
         c += dc & m
         if record:
             _record(traj, it, pos, dep)
-        dep = min(max(dep + 2 * np.int64(digits[np.uint64(2 * it + 1)] == halve) - 1, 0), cap)
+        dep = max(dep + 2 * np.int64(digits[np.uint64(2 * it + 1)] == halve) - 1, 0)
         it += 1
         if outcome == REACHED:
             break

@@ -109,7 +109,7 @@ class _Setup:
         )  # fmt: skip
         # the dynamic plan's block table (with the runs of FREE blocks in the segment model)
         self.blocks = blocks.no_block_table(self.d)
-        if self.walk == "dynamic" and tables:
+        if self.walk == "dynamic" and tables and cap is None:
             self.blocks = blocks.problem_block_table(
                 problem, s0=self.s0, depth=self.depth, d=self.d, max_steps=max_steps,
                 bounds=lambda: _blocks.lattice_bounds(self.fp, self.fs, self.geo.box),
