@@ -10,6 +10,7 @@ package is ``uniplan.planar``/``uniplan.spatial`` (before the fold) is run throu
 modules, one with ``uniplan.continuous`` through it.
 
 Run:  python benchmarks/bench_fold.py OLD_TREE NEW_TREE [--steps 5000000] [--rounds 2]
+      [--plan dynamic]
 """
 
 from __future__ import annotations
@@ -34,10 +35,9 @@ def _engine():
         from uniplan.continuous import load_continuous_world as load
         from uniplan.continuous import run_continuous as run
     except ImportError:  # a tree from before the fold
+        from uniplan.planar import DynamicStepPlan, FixedStepPlan, ScaleFreePlan
         from uniplan.spatial.io import load_spatial_world as load
         from uniplan.spatial.run import run_spatial as run
-
-        from uniplan.planar import DynamicStepPlan, FixedStepPlan, ScaleFreePlan
     return load, run, {"fixed": FixedStepPlan, "scale-free": ScaleFreePlan,
                        "dynamic": DynamicStepPlan}  # fmt: skip
 
@@ -54,8 +54,8 @@ class Memory:
         return self.values[offset : offset + count]
 
 
-def measure(steps: int) -> dict:
-    """Rates (M steps per CPU second) of every case, in this process's tree."""
+def measure(steps: int, only: str | None = None) -> dict:
+    """Rates (M steps per CPU second) of every case (of plan ``only``), in this tree."""
     import numpy as np
 
     load, run, plans = _engine()
@@ -68,6 +68,8 @@ def measure(steps: int) -> dict:
         for collision in ("endpoint", "segment"):
             problem = world.make_problem(goal=goal, goal_radius=1e-12, collision=collision)
             for name, cls in plans.items():
+                if only is not None and name != only:
+                    continue
                 plan = cls(source)
                 n = steps // (4 if name == "dynamic" else 1) // (8 if collision == "segment" else 1)
                 run(problem, plan, 1000)  # compile / warm
@@ -86,10 +88,11 @@ def main() -> None:
     parser.add_argument("new")
     parser.add_argument("--steps", type=int, default=5_000_000)
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--plan", choices=("fixed", "scale-free", "dynamic"), help="one plan only")
     parser.add_argument("--measure", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.measure:
-        print(json.dumps(measure(args.steps)))
+        print(json.dumps(measure(args.steps, args.plan)))
         return
     best: dict = {"old": {}, "new": {}}
     print(f"load average at start: {os.getloadavg()}")
@@ -97,8 +100,9 @@ def main() -> None:
         for side in ("old", "new"):
             env = {**os.environ, "PYTHONPATH": os.path.join(getattr(args, side), "src")}
             cmd = [sys.executable, __file__, args.old, args.new, "--measure"]
-            text = subprocess.run([*cmd, "--steps", str(args.steps)], env=env, check=True,
-                                  capture_output=True, text=True).stdout  # fmt: skip
+            cmd += ["--steps", str(args.steps)] + (["--plan", args.plan] if args.plan else [])
+            text = subprocess.run(cmd, env=env, check=True, capture_output=True,
+                                  text=True).stdout  # fmt: skip
             for key, rate in json.loads(text.splitlines()[-1]).items():
                 best[side][key] = max(rate, best[side].get(key, 0.0))
     print(f"{'case':<42} {'old':>8} {'new':>8}  new/old   (M steps per CPU second)")

@@ -5,8 +5,9 @@ the robot moves by 2^(M - depth) lattice units; alpha_(2k+1) = 2d - 1 increments
 depth (halves the step) up to the cap ``ip[6]`` (M + 1 without a cap: the next step then
 ends the run with DEPTH), any other digit decrements it, never below 0 (the step never
 exceeds s0). The block-table walks serve the uncapped plan only (the clamp in their loop
-cost 12 % of their speed): ``dynamic:depth=M`` runs by direct tests. ``bump-halve``: one digit per step for the direction; a blocked move
-increments the depth, a free one decrements it (never below 0). Array layouts as in
+cost 12 % of their speed): ``dynamic:depth=M`` runs by direct tests. ``bump-halve``:
+one digit per step for the direction; a blocked move increments the depth, a free one
+decrements it (never below 0). Array layouts as in
 :mod:`uniplan.continuous._walks`.
 """
 
