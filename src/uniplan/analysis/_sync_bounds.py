@@ -3,9 +3,15 @@
 Lower: d2(x, y), the length of a shortest word merging the pair {x, y}; any word
 synchronizing S merges every pair of S, so |w| >= max over pairs of S of d2 (the pair
 bound, :func:`uniplan.analysis._sync_kernels.pair_bounds`). Upper: a synchronizing word
-found without search, the shorter of a pair-merging word (merge the closest pair of S
-along d2, repeat: it always ends, each round removes a state) and a beam search over
-images ranked by their pair bound, then their size.
+found without search, the shortest of a pair-merging word (merge the closest pair of S
+along d2, repeat: it always ends, each round removes a state), a beam search over
+images ranked by their pair bound, then their size, and a beam search over preimages
+of singletons ranked by their size (after Szykula and Zyzik's ``synchrowords``: the
+preimage {q} . v^-1 is X exactly when v synchronizes X to q). On random binary
+automata of 300 states the preimage beam of :data:`INVERSE_BEAM` sets finds words of
+42-47 letters where the image beam finds 45-51, and its word is often a shortest one
+(docs/benchmarks.md): the exact search then only has to show that no shorter word
+exists.
 """
 
 from __future__ import annotations
@@ -14,8 +20,12 @@ import numpy as np
 
 from uniplan.analysis import _sync_kernels as _kernels
 
+from uniplan.analysis import _sync_store as _store
+
 #: Images kept per depth by the beam search of the upper bound.
 BEAM = 2000
+#: Preimages kept per depth by the inverse beam search of the upper bound.
+INVERSE_BEAM = 20_000
 
 
 def merging_word(table: np.ndarray, d2: np.ndarray) -> np.ndarray:
@@ -65,6 +75,36 @@ def beam_word(table: np.ndarray, d2: np.ndarray, longest: int) -> np.ndarray | N
     return None
 
 
+def inverse_beam_word(table: np.ndarray, longest: int, width: int = INVERSE_BEAM) -> np.ndarray | None:
+    """A synchronizing word shorter than ``longest`` found by a beam search of ``width``
+    preimages, the largest first (None: none found).
+
+    Level 0 holds the singletons {q}; level d the distinct nonempty preimages
+    T . a^-1 of level d - 1, the ``width`` largest (ties by first occurrence). A
+    preimage of d letters a_1 .. a_d (a_1 applied first to {q}) equal to X gives the
+    word a_d .. a_1 synchronizing X to q.
+    """
+    n = table.shape[0]
+    w = max(1, -(-n // 64))
+    level = np.zeros((n, w), dtype=np.uint64)
+    for x in range(n):
+        level[x, x >> 6] = np.uint64(1) << np.uint64(x & 63)
+    parents, actions = [], []
+    pool, slots = np.zeros((1, w), dtype=np.uint64), np.full(4, -1, dtype=np.int64)
+    for _ in range(longest - 1):
+        count = level.shape[0]
+        pre = _kernels.preimages(table, level)
+        sizes = _kernels.popcounts(pre)
+        keep = np.flatnonzero((sizes > 0) & _store.fresh(slots, pool, 0, pre))
+        keep = keep[np.argsort(-sizes[keep], kind="stable")[:width]]
+        parents.append(keep % count)
+        actions.append(keep // count)
+        level = np.ascontiguousarray(pre[keep])
+        if sizes[keep[0]] == n:
+            return _trace(parents, actions, 0)[::-1].copy()
+    return None
+
+
 def _full_row(n: int) -> np.ndarray:
     row = np.zeros(max(1, -(-n // 64)), dtype=np.uint64)
     for x in range(n):
@@ -81,7 +121,10 @@ def _trace(parents: list[np.ndarray], actions: list[np.ndarray], index: int) -> 
 
 
 def upper_word(table: np.ndarray, d2: np.ndarray) -> np.ndarray:
-    """The shorter of :func:`merging_word` and :func:`beam_word` (a synchronizing word)."""
+    """The shortest of :func:`merging_word`, :func:`beam_word` and
+    :func:`inverse_beam_word` (a synchronizing word; the first of equal lengths)."""
     word = merging_word(table, d2)
-    beam = beam_word(table, d2, word.size)
-    return word if beam is None or beam.size >= word.size else beam
+    for beam in (beam_word(table, d2, word.size), inverse_beam_word(table, word.size)):
+        if beam is not None and beam.size < word.size:
+            word = beam
+    return word

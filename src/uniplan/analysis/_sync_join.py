@@ -59,7 +59,8 @@ def _ranks(big, n, table):
 
 @njit(cache=True)
 def _rank_lists(small, rank, table):
-    """CSR of the rows of ``small`` as ascending rank lists."""
+    """CSR of the rows of ``small`` as ascending rank lists (each row's states are set
+    as bits of their ranks in a scratch row, read back in order: no sort)."""
     count, w = small.shape
     start = np.zeros(count + 1, dtype=np.int64)
     for i in range(count):
@@ -71,15 +72,23 @@ def _rank_lists(small, rank, table):
                 m += 1
         start[i + 1] = start[i] + m
     elems = np.empty(start[count], dtype=np.int32)
+    scratch = np.zeros(-(-rank.shape[0] // 64), dtype=np.uint64)
+    one = np.uint64(1)
     for i in range(count):
-        p = start[i]
         for c in range(w):
             v = small[i, c]
             while v:
-                elems[p] = rank[c * 64 + _low_bit(v, table)]
-                v &= v - np.uint64(1)
+                r = rank[c * 64 + _low_bit(v, table)]
+                scratch[r >> 6] |= one << np.uint64(r & 63)
+                v &= v - one
+        p = start[i]
+        for c in range(scratch.shape[0]):
+            v = scratch[c]
+            while v:
+                elems[p] = c * 64 + _low_bit(v, table)
+                v &= v - one
                 p += 1
-        elems[start[i] : start[i + 1]].sort()
+            scratch[c] = 0
     return start, elems
 
 

@@ -82,6 +82,12 @@ BACKWARD_COST = 20_000
 #: deeper levels by about as much as it costs (pruning cascades: the images of a dropped
 #: set hold the images of its witness).
 FORWARD_PRUNE = 300_000
+#: The triple table (n^3 entries, 4 s at 300 states) is built only when the pair bound
+#: is at least this share of the known word's length: on obstacle grids it is 0.7-0.9
+#: and the triple bound cuts deep levels; on random binary automata of 300 states it is
+#: about 0.25 (pair bound 11-12, words of 42-47 letters) and the cut never reaches the
+#: levels that cost (docs/baselines.md).
+TRIPLE_SHARE = 0.5
 #: Dominance pruning looks for witnesses in this many previous levels of its side (and
 #: in the new level itself): on an 81-state obstacle grid 8.9 s with 1, 14.6 s with all.
 PRUNE_LEVELS = 1
@@ -94,10 +100,11 @@ class SearchBudgetError(InputError):
 @dataclass
 class _Bound:
     """A lower bound on the length of a word synchronizing a set: the triple bound of
-    :func:`uniplan.analysis._sync_kernels.triple_bounds` (at least the pair bound)."""
+    :func:`uniplan.analysis._sync_kernels.triple_bounds` (at least the pair bound), or
+    the pair bound alone when ``d3`` is None (see :data:`TRIPLE_SHARE`)."""
 
     d2: np.ndarray
-    d3: np.ndarray
+    d3: np.ndarray | None
 
     def of(self, sets: np.ndarray, cap: int) -> np.ndarray:
         """min(cap, the bound) per row (all below cap, unread, when cap exceeds every
@@ -105,10 +112,12 @@ class _Bound:
         if cap > self.top:
             return np.zeros(sets.shape[0], dtype=np.int64)
         caps = np.full(sets.shape[0], cap, dtype=np.int64)
+        if self.d3 is None:
+            return _kernels.pair_bounds(sets, self.d2, caps)
         return _kernels.triple_bounds(sets, self.d2, self.d3, caps)
 
     def __post_init__(self) -> None:
-        self.top = max(int(self.d2.max()), int(self.d3.max()))  # no bound exceeds it
+        self.top = int(self.d2.max()) if self.d3 is None else max(int(self.d2.max()), int(self.d3.max()))
 
 
 @dataclass
@@ -130,6 +139,7 @@ class _Side:
     actions: list[np.ndarray] = field(default_factory=list)
     cut_at: int | None = None  # the first depth where the bound dropped a set
     exhausted: bool = False
+    settled: bool = True  # backward: the last level was tested for dominance
     used: int = 0  # filled slots, stale ones included
 
     def __post_init__(self) -> None:
@@ -158,8 +168,8 @@ class _Side:
             idx = idx[bound.of(np.ascontiguousarray(sets[idx]), cap) < cap]
             if idx.size < count and self.cut_at is None:
                 self.cut_at = len(self.bounds) - 1
-        if idx.size and self.prune and (not self.superset or idx.size <= FORWARD_PRUNE):
-            idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept(), self.superset)]
+        if idx.size and self.prune and self.superset and idx.size <= FORWARD_PRUNE:
+            idx = idx[~_dominated(np.ascontiguousarray(sets[idx]), self._kept(), True)]
         if idx.size == 0:
             self.exhausted = True
             return False
@@ -168,7 +178,31 @@ class _Side:
         self._store(np.ascontiguousarray(sets[idx]))
         self.parents.append(parents[idx])
         self.actions.append(actions[idx])
+        self.settled = not (self.prune and not self.superset)
         return True
+
+    def settle(self) -> None:
+        """Backward dominance, tested only before the last level is grown (a level that
+        is only met, never grown, needs none): drop its preimages inside another of
+        them or of the previous ``PRUNE_LEVELS`` levels; exhausted (and the level
+        gone) when none is left."""
+        if self.settled:
+            return
+        self.settled = True
+        a, b = self.bounds[-2], self.bounds[-1]
+        kept = self.pool[self.bounds[max(0, len(self.bounds) - 2 - PRUNE_LEVELS)] : a]
+        keep = ~_dominated(np.ascontiguousarray(self.pool[a:b]), kept, False)
+        if keep.all():
+            return
+        count = int(keep.sum())
+        self.pool[a : a + count] = self.pool[a:b][keep]
+        self.bounds[-1] = a + count
+        self.parents[-1], self.actions[-1] = self.parents[-1][keep], self.actions[-1][keep]
+        self.slots = _store.table_of(self.pool, self.total, self.slots.shape[0])
+        self.used = self.total
+        if count == 0:
+            self.bounds.pop(), self.parents.pop(), self.actions.pop()
+            self.exhausted = True
 
     def affords_next(self) -> None:
         """Raise before growing a level that would, at the growth of the last one, take
@@ -301,6 +335,8 @@ def shortest_sync_word(table: np.ndarray, prune: bool = True) -> np.ndarray | No
     upper = _bounds.upper_word(table, d2)
     if upper.size == int(d2.max()):
         return upper  # it meets the pair bound
+    if d2.max() < TRIPLE_SHARE * upper.size:
+        return _search(table, _Bound(d2, None), upper, True)
     d3 = _kernels.triple_distances(table)
     if upper.size == int(d3.max()):
         return upper  # it meets the triple bound
@@ -315,34 +351,40 @@ def _search(table, bound, upper, prune):
     bwd = _Side(prune, False, w)  # shared by all lengths: it has no bound
     zeros = np.zeros(n, dtype=np.int64)
     bwd.add(pack(np.eye(n, dtype=bool)), zeros, zeros)
-    first = 1 if bound is None else max(1, int(bound.d2.max()), int(bound.d3.max()))
+    first = 1 if bound is None else max(1, bound.top)
     last = 2 * MAX_STATES**3 if upper is None else upper.size  # beyond any shortest word
     fwd = _Side(prune, True, w)
     none = np.zeros(1, dtype=np.int64)
     fwd.add(pack(np.ones((1, n), dtype=bool)), none, none)
     for length in range(first, last):
-        word = _word_of_length(table, bound, fwd, bwd, length)
+        word = _word_of_length(table, bound, fwd, bwd, length, length == last - 1)
         if word is not None:
             return word
         fwd = fwd.uncut()
     return upper
 
 
-def _word_of_length(table, bound, fwd, bwd, length):
+def _word_of_length(table, bound, fwd, bwd, length, final=False):
     """A word of exactly ``length`` letters, knowing that none is shorter (else None):
     forward images X . u with |u| + pair bound <= length, to the depth that meets the
-    backward side's last level; the cheaper side grows meanwhile."""
+    backward side's last level; the cheaper side grows meanwhile. ``final``: no longer
+    length is tested after this one (its levels are never grown: the smaller side
+    grows, without dominance)."""
     while fwd.depth < length - bwd.depth:
         f, b = fwd.level(-1).shape[0], bwd.level(-1).shape[0]
-        if bwd.exhausted or f <= b * (1 + b / BACKWARD_COST):
+        if not bwd.exhausted and (f > b if final else f > b * (1 + b / BACKWARD_COST)):
+            if not final:
+                bwd.settle()
+                if bwd.exhausted:
+                    continue
+            bwd.affords_next()
+            bwd.add(*_expand(table, bwd.level(-1), False))
+        else:
             fwd.affords_next()
             sets, parents, actions = _expand(table, fwd.level(-1), True)
             cap = None if bound is None else length - fwd.depth
             if not fwd.add(sets, parents, actions, bound, cap):
                 return None  # every image of this depth is too far from a singleton
-        else:
-            bwd.affords_next()
-            bwd.add(*_expand(table, bwd.level(-1), False))
     small, big = fwd.level(-1), bwd.level(-1)
     i, j = _join.join(small, big, 64 * small.shape[1], 0, False, _join.DEBRUIJN_TABLE)
     if i < 0:
