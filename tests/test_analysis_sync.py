@@ -120,12 +120,15 @@ def test_exact_beyond_the_kernel_limit_is_no_longer_than_heuristics():
     assert exact.length <= synchronizing_word(world, "greedy").length
 
 
-def test_exact_over_budget_suggests_greedy(monkeypatch):
-    from uniplan.analysis import sync_exact
+def test_exact_over_budget_suggests_greedy_and_the_budget_flag():
+    with pytest.raises(InputError, match="greedy or chase, or raise --max-sets"):
+        synchronizing_word(random_grid(8, 8, 0.1, 0), "exact", max_sets=30)
+    assert synchronizing_word(random_grid(8, 8, 0.1, 0), "exact", max_sets=10**6).verified
 
-    monkeypatch.setattr(sync_exact, "MAX_SETS", 30)
-    with pytest.raises(InputError, match="greedy"):
-        synchronizing_word(random_grid(8, 8, 0.1, 0), "exact")
+
+def test_exact_budget_must_be_a_positive_integer():
+    with pytest.raises(InputError, match="max_sets"):
+        synchronizing_word(random_grid(8, 8, 0.1, 0), "exact", max_sets=0)
 
 
 def test_unknown_method():

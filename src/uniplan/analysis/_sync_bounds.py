@@ -19,7 +19,6 @@ from __future__ import annotations
 import numpy as np
 
 from uniplan.analysis import _sync_kernels as _kernels
-
 from uniplan.analysis import _sync_store as _store
 
 #: Images kept per depth by the beam search of the upper bound.
@@ -75,7 +74,9 @@ def beam_word(table: np.ndarray, d2: np.ndarray, longest: int) -> np.ndarray | N
     return None
 
 
-def inverse_beam_word(table: np.ndarray, longest: int, width: int = INVERSE_BEAM) -> np.ndarray | None:
+def inverse_beam_word(
+    table: np.ndarray, longest: int, width: int = INVERSE_BEAM
+) -> np.ndarray | None:
     """A synchronizing word shorter than ``longest`` found by a beam search of ``width``
     preimages, the largest first (None: none found).
 

@@ -41,7 +41,8 @@ import numpy as np
 
 from uniplan.analysis import _kernels
 from uniplan.analysis._inputs import cell_of, table_of, word_text
-from uniplan.analysis.sync_exact import shortest_sync_word
+from uniplan.analysis.sync_exact import MAX_SETS, shortest_sync_word
+from uniplan.checks import check_int
 from uniplan.errors import InputError
 from uniplan.worlds.search import nearest_goal, shortest_actions
 
@@ -167,6 +168,7 @@ def synchronizing_word(
     method: SyncMethod | str = SyncMethod.GREEDY,
     *,
     progress: Callable[[int, int], None] | None = None,
+    max_sets: int | None = None,
 ) -> SyncResult:
     """A synchronizing word for ``world`` built by ``method`` and verified.
 
@@ -177,14 +179,17 @@ def synchronizing_word(
     method : {"greedy", "chase", "exact"}
     progress : callable, optional
         ``progress(size_of_S, n_states)`` after each merge round.
+    max_sets : int, optional
+        For ``exact``: the most subsets one side of the search may keep (default
+        :data:`~uniplan.analysis.sync_exact.MAX_SETS`, about 100 bytes each).
 
     Raises
     ------
     NotSynchronizingError
         When no word merges every state.
     SearchBudgetError
-        For ``exact`` when one side of the search needs more than
-        :data:`~uniplan.analysis.sync_exact.MAX_SETS` subsets.
+        For ``exact`` when one side of the search needs more than ``max_sets``
+        subsets (raised early when the growth of its levels forecasts it).
     """
     try:
         method = SyncMethod(method)
@@ -192,10 +197,11 @@ def synchronizing_word(
         raise InputError(
             f"sync method: expected one of chase, greedy, exact, got {method!r}"
         ) from None
+    budget = MAX_SETS if max_sets is None else check_int(max_sets, "max_sets", low=1)
     table = table_of(world)
     n = table.shape[0]
     if method is SyncMethod.EXACT:
-        word = _exact_word(table)
+        word = _exact_word(table, budget)
     else:
         word = _merge_rounds(table, method, progress)
     image = np.unique(_kernels.apply_word(table, np.arange(n, dtype=np.int64), word))
@@ -211,12 +217,12 @@ def synchronizing_word(
     )
 
 
-def _exact_word(table: np.ndarray) -> np.ndarray:
+def _exact_word(table: np.ndarray, max_sets: int) -> np.ndarray:
     n = table.shape[0]
     if n <= MAX_EXACT_STATES:
         word = _subset_word(table)
     else:
-        word = shortest_sync_word(table)
+        word = shortest_sync_word(table, max_sets=max_sets)
     if word is None:
         raise NotSynchronizingError(f"world with {n} states is not synchronizing")
     return word

@@ -83,6 +83,14 @@ def sync_command(
     figure: Annotated[
         Path | None, typer.Option("--figure", help="PNG: |X . w_1..w_i| against i.")
     ] = None,
+    max_sets: Annotated[
+        int | None,
+        typer.Option(
+            "--max-sets",
+            help="--method exact: most subsets one search side may keep (default 10,000,000;"
+            " about 100 bytes each).",
+        ),
+    ] = None,
     as_json: JsonOption = False,
 ) -> None:
     """A synchronizing word w (every state ends in one state); with --goal, a conformant plan.
@@ -97,7 +105,9 @@ def sync_command(
     goal_mask = None if goal is None else goal_mask_of(w, parse_cell(goal, "--goal", w))
     check_output(figure, "--figure", figure=True)
     with ProgressBar(label="merging states", enabled=not as_json) as progress:
-        result = synchronizing_word(w, method.value, progress=lambda m, n: progress(n - m, n - 1))
+        result = synchronizing_word(
+            w, method.value, progress=lambda m, n: progress(n - m, n - 1), max_sets=max_sets
+        )
     out = result.to_json()
     plan = None
     if goal_mask is not None:
