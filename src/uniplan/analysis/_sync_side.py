@@ -101,6 +101,10 @@ class Side:
         """Append the sets not seen before (and not dominated, and with a triple bound
         below ``cap`` when given) as the next level; False (and exhausted) when none is
         left: this side has no deeper level, ever."""
+        if (cap is None or cap > bound.top) and (
+            not self.superset or sets.shape[0] > 2 * FORWARD_PRUNE
+        ):  # nothing to cut or to test for dominance now: one pass
+            return self._add_all(sets, parents, actions)
         idx = np.flatnonzero(_store.fresh(self.slots, self.pool, self.total, sets))
         if cap is not None and idx.size:
             count = idx.size
@@ -115,6 +119,24 @@ class Side:
         if self.total + idx.size > self.budget:
             over_budget(self.total + idx.size, self.budget)
         self._store(np.ascontiguousarray(sets[idx]))
+        self.parents.append(parents[idx])
+        self.actions.append(actions[idx])
+        self.settled = not (self.prune and not self.superset)
+        return True
+
+    def _add_all(self, sets: np.ndarray, parents: np.ndarray, actions: np.ndarray) -> bool:
+        """:meth:`add` without cut or dominance: the fresh rows go to the pool and the
+        table as they are found."""
+        count = self.total
+        self._room(count + sets.shape[0])
+        idx = _store.add_fresh(self.slots, self.pool, count, sets)
+        if idx.size == 0:
+            self.exhausted = True
+            return False
+        if count + idx.size > self.budget:
+            over_budget(count + idx.size, self.budget)
+        self.used += idx.size
+        self.bounds.append(count + idx.size)
         self.parents.append(parents[idx])
         self.actions.append(actions[idx])
         self.settled = not (self.prune and not self.superset)
@@ -159,18 +181,24 @@ class Side:
         top = sizes.size - (1 if self.settled else 2)
         return float(sizes[top] / max(1, sizes[top - 1])) if top >= 1 else 2.0
 
-    def _store(self, rows: np.ndarray) -> None:
-        count, need = self.total, self.total + rows.shape[0]
+    def _room(self, need: int) -> None:
+        """A pool of at least ``need`` rows and a table that stays under half full with
+        ``need`` entries."""
+        count = self.total
         if need > self.pool.shape[0]:
             pool = np.zeros((max(need, 2 * self.pool.shape[0]), self.w), dtype=np.uint64)
             pool[:count] = self.pool[:count]
             self.pool = pool
-        if 2 * (self.used + rows.shape[0]) >= self.slots.shape[0]:
+        if 2 * (self.used + need - count) >= self.slots.shape[0]:
             size = self.slots.shape[0]
             while 2 * need >= size:
                 size *= 2
             self.slots = _store.table_of(self.pool, count, size)
             self.used = count
+
+    def _store(self, rows: np.ndarray) -> None:
+        count, need = self.total, self.total + rows.shape[0]
+        self._room(need)
         _store.insert(self.slots, self.pool, count, rows)
         self.used += rows.shape[0]
         self.bounds.append(need)

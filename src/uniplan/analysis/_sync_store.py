@@ -80,3 +80,21 @@ def insert(slots, pool, count, rows):
     for i in range(rows.shape[0]):
         pool[count + i] = rows[i]
         slots[_find(slots, pool, pool, count + i, count + i)] = count + i
+
+
+@njit(cache=True)
+def add_fresh(slots, pool, count, sets):
+    """Append the rows of ``sets`` that are neither among pool[:count] nor equal to an
+    earlier row of ``sets`` to pool[count:] and to the table (room for all of them
+    there already); returns their indices in ``sets``, ascending (the work of
+    :func:`fresh` then :func:`insert` in one pass)."""
+    out = np.empty(sets.shape[0], dtype=np.int64)
+    m = 0
+    for i in range(sets.shape[0]):
+        s = _find(slots, pool, sets, i, count + m)
+        if slots[s] < 0:
+            pool[count + m] = sets[i]
+            slots[s] = count + m
+            out[m] = i
+            m += 1
+    return out[:m]

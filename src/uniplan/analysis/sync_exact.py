@@ -84,7 +84,7 @@ __all__ = [
 MAX_STATES = 320
 #: A backward level of b sets costs about b (1 + b / BACKWARD_COST) forward sets to grow
 #: (its dominance test is quadratic; measured on obstacle grids of ~200 states).
-BACKWARD_COST = 20_000
+BACKWARD_COST = 60_000
 #: The forecast of :mod:`uniplan.analysis._sync_forecast` is made once a side's last
 #: level holds this many sets; the search stops at once when it exceeds the budget
 #: times :data:`FORECAST_MARGIN` (it errs by less than that on random automata).
@@ -124,8 +124,8 @@ def _expand(table: np.ndarray, sets: np.ndarray, forward: bool) -> tuple[np.ndar
     count = sets.shape[0]
     k = table.shape[1]
     out = (_kernels.images if forward else _kernels.preimages)(table, sets)
-    parents = np.tile(np.arange(count), k)
-    actions = np.repeat(np.arange(k), count)
+    parents = np.tile(np.arange(count, dtype=np.int32), k)
+    actions = np.repeat(np.arange(k, dtype=np.uint8), count)
     if not forward:  # an empty preimage contains no image
         keep = out.any(axis=1)
         out, parents, actions = out[keep], parents[keep], actions[keep]
