@@ -230,3 +230,60 @@ def test_the_cut_search_matches_the_old_search_on_grids_of_25_to_56_states(seed)
     old = naive_sync.old_shortest_sync_word(table)
     word = shortest_sync_word(table)
     assert word.size == old.size and is_synchronizing(table, word)
+
+
+# --- inverse beam, forecast, proof record ----------------------------------------------
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_inverse_beam_words_synchronize_and_bound_the_shortest(seed):
+    from uniplan.analysis import _sync_bounds
+
+    rng = np.random.default_rng(500 + seed)
+    n = int(rng.integers(3, 12))
+    table = rng.integers(0, n, size=(n, 2)).astype(np.int64)
+    want = naive_sync.shortest_sync_length(table)
+    word = _sync_bounds.inverse_beam_word(table, 4 * n * n, width=int(rng.integers(1, 6)))
+    if want is None:
+        assert word is None
+    elif word is not None:
+        assert is_synchronizing(table, word) and word.size >= want
+    wide = _sync_bounds.inverse_beam_word(table, 4 * n * n, width=2**n)  # all preimages
+    assert (None if wide is None else wide.size) == want  # a full inverse BFS is exact
+
+
+def test_forecast_sums_the_levels_the_rule_would_grow():
+    from uniplan.analysis._sync_forecast import side_totals
+
+    # one length left: the smaller side grows (forward: 4 -> 8)
+    assert side_totals([1, 2, 4], [5, 10], 1, 1e9) == (15.0, 15.0)
+    # three: forward while F <= B (1 + B / cost), then the last grows the smaller side
+    assert side_totals([1, 2, 4], [5, 10], 3, 1e9) == (1 + 2 + 4 + 8 + 16, 5 + 10 + 20)
+    # cost 1: F = 4 <= B (1 + B) = 6 grows forward, then the smaller side (backward)
+    assert side_totals([1, 2, 4], [1, 2], 2, 1.0) == (1 + 2 + 4 + 8, 1 + 2 + 4)
+    # F = 8 > B (1 + B) = 6: backward first
+    assert side_totals([1, 2, 8], [1, 2], 2, 1.0) == (1 + 2 + 8, 1 + 2 + 4 + 8)
+
+
+def test_forecast_stops_a_search_that_would_exceed_the_budget(monkeypatch):
+    from uniplan.analysis import sync_exact
+
+    table = np.random.default_rng(150).integers(0, 150, size=(150, 2)).astype(np.uint32)
+    monkeypatch.setattr(sync_exact, "FORECAST_FROM", 500)
+    with pytest.raises(sync_exact.SearchBudgetError, match="forecast"):
+        shortest_sync_word(table, max_sets=5000)  # it needs about 25,000
+
+
+def test_the_search_record_says_why_the_word_is_shortest():
+    from uniplan.analysis.sync_exact import shortest_sync_search
+
+    table = np.random.default_rng(100).integers(0, 100, size=(100, 2)).astype(np.uint32)
+    out = shortest_sync_search(table)
+    assert out.word.size == 27 and out.reason in ("met", "exhausted")
+    lengths = [t[0] for t in out.tested]
+    assert lengths == list(range(out.lower, out.lower + len(lengths)))  # no length skipped
+    last = out.word.size if out.reason == "met" else out.word.size - 1
+    assert lengths[-1] == last and out.upper >= out.word.size
+    assert all(i + j == length for length, i, j, _, _ in out.tested[-3:])
+    plain = shortest_sync_search(table, prune=False)
+    assert plain.reason == "met" and plain.word.size == 27 and plain.lower == 1

@@ -89,7 +89,7 @@ BACKWARD_COST = 60_000
 #: level holds this many sets; the search stops at once when it exceeds the budget
 #: times :data:`FORECAST_MARGIN` (it errs by less than that on random automata).
 FORECAST_FROM = 100_000
-FORECAST_MARGIN = 1.5
+FORECAST_MARGIN = 2.0
 #: The triple table (n^3 entries, 4 s at 300 states) is built only when the pair bound
 #: is at least this share of the known word's length: on obstacle grids it is 0.7-0.9
 #: and the triple bound cuts deep levels; on random binary automata of 300 states it is
@@ -191,7 +191,7 @@ def shortest_sync_search(
     SearchBudgetError
         At once with more than ``MAX_STATES`` states; when one side would hold more
         than ``max_sets`` distinct subsets, before building the level that would, or
-        as soon as the forecast of the lengths left exceeds 1.5 ``max_sets``.
+        as soon as the forecast of the lengths left exceeds 2 ``max_sets``.
     """
     n = table.shape[0]
     if n > MAX_STATES:
@@ -241,7 +241,7 @@ def _search(table, bound, upper, prune, max_sets):
         if word is not None:
             out.word, out.reason = word, "met"
             return out
-        cut = cut or fwd.cut_at is not None
+        cut = fwd.cut_at is not None  # the cut only weakens as the length grows
         fwd = fwd.uncut()
     out.word = upper
     return out
