@@ -2,7 +2,7 @@
 
     PYTHONPATH=src python benchmarks/bench_sync_exact.py [--timeout 60] [--no-grids]
         [--old-src DIR] [--sizes 200,250,300] [--seeds 20] [--seed-start 0]
-        [--old-sizes 200]
+        [--old-sizes 200] [--old-seeds K]
 
 Random binary automata (uniform random table ``np.random.default_rng(seed).integers(0,
 n, (n, 2))``, seeds START .. START+SEEDS-1 at each size of ``--sizes``; without ``--seeds``, the
@@ -14,7 +14,9 @@ also the greedy and chase words. Per size: mean and max time, mean length agains
 estimate 2.5 sqrt(n - 5) of Kisielewicz, Kowalski and Szykula for random binary
 automata. With ``--old-src DIR`` (the ``src`` of an older tree, e.g. extracted
 by ``git archive 02f39d0 src``) the older exact search runs on the same inputs in the
-same run, with the same timeout. Print the load (``uptime``) beside the figures: the
+same run, with the same timeout (``--old-seeds K``: on the first K seeds of each size
+only). A search stopped by the set budget or its forecast prints its one-line error and
+the wall time it took to give up. Print the load (``uptime``) beside the figures: the
 machine is shared.
 """
 
@@ -25,6 +27,7 @@ import json
 import os
 import subprocess
 import sys
+import time
 
 AUTOMATA = (100, 150, 200)
 GRIDS = (
@@ -99,11 +102,16 @@ def _sample(n: int, seeds: range, timeout: float, src: str | None, name: str) ->
     """One size, the given seeds: a line per automaton, then the summary."""
     times, cpus, lengths, failed = [], [], [], 0
     for seed in seeds:
+        began = time.perf_counter()
         data = _call("automaton", f"{n}/{seed}", "exact", timeout, src)
-        load = os.getloadavg()[0]
+        load, spent = os.getloadavg()[0], time.perf_counter() - began
         if "error" in data:
             failed += 1
-            print(f"{name} n = {n}, seed {seed}: {data['error']} [load {load:.1f}]", flush=True)
+            print(
+                f"{name} n = {n}, seed {seed}: {data['error']} (after {spent:.1f} s) "
+                f"[load {load:.1f}]",
+                flush=True,
+            )
             continue
         times.append(data["seconds"])
         cpus.append(data["cpu"])
@@ -117,7 +125,8 @@ def _sample(n: int, seeds: range, timeout: float, src: str | None, name: str) ->
         est = 2.5 * (n - 5) ** 0.5
         print(
             f"SUMMARY {name} n = {n}, seeds {seeds.start}-{seeds.stop - 1}: {len(times)}/"
-            f"{len(seeds)} solved within {timeout:.0f} s; "
+            f"{len(seeds)} solved within {timeout:.0f} s "
+            f"({sum(t <= 60 for t in times)} within 60 s); "
             f"time mean {sum(times) / len(times):.1f} s, max {max(times):.1f} s "
             f"(cpu mean {sum(cpus) / len(cpus):.1f} s, max {max(cpus):.1f} s); length "
             f"mean {sum(lengths) / len(lengths):.2f} (min {min(lengths)}, max "
@@ -140,6 +149,7 @@ def main() -> None:
     parser.add_argument("--seeds", type=int, default=0, help="random automata per size")
     parser.add_argument("--old-sizes", default="200", help="sizes the old search also runs")
     parser.add_argument("--seed-start", type=int, default=0, help="first seed (--seeds)")
+    parser.add_argument("--old-seeds", type=int, default=0, help="old search: first K seeds")
     args = parser.parse_args()
     print(f"load: {os.getloadavg()[0]:.1f} (1-min average, {os.cpu_count()} cores)")
     for src in [None] + ([args.old_src] if args.old_src else []):  # compile (numba cache)
@@ -151,7 +161,8 @@ def main() -> None:
             seeds = range(args.seed_start, args.seed_start + args.seeds)
             _sample(n, seeds, args.timeout, None, "exact")
             if args.old_src and n in olds:
-                _sample(n, seeds, args.timeout, args.old_src, "old exact")
+                few = seeds if not args.old_seeds else seeds[: args.old_seeds]
+                _sample(n, few, args.timeout, args.old_src, "old exact")
     for n in [] if args.seeds else AUTOMATA:
         cells = {"exact": _run("automaton", str(n), "exact", args.timeout)}
         if args.old_src:
