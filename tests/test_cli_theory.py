@@ -49,6 +49,9 @@ def test_sync_errors():
     big = "random:25x25:density=0.25:seed=1"  # 472 states: refused at once (> 320)
     _error(["sync", "--world", big, "--method", "exact"], "use --method greedy")
     _error(["sync", "--world", WORLD, "--goal", "1"], "--goal")
+    small = "random:8x8:density=0.1:seed=0"  # over a budget of 30 sets: one line, exit 2
+    _error(["sync", "--world", small, "--method", "exact", "--max-sets", "30"], "--max-sets")
+    _error(["sync", "--world", small, "--method", "exact", "--max-sets", "0"], "max_sets")
 
 
 def test_certify_json():

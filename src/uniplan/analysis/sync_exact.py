@@ -11,9 +11,12 @@ knowing that none is shorter. Why the answer is a shortest word:
    synchronizing a set S merges every pair and triple of S, so
    h(S) = max(d2, d3 over chosen pairs and triples of S) <= |shortest w : |S . w| = 1|.
    Lengths below h(X) need no test; a pair with no merging word means no word at all.
-   A synchronizing word U is built first (:mod:`uniplan.analysis._sync_bounds`); only
-   lengths below |U| are tested, and U is returned when none has a word (or at once
-   when |U| = h(X)).
+   A synchronizing word U is built first (:mod:`uniplan.analysis._sync_bounds`: the
+   shortest of a pair-merging word and two beam searches, one over preimages of
+   singletons ranked by size); only lengths below |U| are tested, and U is returned
+   when none has a word (or at once when |U| = h(X)). The triple table is built only
+   when the pair bound is at least :data:`TRIPLE_SHARE` |U| (else h is the pair bound:
+   any lower bound keeps 3 valid).
 2. *First depths.* If no word is shorter than L and w has L letters, the image
    X . w[:i] first occurs at depth i (an earlier X . u' gives the shorter u' w[i:]),
    and likewise {q} . (w[i:])^-1 at depth L - i: so breadth-first search never keeps
@@ -23,12 +26,14 @@ knowing that none is shorter. Why the answer is a shortest word:
 3. *Forward cut.* If X . u (depth d) is X . w[:d] for a word w of L letters, w[d:]
    synchronizes it, so d + h(X . u) <= L: images with d + h > L are dropped (and stay
    useless at any later depth).
-4. *Backward dominance.* A preimage inside a kept preimage of the same or the previous
-   depth is dropped. By induction on depth, every preimage of depth j lies inside a
-   kept one of depth <= j (the preimage of a kept superset is generated at depth <= j
-   and is kept, or seen before, or dominated). For a word w of L letters and no
-   shorter one, X . w[:i] lies in a kept preimage of depth exactly L - i (a smaller
-   depth would give a shorter word).
+4. *Backward dominance.* Before a backward level is grown, its preimages inside
+   another of them or a kept preimage of the previous depth are dropped (a level only
+   met, never grown, keeps them all: the last one, and every level at the last length
+   tested). By induction on depth, every preimage of depth j lies inside a kept one of
+   depth <= j (the preimage of a kept superset is generated at depth <= j and is kept,
+   or seen before, or dominated). For a word w of L letters and no shorter one,
+   X . w[:i] lies in a kept preimage of depth exactly L - i (a smaller depth would
+   give a shorter word).
 5. *Forward dominance.* An image holding another kept image of the same or the
    previous depth is dropped (tested on levels of at most :data:`FORWARD_PRUNE`
    images). A word synchronizing S synchronizes every nonempty S' inside S, so by
@@ -38,12 +43,22 @@ knowing that none is shorter. Why the answer is a shortest word:
    shorter word, X . w[:i] holds a kept image of depth exactly i.
 6. *One test per length.* By 2-5, a word of L letters exists exactly when some image of
    the forward level i lies inside some preimage of the backward level L - i, for any
-   i; i is chosen by growing the cheaper side. The backward levels do not depend on L
-   and serve every length; the forward levels before the first one the cut touched are
-   the same for L + 1 (its cut is weaker, so it touches none of them either, and the
-   same sets dominate the same sets) and are kept.
+   i; i is chosen by growing the cheaper side (at the last length, |U| - 1, the
+   smaller one). The backward levels do not depend on L and serve every length; the
+   forward levels before the first one the cut touched are the same for L + 1 (its cut
+   is weaker, so it touches none of them either, and the same sets dominate the same
+   sets) and are kept. :class:`ExactSearch` records the lengths tested and the levels
+   each test used: the proof, for the word returned, that none is shorter.
 
-Measured (docs/baselines.md): the cut leaves 0.4% of the images at depth 13 on a
+The search refuses more than :data:`MAX_STATES` states at once, stops before a side
+would pass its budget of sets, and stops as soon as the growth of its levels
+forecasts that the lengths left would need more than :data:`FORECAST_MARGIN` times
+the budget (:mod:`uniplan.analysis._sync_forecast`; the error names ``--max-sets``).
+
+Measured (docs/baselines.md, docs/benchmarks.md): on random binary automata of 300
+states the preimage beam often finds a shortest word, so only the lengths below it are
+tested, and deferring the backward dominance to the levels that are grown halves the
+time; the cut leaves 0.4% of the images at depth 13 on a
 202-state obstacle grid when L = 36, and the triple bound cuts far more than the pair
 bound alone; forward dominance on the levels of up to 300k images leaves 1.79 M
 instead of 2.46 M images in the deepest forward level on a 300-state random binary
