@@ -100,3 +100,30 @@ def test_store_says_seen_exactly_also_after_cutting_back(seed):
         bounds.append(count)
     rebuilt = _sync_store.table_of(pool, count, 1 << 14)
     assert not _sync_store.fresh(rebuilt, pool, count, pool[:count]).any()
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_one_pass_store_matches_fresh_then_insert(seed):
+    rng = np.random.default_rng(400 + seed)
+    w = int(rng.integers(1, 4))
+    pool = np.zeros((6000, w), dtype=np.uint64)
+    slots = np.full(1 << 14, -1, dtype=np.int64)
+    count, bounds = 0, [0]
+    for step in range(30):
+        if step % 7 == 6:  # drop the last levels: their entries become stale
+            count = bounds[len(bounds) // 2]
+            bounds = bounds[: len(bounds) // 2 + 1]
+        sets = rng.integers(0, 3, size=(int(rng.integers(1, 200)), w)).astype(np.uint64)
+        sets |= rng.integers(0, 2, size=sets.shape).astype(np.uint64) << np.uint64(40)
+        kept = {row.tobytes() for row in pool[:count]}
+        want = []
+        for i, row in enumerate(sets):  # the reference: a Python set of bytes
+            if row.tobytes() not in kept:
+                want.append(i)
+                kept.add(row.tobytes())
+        got = _sync_store.add_fresh(slots, pool, count, sets)
+        assert got.tolist() == want
+        assert (pool[count : count + len(want)] == sets[want]).all()
+        count += len(want)
+        bounds.append(count)
+    assert not _sync_store.fresh(slots, pool, count, pool[:count]).any()

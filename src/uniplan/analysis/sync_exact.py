@@ -165,9 +165,10 @@ class ExactSearch:
         U is returned) or "met" (the first length with a word, all shorter ones
         tested without one).
     tested : list of tuple
-        Per length tested: (L, forward depth i, backward depth L - i, sets of forward
-        level i, sets of backward level L - i); their levels held no meeting pair
-        (but the last when ``reason`` is "met").
+        Per length tested: (L, forward depth i, backward depth j, sets of forward
+        level i, sets of backward level j), i + j = L, their levels holding no
+        meeting pair (but the last when ``reason`` is "met"); i + j < L when the cut
+        left no image of depth i + 1 (no word of L letters then either).
     """
 
     word: np.ndarray | None
