@@ -104,7 +104,7 @@ BACKWARD_COST = 60_000
 #: level holds this many sets; the search stops at once when it exceeds the budget
 #: times :data:`FORECAST_MARGIN` (it errs by less than that on random automata).
 FORECAST_FROM = 100_000
-FORECAST_MARGIN = 2.0
+FORECAST_MARGIN = 1.5
 #: The triple table (n^3 entries, 4 s at 300 states) is built only when the pair bound
 #: is at least this share of the known word's length: on obstacle grids it is 0.7-0.9
 #: and the triple bound cuts deep levels; on random binary automata of 300 states it is
@@ -207,7 +207,7 @@ def shortest_sync_search(
     SearchBudgetError
         At once with more than ``MAX_STATES`` states; when one side would hold more
         than ``max_sets`` distinct subsets, before building the level that would, or
-        as soon as the forecast of the lengths left exceeds 2 ``max_sets``.
+        as soon as the forecast of the lengths left exceeds 1.5 ``max_sets``.
     """
     n = table.shape[0]
     if n > MAX_STATES:
