@@ -93,9 +93,9 @@ __all__ = [
 ]
 
 #: States beyond which the search is refused at once: a random binary automaton of 300
-#: states takes 40-70 s of CPU when its shortest word has 42-44 letters, longer words
-#: exceed MAX_SETS (docs/benchmarks.md); every 7 more states add about one letter and
-#: x1.7 to the time; the triple table needs 6 n^3 bytes.
+#: states takes 20-45 s when its shortest word has 42-44 letters, about 60 s at 45, and
+#: longer words exceed MAX_SETS (docs/benchmarks.md); every 7 more states add about one
+#: letter and x1.7-1.9 to the time; the triple table needs 6 n^3 bytes.
 MAX_STATES = 320
 #: A backward level of b sets costs about b (1 + b / BACKWARD_COST) forward sets to grow
 #: (its dominance test is quadratic; measured on obstacle grids of ~200 states).
