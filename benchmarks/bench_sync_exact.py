@@ -95,7 +95,10 @@ def _run(kind: str, arg: str, method: str, timeout: float, src: str | None = Non
     data = _call(kind, arg, method, timeout, src)
     if "error" in data:
         return data["error"]
-    return f"{data['length']} ({data['seconds']:.1f} s, {data['states']} states)"
+    return (
+        f"{data['length']} ({data['seconds']:.1f} s, cpu {data['cpu']:.1f} s, "
+        f"{data['states']} states)"
+    )
 
 
 def _sample(n: int, seeds: range, timeout: float, src: str | None, name: str) -> None:
