@@ -32,7 +32,7 @@ from uniplan.continuous.results import ContinuousRunResult
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 
-__all__ = ["check_depth_cap", "lattice_depth", "run_continuous", "trials_at"]
+__all__ = ["check_depth_cap", "lattice_depth", "run_continuous", "trials_at", "walk_through_goal"]
 
 _FIRST_CHUNK = 1 << 12
 _MAX_CHUNK = 1 << 22
@@ -107,9 +107,9 @@ class _Setup:
             self.depth if lazy and self.d <= _walks.TABLE_MAX_DIMENSION else -1,
             _walks.TABLE_MAX_POINTS,
         )  # fmt: skip
-        # the dynamic plan's block table (endpoint model only; direct tests otherwise)
+        # the dynamic plan's block table (with the runs of FREE blocks in the segment model)
         self.blocks = blocks.no_block_table(self.d)
-        if self.walk == "dynamic" and tables and mode == 0:
+        if self.walk == "dynamic" and tables:
             self.blocks = blocks.problem_block_table(
                 problem, s0=self.s0, depth=self.depth, d=self.d, max_steps=max_steps,
                 bounds=lambda: _blocks.lattice_bounds(self.fp, self.fs, self.geo.box),
@@ -117,6 +117,7 @@ class _Setup:
                     self.geo, self.fp, self.fs, geom,
                     blocks.classification_margin(self.geo.box, self.fp[0]),
                 ),
+                runs=_blocks.free_runs if mode == 1 else None,
             )  # fmt: skip
 
 
@@ -129,12 +130,21 @@ def _walk_schedule(setup, ip, digits, state, pos, keys, traj, lt):
 
 def _walk_dynamic(setup, ip, digits, state, pos, keys, traj, lt):
     if lt[0].size:  # the block table (the runs never count visits in this kernel)
-        walk = _dynamic.walk_dynamic_blocks_recorded if ip[3] else _dynamic.walk_dynamic_blocks
+        walk = _BLOCK_WALKS[int(ip[2]), int(ip[3])]
         walk(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, traj, lt)
         return keys
     return _dynamic.walk_dynamic(
         setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 2
     )
+
+
+#: (collision mode, record) -> the dynamic plan's walk through the block table
+_BLOCK_WALKS = {
+    (0, 0): _dynamic.walk_dynamic_blocks,
+    (0, 1): _dynamic.walk_dynamic_blocks_recorded,
+    (1, 0): _dynamic.walk_dynamic_segments,
+    (1, 1): _dynamic.walk_dynamic_segments_recorded,
+}
 
 
 def _walk_bump(setup, ip, digits, state, pos, keys, traj, lt):
@@ -151,11 +161,13 @@ WALKS: dict[str, Callable] = {
 }
 
 
-def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
+def _execute(setup: _Setup, plan, source, max_steps: int, record: bool, on_chunk=None):
     """Walk the plan chunk by chunk; returns the run state, position and trajectory chunks.
 
     The dynamic plan counts distinct positions by recording them and sorting
     (:class:`DistinctPoints`) rather than in the kernel's hash set (cache misses).
+    With ``on_chunk``, each chunk's trajectory rows go to ``on_chunk(rows)`` instead of
+    being kept.
     """
     d = setup.d
     state = np.zeros(8, dtype=np.int64)
@@ -186,7 +198,9 @@ def _execute(setup: _Setup, plan, source, max_steps: int, record: bool):
         before = int(state[2])
         keys = walk(setup, ip, digits, state, pos, keys, traj, lt)
         taken = traj[: int(state[2]) - before]
-        if record:
+        if on_chunk is not None:
+            on_chunk(taken)
+        elif record:
             chunks.append(taken)
         if distinct is not None:
             distinct.add(taken[:, :d])
@@ -233,6 +247,30 @@ def run_continuous(
         chunks, max_steps, record_trajectory,
     )  # fmt: skip
     return dataclasses.replace(result, problem=problem)
+
+
+def walk_through_goal(
+    problem: ContinuousProblem,
+    plan: ContinuousPlan,
+    max_steps: int,
+    on_chunk: Callable[[np.ndarray], None],
+) -> tuple[float, float]:
+    """Execute ``max_steps`` steps of the plan without stopping at X_G (the Section 5
+    robot keeps executing after its goal detector fires), passing the trajectory on.
+
+    ``on_chunk(rows)`` receives, chunk by chunk in order, int64 rows (p_1..p_d, e): the
+    lattice position p after each step (x = x_I + p h) and the step exponent. The moves
+    are those of :func:`run_continuous` (same collision model and digits); only the goal
+    test is switched off, so the walk always runs the full budget (or stops at the depth
+    limit). Returns (h, s0): the lattice unit and the unit step.
+    """
+    _check(problem, plan)
+    max_steps = check_max_steps(max_steps)
+    setup = _Setup(problem, plan, max_steps, True, False, plan.walk == "schedule")
+    setup.fs[1] = -1.0  # r^2 < 0: no point is in the goal ball
+    setup.start_in_goal = False
+    _execute(setup, plan, resolve_source(plan.source), max_steps, True, on_chunk)
+    return setup.h, setup.s0
 
 
 class LockedSource:

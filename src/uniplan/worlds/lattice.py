@@ -23,8 +23,9 @@ from typing import Any
 
 import numpy as np
 
+from uniplan.checks import is_int
 from uniplan.errors import InputError
-from uniplan.worlds.base import DiscreteWorldBase
+from uniplan.worlds.base import DiscreteWorldBase, parse_cell_text
 from uniplan.worlds.grid import GridWorld
 from uniplan.worlds.mprim import Primitive, PrimitiveSet
 
@@ -218,10 +219,7 @@ class LatticeWorld(DiscreteWorldBase):
 
     def parse_place(self, text: str, what: str = "pose") -> tuple[int, ...]:
         """A pose from text ``"x,y,h"``; a goal may also be ``"x,y"`` (any heading)."""
-        try:
-            parts = tuple(int(p) for p in text.split(","))
-        except ValueError:
-            raise InputError(f"{what} {text!r}: expected integers 'x,y,heading'") from None
+        parts = parse_cell_text(text, what, "x,y,heading")
         if len(parts) == 3 or (len(parts) == 2 and "goal" in what):
             return parts
         want = "'x,y,heading' or 'x,y' (any heading)" if "goal" in what else "'x,y,heading'"
@@ -230,7 +228,7 @@ class LatticeWorld(DiscreteWorldBase):
     def make_problem(self, start: Any = None, goal: Any = None, **options: Any):
         """The problem on this lattice; a goal ``(x, y)`` is that cell at every heading."""
         if goal is not None and not isinstance(goal, str) and len(goal) == 2:
-            if all(isinstance(v, int | np.integer) for v in goal):
+            if all(is_int(v) for v in goal):
                 goal = list(self.goal_poses(tuple(goal)))
         return super().make_problem(start, goal, **options)
 
