@@ -145,6 +145,18 @@ def _digit_parse(path: Path) -> None:
         assert digits.size == min(len(src), 40) and int(digits.max()) < 36
 
 
+def _spec_worlds_small(data: bytes) -> bool:
+    """A study spec whose generated grid worlds have at most 10^6 cells: the spec check
+    builds a world to read its coordinates, and bigger ones are valid but slow to build
+    (2065535 x 20 cells took 7 s), like a .3dmap of many voxels."""
+    import re
+
+    for w, h in re.findall(rb"(?:random|grid|maze):(\d{1,12})x(\d{1,12})", data):
+        if int(w) * int(h) > 10**6:
+            return False
+    return True
+
+
 def _spec_parse(path: Path) -> None:
     from uniplan.study import load_spec
 
@@ -231,7 +243,9 @@ _FAMILIES: dict[str, Family] = {
     "continuous-dd": Family(
         lambda: [SPATIAL_JSON, SPATIAL_TOML], (".json", ".toml"), _world_parse, paired=True
     ),
-    "study-spec": Family(lambda: [SPEC, SPEC_PLANS], (".toml",), _spec_parse),
+    "study-spec": Family(
+        lambda: [SPEC, SPEC_PLANS], (".toml",), _spec_parse, keep=_spec_worlds_small
+    ),
     "digit-file": Family(lambda: [DIGITS, DIGITS_HEX], (".txt",), _digit_parse),
     "mprim": Family(lambda: [MPRIM], (".mprim",), _mprim_parse),
     "automaton": Family(

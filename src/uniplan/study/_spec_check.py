@@ -292,15 +292,17 @@ class SpecChecker:
     def ask_world(self, spec: str, places: dict, at) -> None:
         """Coordinates are checked by the world itself (``world.parse_place``: integers of a
         grid cell, d reals of a continuous point, a lattice pose, ...), loaded only when a
-        place is given as coordinates (corner names are resolved at run time)."""
+        place is given as coordinates (corner names are resolved at run time). The world
+        is built here once, in the study's cache, so the run does not build it again; a
+        huge generated world makes this check as slow as building it."""
         given = {key: value for key, value in places.items() if isinstance(value, tuple)}
         if not given:
             return
         from uniplan.errors import InputError
-        from uniplan.loading import load_world
+        from uniplan.study.tasks import load_study_world  # the run reuses this world
 
         try:
-            world = load_world(spec)
+            world = load_study_world(spec)
         except InputError as exc:
             raise self.error(at("spec"), str(exc)) from None
         for key, value in given.items():

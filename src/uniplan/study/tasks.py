@@ -24,6 +24,7 @@ __all__ = [
     "Task",
     "TaskInterrupted",
     "TaskResult",
+    "load_study_world",
     "make_tasks",
     "plan_for",
     "problem_for",
@@ -208,7 +209,8 @@ def source_for(name: str):
 
 
 @functools.lru_cache(maxsize=16)
-def _load(spec: str):
+def load_study_world(spec: str):
+    """``load_world(spec)``, built once per process (the spec check and the runs share it)."""
     from uniplan.loading import load_world
 
     return load_world(spec)
@@ -223,7 +225,7 @@ def problem_for(world: WorldSpec, collision: str = "endpoint"):
     """
     from uniplan.problem import make_problem
 
-    loaded = _load(world.spec)
+    loaded = load_study_world(world.spec)
     start = _place(loaded, world.start)
     goal = _place(loaded, world.goal)
     try:
