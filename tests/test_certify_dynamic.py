@@ -46,12 +46,12 @@ def _problems():
     yield load_continuous_world("balls:d=3:n=8:seed=2").make_problem(), None
 
 
-@pytest.mark.parametrize("case", range(7))
-@pytest.mark.parametrize("cap", [0, 1, 2, 3])
+# the 3-D world (case 6) up to M = 2: the naive search is slow there
+@pytest.mark.parametrize(
+    ("case", "cap"), [(c, m) for c in range(7) for m in range(4) if (c, m) != (6, 3)]
+)
 def test_certificate_equals_the_naive_search(case, cap):
     problem, s0 = list(_problems())[case]
-    if problem.d == 3 and cap > 2:
-        pytest.skip("the naive search is slow in 3-D")
     plan = DynamicStepPlan("pi", depth=cap, s0=s0)
     cert = certify_dynamic(problem, plan)
     naive = naive_certify(problem, plan.unit_step(problem.world), cap)
