@@ -19,7 +19,7 @@ import json
 import time
 
 from uniplan.continuous import ContinuousWorld, DynamicStepPlan, load_continuous_world
-from uniplan.continuous.certify import certify_dynamic, state_space_size
+from uniplan.continuous.certify import MAX_CERTIFY_STATES, certify_dynamic, state_space_size
 from uniplan.study.passage import passage_problem
 
 RECTANGLES = ContinuousWorld(
@@ -76,7 +76,8 @@ def campaign(problem, budget: float, max_depth: int) -> list[dict]:
     growth = 2.0**problem.d
     for depth in range(max_depth + 1):
         plan = DynamicStepPlan("pi", depth=depth)
-        if rows and (spent + last * growth > budget or state_space_size(problem, plan) > 1 << 31):
+        too_big = state_space_size(problem, plan) > MAX_CERTIFY_STATES
+        if rows and (spent + last * growth > budget or too_big):
             break
         t0 = time.perf_counter()
         cert = certify_dynamic(problem, plan)

@@ -148,25 +148,3 @@ def backward(ip, pmin, sizes, strides, mark, moved, queue, head, tail, pops):
         head += 1
         pops -= 1
     return head, tail
-
-
-@njit(cache=True, nogil=True)
-def seed_good(mark, queue):
-    """Put every reached state with a letter into X_G into ``queue`` (marked good);
-    returns their count."""
-    tail = 0
-    for t in range(mark.shape[0]):
-        if (mark[t] & REACHED) and (mark[t] & ENTERS_GOAL):
-            mark[t] |= GOOD
-            queue[tail] = t
-            tail += 1
-    return tail
-
-
-@njit(cache=True, nogil=True)
-def first_trapped(mark, queue, n):
-    """The first queue index (BFS order) of a reached state that is not good, else -1."""
-    for i in range(n):
-        if not (mark[queue[i]] & GOOD):
-            return i
-    return -1

@@ -208,15 +208,14 @@ def certify_dynamic(
     mark = np.zeros(lat.n_states, dtype=np.uint8)
     moved = _moved_bits(lat)
     queue, reached = _search_forward(lat, mark, moved, progress)
-    good = _search_backward(lat, mark, moved, reached, progress)
+    good = _search_backward(lat, mark, moved, queue, reached, progress)
     del moved
     goal_reachable = good > 0
     trapped = reached - good
     counterexample, points = None, np.zeros((0, problem.d))
-    if trapped:
-        index = int(_certify.first_trapped(mark, queue, reached))
-        counterexample = _counterexample(lat, int(queue[index]), s0)
+    if trapped:  # in breadth-first order, so the first is the counterexample
         states = queue[:reached][(mark[queue[:reached]] & _certify.GOOD) == 0]
+        counterexample = _counterexample(lat, int(states[0]), s0)
         points = _positions(lat, s0, states[:: max(1, len(states) // _TRAPPED_SHOWN)])
     n_states = reached + int(goal_reachable)
     return DynamicCertificate(
@@ -262,10 +261,15 @@ def _search_forward(lat: _Lattice, mark, moved, progress):
     return queue, tail
 
 
-def _search_backward(lat: _Lattice, mark, moved, reached: int, progress) -> int:
-    """Mark every reached state from which some word enters X_G; returns their count."""
+def _search_backward(lat: _Lattice, mark, moved, queue, reached: int, progress) -> int:
+    """Mark every reached state (``queue[:reached]``) from which some word enters X_G,
+    starting from those with a letter into X_G; returns their count."""
+    reached_states = queue[:reached]
+    seeds = reached_states[(mark[reached_states] & _certify.ENTERS_GOAL) != 0]
+    mark[seeds] |= _certify.GOOD
     queue = np.empty(max(reached, 1), dtype=np.int64)
-    head, tail = 0, int(_certify.seed_good(mark, queue))
+    queue[: seeds.size] = seeds
+    head, tail = 0, int(seeds.size)
     args = (lat.ip, lat.pmin, lat.sizes, lat.strides, mark, moved)
     while head < tail:
         head, tail = _certify.backward(*args, queue, head, tail, _POPS)
@@ -274,28 +278,32 @@ def _search_backward(lat: _Lattice, mark, moved, reached: int, progress) -> int:
     return tail
 
 
+def _lattice_points(lat: _Lattice, states: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(p, e): the coarse lattice points (n, d) and exponents of states (the kernels'
+    ``flat(p) * (M + 1) + e``)."""
+    m1 = int(lat.ip[2]) + 1
+    flat = states // m1
+    p = np.empty((states.shape[0], lat.pmin.shape[0]), dtype=np.int64)
+    for k in range(lat.pmin.shape[0] - 1, -1, -1):
+        p[:, k] = flat % lat.sizes[k] + lat.pmin[k]
+        flat = flat // lat.sizes[k]
+    return p, states % m1
+
+
 def _positions(lat: _Lattice, s0: float, states: np.ndarray) -> np.ndarray:
     """Points x_I + (p << shift) * h of states (the engine's formula, coordinate-wise)."""
-    flat = states // (int(lat.ip[2]) + 1)
-    points = np.empty((states.shape[0], lat.pmin.shape[0]))
-    for k in range(lat.pmin.shape[0] - 1, -1, -1):
-        p = flat % lat.sizes[k] + lat.pmin[k]
-        flat = flat // lat.sizes[k]
-        points[:, k] = lat.fp[0, k] + (p * (1 << int(lat.ip[1]))).astype(np.float64) * lat.fs[0]
-    return points
+    p, _ = _lattice_points(lat, states)
+    fine = (p * (1 << int(lat.ip[1]))).astype(np.float64)
+    return lat.fp[0][None, :] + fine * lat.fs[0]
 
 
 def _counterexample(lat: _Lattice, state: int, s0: float) -> dict:
     """A trapped state: its lattice point p, position x, exponent e and step s0 * 2^-e."""
-    exponent = state % (int(lat.ip[2]) + 1)
-    flat = state // (int(lat.ip[2]) + 1)
-    p: list[int] = []
-    for size, first in zip(lat.sizes.tolist()[::-1], lat.pmin.tolist()[::-1], strict=True):
-        p[:0] = [flat % size + first]
-        flat //= size
+    states = np.array([state], dtype=np.int64)
+    p, exponent = _lattice_points(lat, states)
     return {
-        "lattice": p,
-        "position": _positions(lat, s0, np.array([state], dtype=np.int64))[0].tolist(),
-        "exponent": int(exponent),
-        "step": math.ldexp(s0, -int(exponent)),
+        "lattice": [int(v) for v in p[0]],
+        "position": _positions(lat, s0, states)[0].tolist(),
+        "exponent": int(exponent[0]),
+        "step": math.ldexp(s0, -int(exponent[0])),
     }
