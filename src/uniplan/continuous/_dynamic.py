@@ -122,14 +122,15 @@ def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record, seg
     (``segment``) segment model; the results of :func:`_dynamic_steps` without the
     visited set, written to ``state``.
 
-    Compiled per literal ``segment``, so that each model's walk has no trace of the
-    other. In the segment model ``at[k]`` is the current block's bit in
-    layout k of the line bits. Array indices are uint64 (known >= 0): numba then skips
-    its negative-index fix-up.
+    Compiled per literal ``segment`` (0: the endpoint model; the segment model: d = 2, 3,
+    or 1 for any d), so that each model's walk has no trace of the other and the loops
+    over the axes of d = 2, 3 are unrolled. In the segment model ``at[k]`` is the current
+    block's bit in layout k of the line bits. Array indices are uint64 (known >= 0):
+    numba then skips its negative-index fix-up.
     """
     at = work[5]
     tab, tbl, lb, geom, lines = bt
-    d = pos.shape[0]
+    d = segment if segment > 1 else pos.shape[0]
     depth_max, max_steps = ip[0], ip[1]
     n, dep = state[2], state[3]
     sh, j = geom[0, 0], geom[0, 1]
@@ -197,15 +198,29 @@ def walk_dynamic_blocks(geo, fp, fs, ip, digits, state, pos, traj, bt, record):
     """:func:`walk_dynamic` through the block table ``bt`` (endpoint model, no visited
     set in the kernel), writing the trajectory rows (p, depth) into ``traj`` if
     ``record``. One entry point per collision model: a run compiles only its own."""
-    _block_walk(
-        geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt, record, False
-    )
+    _block_walk(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt, record, 0)
 
 
 @njit(cache=True, nogil=True)
+def _segments(geo, fp, fs, ip, digits, state, pos, traj, bt, record):
+    _block_walk(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt, record, 1)
+
+
+@njit(cache=True, nogil=True)
+def _segments_2(geo, fp, fs, ip, digits, state, pos, traj, bt, record):
+    _block_walk(geo, fp, fs, ip, digits, state, pos, traj, _scratch(2), bt, record, 2)
+
+
+@njit(cache=True, nogil=True)
+def _segments_3(geo, fp, fs, ip, digits, state, pos, traj, bt, record):
+    _block_walk(geo, fp, fs, ip, digits, state, pos, traj, _scratch(3), bt, record, 3)
+
+
 def walk_dynamic_segments(geo, fp, fs, ip, digits, state, pos, traj, bt, record):
-    """:func:`walk_dynamic_blocks` in the segment model (``bt`` with its line bits)."""
-    _block_walk(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt, record, True)
+    """:func:`walk_dynamic_blocks` in the segment model (``bt`` with its line bits): one
+    kernel for d = 2, one for d = 3 (its loops over the axes unrolled), one for d > 3."""
+    walk = (_segments_2, _segments_3)[pos.shape[0] - 2] if pos.shape[0] < 4 else _segments
+    walk(geo, fp, fs, ip, digits, state, pos, traj, bt, record)
 
 
 @njit(cache=True, nogil=True)
