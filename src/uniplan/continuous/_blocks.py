@@ -58,26 +58,17 @@ _HIGH = np.int64(1) << 60
 @njit(cache=True, nogil=True)
 def lattice_bounds(fp, fs, box):
     """int64[2d]: per axis the first and last p with box_lo < x_I + p h < box_hi."""
-    d = box.shape[1]
-    out = np.empty(2 * d, dtype=np.int64)
-    h = fs[0]
-    for k in range(d):
-        a, b = -_HIGH, _HIGH
+    out = np.empty(2 * box.shape[1], dtype=np.int64)
+    for i in range(out.shape[0]):  # bisection: the first p past box_lo, the last before box_hi
+        k, a, b = i // 2, -_HIGH, _HIGH
         while b - a > 1:
             m = a + (b - a) // 2
-            if fp[0, k] + m * h > box[0, k]:
+            x = fp[0, k] + m * fs[0]
+            if (x > box[0, k]) if i % 2 == 0 else not (x < box[1, k]):
                 b = m
             else:
                 a = m
-        out[2 * k] = b
-        a, b = -_HIGH, _HIGH
-        while b - a > 1:
-            m = a + (b - a) // 2
-            if fp[0, k] + m * h < box[1, k]:
-                a = m
-            else:
-                b = m
-        out[2 * k + 1] = a
+        out[i] = a + 1 - i % 2
     return out
 
 
