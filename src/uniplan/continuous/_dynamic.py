@@ -134,8 +134,7 @@ def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record, seg
     depth_max, max_steps = ip[0], ip[1]
     n, dep = state[2], state[3]
     sh, j = geom[0, 0], geom[0, 1]
-    halve = 2 * d - 1
-    width = 4 * d
+    halve, width = 2 * d - 1, 4 * d
     c = np.int64(0)
     for k in range(d):
         c += ((pos[k] >> sh) - geom[1, k]) * geom[2, k]
@@ -143,8 +142,7 @@ def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record, seg
         for m in range(d if segment else 0):
             at[k] += ((pos[m] >> sh) - geom[1, m]) * np.int64(lines[(d + 2) * k + m])
     iters = min(digits.shape[0] // 2, max_steps - n)
-    outcome = RUNNING
-    it = 0
+    outcome, it = RUNNING, 0
     while it < iters:
         a = digits[np.uint64(2 * it)]
         axi = np.int64(a >> 1)

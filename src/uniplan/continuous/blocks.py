@@ -56,11 +56,8 @@ def block_geometry(lb: np.ndarray, depth: int, max_blocks: int) -> np.ndarray | 
         cells = last - first + 1
         if math.prod(int(c) for c in cells) > max_blocks:
             break
-        stride = np.ones(d, dtype=np.int64)
-        for k in range(d - 2, -1, -1):
-            stride[k] = stride[k + 1] * cells[k + 1]
-        shift = np.zeros(d, dtype=np.int64)
-        shift[0], shift[1] = sh, j
+        stride = np.append(np.cumprod(cells[:0:-1])[::-1], 1)  # C order
+        shift = np.array([sh, j] + [0] * (d - 2))
         best = np.stack([shift, first, stride, cells]).astype(np.int64)
     return best
 
