@@ -41,6 +41,7 @@ __all__ = [
     "path_is_file",
     "path_os_error",
     "positive_real_param",
+    "short_repr",
     "text_int",
 ]
 
@@ -56,6 +57,13 @@ def is_int(value: Any) -> bool:
 def is_real(value: Any) -> bool:
     """True for Python and numpy reals (integers included), False for bool and the rest."""
     return isinstance(value, numbers.Real) and not isinstance(value, bool)
+
+
+def short_repr(value: Any, limit: int = 60) -> str:
+    """``repr(value)``, cut to about ``limit`` characters (a 400-digit integer, a long
+    list), so that an error message stays one readable line."""
+    text = repr(value)
+    return text if len(text) <= limit else f"{text[: limit - 24]}... ({len(text):,} characters)"
 
 
 def _bounds_text(low: int | float | None, high: int | float | None) -> str:
@@ -156,11 +164,13 @@ def check_real(
 ) -> float:
     """A finite real in [low, high] (or (low, high] with ``low_open``)."""
     if not is_real(value):
-        raise InputError(f"{name}: expected a real number, got {value!r}")
+        raise InputError(f"{name}: expected a real number, got {short_repr(value)}")
     try:
         out = float(value)
     except OverflowError:  # a huge Python int
-        raise InputError(f"{name}: expected a finite real number, got {value}") from None
+        raise InputError(
+            f"{name}: expected a finite real number, got {short_repr(value)}"
+        ) from None
     if not math.isfinite(out):
         raise InputError(f"{name}: expected a finite real number, got {value!r}")
     below = low is not None and (out <= low if low_open else out < low)

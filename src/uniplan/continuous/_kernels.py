@@ -104,7 +104,7 @@ def _segments_meet(ax, ay, bx, by, cx, cy, dx, dy):
 
 @njit(**INNER)
 def _polygon_meets_plane(polys, pv, q, lx, ly, hx, hy):
-    """True if polygon q meets the closed axis-aligned segment (lx, ly)-(hx, hy)."""
+    """True if polygon q meets the closed segment (lx, ly)-(hx, hy) (of any direction)."""
     a, b = polys[q, 0], polys[q, 1]
     meets = _in_polygon(pv, a, b, lx, ly) or _in_polygon(pv, a, b, hx, hy)
     if not meets:

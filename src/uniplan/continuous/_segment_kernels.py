@@ -7,7 +7,8 @@ direction against every obstacle kind, exactly up to floating-point rounding:
 * ball: the distance from the centre to the closed segment is <= r;
 * box (and a blocked voxel, a closed box too): the slab test of the segment's parameter
   interval [0, 1] against the closed box;
-* polygon (d = 2): an end point lies in the closed polygon or the segment meets an edge.
+* polygon (d = 2): an end point lies in the closed polygon or the segment meets an edge
+  (:func:`uniplan.continuous._kernels._polygon_meets_plane`, the engine's test).
 
 The broadphase cells over the segment's bounding box are visited; a cell the segment does
 not meet (a slab test on the cell grown by 2^-30 of its side, so that rounding never skips
@@ -23,10 +24,9 @@ from numba import njit
 from uniplan.continuous._kernels import (
     _cell_span,
     _flat_index,
-    _in_polygon,
     _next_index,
     _point_free,
-    _segments_meet,
+    _polygon_meets_plane,
     _voxel_range,
 )
 
@@ -73,20 +73,6 @@ def _ball_near(balls, q, a, b):
 
 
 @njit(cache=True, nogil=True)
-def _polygon_near(polys, pv, q, a, b):
-    """True if the closed segment a -> b meets the closed polygon q (d = 2)."""
-    first, end = polys[q, 0], polys[q, 1]
-    meets = _in_polygon(pv, first, end, a[0], a[1]) or _in_polygon(pv, first, end, b[0], b[1])
-    if not meets:
-        for v in range(first, end):
-            w = v + 1 if v + 1 < end else first
-            if _segments_meet(a[0], a[1], b[0], b[1], pv[v, 0], pv[v, 1], pv[w, 0], pv[w, 1]):
-                meets = True
-                break
-    return meets
-
-
-@njit(cache=True, nogil=True)
 def _obstacle_near(geo, q, a, b):
     balls, boxes, polys, pv = geo[6], geo[7], geo[11], geo[12]
     nb = balls.shape[0]
@@ -96,7 +82,7 @@ def _obstacle_near(geo, q, a, b):
     if q < nx:
         d = a.shape[0]
         return _slab(a, b, boxes[q - nb, :d], boxes[q - nb, d:])
-    return _polygon_near(polys, pv, q - nx, a, b)
+    return _polygon_meets_plane(polys, pv, q - nx, a[0], a[1], b[0], b[1])
 
 
 @njit(cache=True, nogil=True)

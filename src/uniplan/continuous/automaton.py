@@ -20,9 +20,10 @@ import numpy as np
 
 from uniplan.checks import check_int
 from uniplan.continuous import _certify, _kernels
+from uniplan.continuous.geometry import flat_strides
 from uniplan.continuous.plans import DynamicStepPlan
 from uniplan.continuous.problem import ContinuousProblem
-from uniplan.continuous.run import check_depth_cap, lattice_depth
+from uniplan.continuous.run import check_problem, lattice_depth
 from uniplan.errors import InputError
 
 __all__ = ["ENTERS_GOAL", "REACHED", "CappedDynamicAutomaton", "explore_capped_dynamic",
@@ -97,9 +98,7 @@ def explore_capped_dynamic(
             f"points x {cap + 1} exponents) exceed the limit {max_states:,}; use a smaller "
             "depth or a larger s0, or raise the limit (--max-states)"
         )
-    strides = np.ones(len(sizes), dtype=np.int64)
-    for k in range(len(sizes) - 2, -1, -1):
-        strides[k] = strides[k + 1] * sizes[k + 1]
+    strides = flat_strides(sizes)
     finest = lattice_depth(problem.world, s0)
     r = problem.goal_radius
     args = (
@@ -139,8 +138,6 @@ def _dense_states(sizes: np.ndarray, cap: int) -> int:
 
 
 def _capped(problem, plan) -> int:
-    if not isinstance(problem, ContinuousProblem):
-        raise InputError(f"problem: expected a ContinuousProblem, got {type(problem).__name__}")
     if not isinstance(plan, DynamicStepPlan):
         raise InputError(f"plan: expected dynamic:depth=M, got {getattr(plan, 'kind', plan)!r}")
     if plan.depth is None:
@@ -148,7 +145,7 @@ def _capped(problem, plan) -> int:
             "plan: certification needs a capped dynamic plan, dynamic:depth=M (the "
             "uncapped plan's state space is infinite)"
         )
-    return check_depth_cap(problem.world, plan)
+    return check_problem(problem, plan)
 
 
 def _search(args, mark, moved, start: int, progress) -> np.ndarray:

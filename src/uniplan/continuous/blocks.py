@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from uniplan.continuous.geometry import flat_strides
+
 __all__ = [
     "BLOCKS_PER_STEP",
     "MAX_BLOCKS",
@@ -56,9 +58,7 @@ def block_geometry(lb: np.ndarray, depth: int, max_blocks: int) -> np.ndarray | 
         cells = last - first + 1
         if math.prod(int(c) for c in cells) > max_blocks:
             break
-        stride = np.ones(d, dtype=np.int64)
-        for k in range(d - 2, -1, -1):
-            stride[k] = stride[k + 1] * cells[k + 1]
+        stride = flat_strides(cells)
         shift = np.zeros(d, dtype=np.int64)
         shift[0], shift[1] = sh, j
         best = np.stack([shift, first, stride, cells]).astype(np.int64)

@@ -18,7 +18,7 @@ import numpy as np
 
 from uniplan.continuous.world import ContinuousWorld
 
-__all__ = ["CompiledSpace", "compile_world", "free_mask"]
+__all__ = ["CompiledSpace", "compile_world", "flat_strides", "free_mask"]
 
 _MAX_CELLS = 1 << 20
 _MAX_PER_SIDE = 1024
@@ -54,7 +54,8 @@ def _grid_shape(world: ContinuousWorld) -> list[int]:
     return shape
 
 
-def _strides(shape) -> np.ndarray:
+def flat_strides(shape) -> np.ndarray:
+    """int64 strides of the flat (C order) index of an array of this shape."""
     strides = np.ones(len(shape), dtype=np.int64)
     for k in range(len(shape) - 2, -1, -1):
         strides[k] = strides[k + 1] * shape[k + 1]
@@ -100,7 +101,7 @@ def compile_world(world: ContinuousWorld) -> CompiledSpace:
     shape = _grid_shape(world)
     lo, ext = np.asarray(world.lo), np.asarray(world.extents)
     cell = ext / np.asarray(shape)
-    strides = _strides(shape)
+    strides = flat_strides(shape)
     margin = 1e-9 * float(ext.max())
     lists: list[list[int]] = [[] for _ in range(math.prod(shape))]
     full = np.zeros(math.prod(shape), dtype=np.uint8)
@@ -162,10 +163,11 @@ def _voxel_arrays(world: ContinuousWorld) -> dict:
             "vgeo": np.ones((2, d), dtype=np.float64),
             "vdims": np.zeros((2, d), dtype=np.int64),
         }
+    occ = grid.occupancy
     return {
-        "vox": grid.occupancy.astype(np.uint8).ravel(),
+        "vox": occ.astype(np.uint8).ravel(),
         "vgeo": np.asarray([grid.origin, grid.size], dtype=np.float64),
-        "vdims": np.asarray([grid.occupancy.shape, _strides(grid.occupancy.shape)], dtype=np.int64),
+        "vdims": np.asarray([occ.shape, flat_strides(occ.shape)], dtype=np.int64),
     }
 
 

@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from uniplan import checks as _checks
+from uniplan.checks import short_repr
 from uniplan.continuous.numbers import MAX_COORDINATE, check_coordinate, check_length
 from uniplan.continuous.voxels import VoxelGrid
 from uniplan.continuous.world import MAX_DIMENSION, ContinuousWorld
@@ -57,16 +58,14 @@ _VOXEL_KEYS = ("origin", "size", "shape", "blocked", "occupancy")
 MAX_RANDOM_BALLS = 100_000
 
 
-def _cut(value) -> str:
-    text = repr(value)
-    return text if len(text) <= 60 else text[:57] + "..."
-
-
 def _numbers(value, where: str, key: str, width: int | None = None) -> list:
+    def refuse(expected: str):
+        return MapFormatError(f"{where}, key {key!r}: {expected}, got {short_repr(value)}")
+
     if not isinstance(value, list) or not all(_checks.is_real(v) for v in value):
-        raise MapFormatError(f"{where}, key {key!r}: expected a list of numbers, got {_cut(value)}")
+        raise refuse("expected a list of numbers")
     if width is not None and len(value) != width:
-        raise MapFormatError(f"{where}, key {key!r}: expected {width} numbers, got {_cut(value)}")
+        raise refuse(f"expected {width} numbers")
     for v in value:
         if _checks.is_int(v) and abs(v) > MAX_COORDINATE:  # float(v) would overflow
             raise MapFormatError(
@@ -74,16 +73,14 @@ def _numbers(value, where: str, key: str, width: int | None = None) -> list:
                 "for the lattice (|x| <= 2^500)"
             )
         if not math.isfinite(v):
-            raise MapFormatError(
-                f"{where}, key {key!r}: expected finite numbers, got {_cut(value)}"
-            )
+            raise refuse("expected finite numbers")
     return value
 
 
 def _list_of_rows(data, key: str, where: str, width: int) -> list:
     items = data.get(key, [])
     if not isinstance(items, list):
-        raise MapFormatError(f"{where}, key {key!r}: expected a list, got {_cut(items)}")
+        raise MapFormatError(f"{where}, key {key!r}: expected a list, got {short_repr(items)}")
     return [_numbers(item, where, f"{key}[{k}]", width) for k, item in enumerate(items)]
 
 

@@ -12,9 +12,7 @@ Inside these limits every intermediate value of the geometry stays a normal floa
 
 from __future__ import annotations
 
-import math
-
-from uniplan.checks import is_real
+from uniplan.checks import check_real, is_int, short_repr
 from uniplan.errors import InputError
 
 __all__ = [
@@ -31,24 +29,9 @@ MIN_LENGTH = 2.0**-500  # about 3.1e-151
 
 
 def _real(value, what: str) -> float:
-    if not is_real(value):
-        raise InputError(f"{what}: expected a real number, got {_short(value)}")
-    try:
-        out = float(value)
-    except OverflowError:
-        raise InputError(
-            f"{what}: {_short(value)} is too large for the lattice (|x| <= 2^500)"
-        ) from None
-    except (TypeError, ValueError):
-        raise InputError(f"{what}: expected a real number, got {_short(value)}") from None
-    if not math.isfinite(out):
-        raise InputError(f"{what}: expected a finite real number, got {_short(value)}")
-    return out
-
-
-def _short(value) -> str:
-    text = repr(value)
-    return text if len(text) <= 40 else f"{text[:20]}...({len(text)} characters)"
+    if is_int(value) and abs(value) > MAX_COORDINATE:  # float(value) would overflow
+        raise InputError(f"{what}: {short_repr(value)} is too large for the lattice (|x| <= 2^500)")
+    return check_real(value, what)
 
 
 def check_coordinate(value, what: str) -> float:

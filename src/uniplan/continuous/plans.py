@@ -25,7 +25,7 @@ from typing import ClassVar
 import numpy as np
 
 from uniplan.checks import check_int, check_offset, nonnegative_int_param, positive_real_param
-from uniplan.continuous.schedules import eta_w, phi, segment_table, validate_w
+from uniplan.continuous.schedules import segment_table, validate_w
 from uniplan.plans.registry import describe_plan
 from uniplan.plans.rich import resolve_source, source_name
 
@@ -109,10 +109,6 @@ class ScaleFreePlan(ContinuousPlan):
         validate_w(self.w)
         object.__setattr__(self, "w", float(self.w))
 
-    def exponent(self, n: int) -> int:
-        """Step exponent phi(eta_w(n)) of stage n >= 1."""
-        return phi(eta_w(n, self.w))
-
     def schedule(self, max_steps: int) -> tuple[np.ndarray, np.ndarray]:
         """(first stage, exponent) of every segment up to stage max_steps."""
         return segment_table(self.w, max(1, max_steps))
@@ -142,10 +138,6 @@ class FixedStepPlan(ContinuousPlan):
         if self.s is not None:
             return self.s
         return super().unit_step(world) / 32
-
-    def exponent(self, n: int) -> int:
-        """Step exponent of stage n: always 0 (one resolution)."""
-        return 0
 
     def schedule(self, max_steps: int) -> tuple[np.ndarray, np.ndarray]:
         """(first stage, exponent) of the single segment: stage 1, exponent 0."""

@@ -50,12 +50,13 @@ def lattice_depth(world, s0: float) -> int:
     return depth
 
 
-def _check(problem, plan) -> None:
+def check_problem(problem, plan) -> int | None:
+    """Refuse a problem or plan that is not continuous; returns :func:`check_depth_cap`."""
     if not isinstance(problem, ContinuousProblem):
         raise InputError(f"problem: expected a ContinuousProblem, got {type(problem).__name__}")
     if not isinstance(plan, ContinuousPlan):
         raise InputError(f"plan: expected a continuous plan, got {type(plan).__name__}")
-    check_depth_cap(problem.world, plan)
+    return check_depth_cap(problem.world, plan)
 
 
 def check_depth_cap(world, plan) -> int | None:
@@ -239,7 +240,7 @@ def run_continuous(
         for long segments in the segment model; the dynamic plan (endpoint model)
         through the problem's block table. ``False`` tests every step directly.
     """
-    _check(problem, plan)
+    check_problem(problem, plan)
     max_steps = DEFAULT_MAX_STEPS if max_steps is None else check_max_steps(max_steps)
     setup = _Setup(problem, plan, max_steps, record_trajectory, count_visited, tables)
     source = resolve_source(plan.source)
@@ -266,7 +267,7 @@ def walk_through_goal(
     test is switched off, so the walk always runs the full budget (or stops at the depth
     limit). Returns (h, s0): the lattice unit and the unit step.
     """
-    _check(problem, plan)
+    check_problem(problem, plan)
     max_steps = check_max_steps(max_steps)
     setup = _Setup(problem, plan, max_steps, True, False, plan.walk == "schedule")
     setup.fs[1] = -1.0  # r^2 < 0: no point is in the goal ball
@@ -310,7 +311,7 @@ def trials_at(
     """
     from uniplan.engine.driver import run_trial_pool
 
-    _check(problem, plan)
+    check_problem(problem, plan)
     setup = _Setup(problem, plan, max_steps, False, count_visited, tables)
     source = LockedSource(resolve_source(plan.source))
 

@@ -23,21 +23,14 @@ from fractions import Fraction
 
 import numpy as np
 
-from uniplan.checks import check_int
-from uniplan.errors import InputError
+from uniplan.checks import check_int, check_positive_real
 
 __all__ = ["L_w", "beta", "eta_w", "phi", "segment_table", "validate_w"]
 
 
 def validate_w(w: float) -> Fraction:
     """Return w as an exact fraction; raise InputError unless 0 < w < inf."""
-    try:
-        value = float(w)
-    except (TypeError, ValueError):
-        raise InputError(f"w: expected a positive real, got {w!r}") from None
-    if not (math.isfinite(value) and value > 0):
-        raise InputError(f"w: expected a positive real (w > 0), got {w!r}")
-    return Fraction(value)
+    return Fraction(check_positive_real(w, "w"))
 
 
 def _check_stage(n: int, what: str = "n") -> int:
