@@ -91,3 +91,20 @@ def test_default_budgets_are_the_limits_numbers():
     assert fields["trials"] is limits.DEFAULT_TRIALS and fields["spacing"] is limits.DEFAULT_SPACING
     cover = inspect.signature(cover_times).parameters["max_steps"].default
     assert cover is limits.DEFAULT_COVER_MAX_STEPS
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: checks.check_real(10**400, "x"),
+        lambda: checks.check_real("9" * 400, "x"),
+        lambda: random_balls(2, 1, bounds=(0, 0, 10**400, 1)),
+        lambda: random_balls(2, 1, r_range=(0.1, "9" * 400)),
+    ],
+)
+def test_huge_values_are_named_in_one_short_line(call):
+    with pytest.raises(UniplanError) as info:
+        call()
+    text = str(info.value)
+    assert "\n" not in text and len(text) < 200, text
+    assert "characters)" in text or "too large" in text, text
