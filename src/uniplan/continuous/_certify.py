@@ -1,7 +1,7 @@
 """Private numba kernel of the capped dynamic plan's automaton (convention 14).
 
 The capped plan ``dynamic:depth=M`` on a world is a finite automaton: state (p, e), p the
-coarse lattice point x_I + p * s0 * 2^-M (int64[d], dense index over ``pmin``/``sizes``)
+coarse lattice point x_I + p * s0 * 2^-M (int64[d], dense index over ``pmin``/``strides``)
 and e in 0..M the step exponent; letter (a, b): a the direction digit, b the size digit
 (2d - 1 halves, min(e + 1, M); any other doubles, max(e - 1, 0)). A state's index is
 ``flat(p) * (M + 1) + e``.
@@ -22,22 +22,10 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from uniplan.continuous._kernels import _in_goal, _point_of, _sign, _try_move
+from uniplan.continuous._kernels import _in_goal, _point_of, _sign, _try_move, _unflatten
 from uniplan.continuous._walks import _scratch
 
 REACHED, ENTERS_GOAL = 1, 2
-
-
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _decode(s, m1, pmin, sizes, p):
-    """Write the coarse point of state ``s`` into ``p``; returns (flat index, exponent)."""
-    e = s % m1
-    flat = s // m1
-    r = flat
-    for k in range(p.shape[0] - 1, -1, -1):
-        p[k] = r % sizes[k] + pmin[k]
-        r //= sizes[k]
-    return flat, e
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -66,7 +54,7 @@ def _push(mark, queue, tail, t):
 
 
 @njit(cache=True, nogil=True)
-def forward(geo, fp, fs, ip, pmin, sizes, strides, mark, moved, queue, head, tail, pops):
+def forward(geo, fp, fs, ip, pmin, strides, mark, moved, queue, head, tail, pops):
     """Breadth-first search from the states in ``queue[head:tail]`` for at most ``pops``
     states, while ``queue`` has room for their successors; returns (head, tail)."""
     d = pmin.shape[0]
@@ -74,9 +62,13 @@ def forward(geo, fp, fs, ip, pmin, sizes, strides, mark, moved, queue, head, tai
     work = _scratch(d)
     p = np.empty(d, dtype=np.int64)
     fine = np.empty(d, dtype=np.int64)
+    base = np.ones((3, d), dtype=np.int64)  # p_k = i_k + pmin_k for the flat index i
+    for k in range(d):
+        base[0, k], base[1, k] = 0, pmin[k]
     while head < tail and pops > 0 and tail + 4 * d <= queue.shape[0]:
         s = queue[head]
-        flat, e = _decode(s, m1, pmin, sizes, p)
+        flat, e = s // m1, s % m1
+        _unflatten(flat, strides, base, p)  # the coarse point of state s
         down, up = max(e - 1, 0), min(e + 1, ip[2])
         for a in range(2 * d):
             code = _move(geo, fp, fs, ip, p, a, e, fine, work)

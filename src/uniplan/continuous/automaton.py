@@ -107,7 +107,7 @@ def explore_capped_dynamic(
         np.array([math.ldexp(s0, -finest), r * r], dtype=np.float64),
         np.array([0 if problem.collision == "endpoint" else 1, finest - cap, cap, finest],
                  dtype=np.int64),
-        pmin, sizes, strides,
+        pmin, strides,
     )  # fmt: skip
     n_states = 0 if problem.in_goal(problem.start) else n_states  # nothing to explore
     mark = np.zeros(n_states, dtype=np.uint8)
