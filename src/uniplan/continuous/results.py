@@ -30,7 +30,7 @@ class ContinuousRunResult(RunCore):
 
     plan: str
     steps_taken: int
-    final_position: tuple[float, float]
+    final_position: tuple[float, ...]
     depth: int
     unit: float
     positions: np.ndarray | None = field(default=None, repr=False, compare=False)
