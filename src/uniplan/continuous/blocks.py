@@ -14,6 +14,8 @@ import math
 
 import numpy as np
 
+from uniplan.continuous.geometry import flat_strides
+
 __all__ = [
     "BLOCKS_PER_STEP",
     "MAX_BLOCKS",
@@ -56,7 +58,7 @@ def block_geometry(lb: np.ndarray, depth: int, max_blocks: int) -> np.ndarray | 
         cells = last - first + 1
         if math.prod(int(c) for c in cells) > max_blocks:
             break
-        stride = np.append(np.cumprod(cells[:0:-1])[::-1], 1)  # C order
+        stride = flat_strides(cells)
         shift = np.array([sh, j] + [0] * (d - 2))
         best = np.stack([shift, first, stride, cells]).astype(np.int64)
     return best
