@@ -17,6 +17,8 @@ _EMPTY = np.iinfo(np.int64).min
 #: (a wrapper that unboxes the 13 arrays of ``geo`` costs about as much as the kernel).
 INNER_NRT = {"cache": True, "nogil": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
 INNER = {**INNER_NRT, "_nrt": False}
+#: Options of a kernel that Python calls: no C entry (``cfunc``) to compile.
+ENTRY = {"cache": True, "nogil": True, "no_cfunc_wrapper": True}
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -326,7 +328,7 @@ def _segment_free(geo, x0, x1, lo, hi, scratch):
     return _point_free(geo, x1, scratch) and _span_free(geo, x0, x1, lo, hi, scratch)
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(**ENTRY, _nrt=False)
 def _free_points_into(geo, xs, n, out, scratch):
     """out[t] = the point test of row t of xs, t < n: the one compiled copy of the test
     that :func:`free_points` (the diagnostics' grid, the bridges' point tests) and the
@@ -343,7 +345,7 @@ def free_points(geo, xs: np.ndarray) -> np.ndarray:
     return out
 
 
-@njit(cache=True, nogil=True)
+@njit(**ENTRY)
 def segment_free(geo, x0, x1):
     """True if the axis-aligned move from x0 to x1 stays free (x1 free included)."""
     d = x0.shape[0]
@@ -415,7 +417,7 @@ def _slot(keys, p):
     return s
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(**ENTRY, _nrt=False)
 def _insert(keys, count, p):
     """Insert p without growing (the caller keeps the load below 1/2); new count. Also
     called from Python (the start), so that a first run compiles one kernel for both."""
@@ -427,7 +429,16 @@ def _insert(keys, count, p):
     return count
 
 
-@njit(cache=True, nogil=True)
+@njit(**ENTRY, _nrt=False)
+def insert_rows(keys, count, rows, i):
+    """Insert rows[i:] while the set stays below half full: (next row, count)."""
+    while i < rows.shape[0] and 2 * (count + 1) <= keys.shape[0]:
+        count = _insert(keys, count, rows[i])
+        i += 1
+    return i, count
+
+
+@njit(**ENTRY)
 def grow(keys):
     """The same set in a table twice as large."""
     bigger = np.full((2 * keys.shape[0], keys.shape[1]), _EMPTY, dtype=np.int64)

@@ -25,12 +25,12 @@ import math
 import numpy as np
 from numba import njit
 
-from uniplan.continuous._kernels import INNER, _in_goal, _insert, _point_free, _record
+from uniplan.continuous._kernels import ENTRY, _in_goal, _insert, _point_free, _record, _sign
 
 KNOWN, FREE, GOAL, SEEN = 1, 2, 4, 8
 
 
-@njit(cache=True, nogil=True, _nrt=False)
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
 def attach(lt, pos, depth_max, e):
     """Make level e's table hold the coset through pos; the robot's flat cell index."""
     tab, geom, lev = lt
@@ -83,19 +83,20 @@ def _fill(geo, fp, fs, lt, e, cell, off, step, p, x, isc):
     return v
 
 
-@njit(**INNER)
-def lazy_steps(geo, fp, fs, ip, digits, t0, t1, idx, delta, step, e, keys, count, traj, work, lt):
-    """Stages t0..t1-1 of a segment of level e by table; stops early when keys must grow.
-
-    ``delta[a]`` is the flat index change of digit a, ``idx`` the robot's cell.
-    Returns (t, idx, reached, count).
+@njit(**ENTRY, _nrt=False)
+def lazy_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, lt, delta):
+    """Stages t0..t1-1 of a segment of level e through its table (``pos`` moved along);
+    stops early when ``keys`` must grow (called again, it goes on). ``delta`` is
+    int64[2d] scratch: the flat index change of each digit. Returns (t, reached, count).
     """
-    tab, _geom, lev = lt
+    tab, geom, lev = lt
     x, isc, p = work[0], work[4], work[5]
     d = p.shape[0]
     record, count_visited = ip[3], ip[4]
+    for a in range(2 * d):
+        delta[a] = _sign(a) * geom[e, 2, a >> 1]
     off = lev[e, d + 1]
-    idx += off
+    idx = attach(lt, pos, ip[0], e) + off
     limit = keys.shape[0] // 2 - 1
     reached = False
     t = t0
@@ -117,7 +118,8 @@ def lazy_steps(geo, fp, fs, ip, digits, t0, t1, idx, delta, step, e, keys, count
         t += 1
         if reached:
             break
-    return t, idx - off, reached, count
+    cell_point(lt, e, idx - off, step, pos)
+    return t, reached, count
 
 
 def table_levels(box, start, s0: float, depth: int, max_points: int) -> np.ndarray:

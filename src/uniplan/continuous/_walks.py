@@ -20,8 +20,7 @@ import numpy as np
 from numba import njit
 
 from uniplan.continuous._kernels import (
-    INNER,
-    _flat_index,
+    ENTRY,
     _free_points_into,
     _in_goal,
     _insert,
@@ -32,8 +31,9 @@ from uniplan.continuous._kernels import (
     _try_move,
     _unflatten,
     grow,
+    insert_rows,
 )
-from uniplan.continuous._lazy import attach, cell_point, lazy_steps
+from uniplan.continuous._lazy import lazy_span
 
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
 TABLE_MAX_POINTS = 1 << 22
@@ -42,7 +42,8 @@ TABLE_MAX_POINTS = 1 << 22
 TABLE_CACHED_POINTS = 1 << 17
 TABLE_MAX_DIMENSION = 14  # uint16 cells: free, goal and one edge bit per axis
 _FREE, _GOAL = 1, 2
-_FILL_CHUNK = 256  # points tested per call when a table is filled
+_FILL_CHUNK = 1 << 14  # points tested per call when a table is filled
+_SIGNS = np.array([-1, 1] + [1, -1] * (TABLE_MAX_DIMENSION - 1), dtype=np.int64)  # _sign(a)
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -82,74 +83,57 @@ def _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, tr
     return t, reached, count
 
 
-@njit(**INNER)
-def _direct_points(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+@njit(**ENTRY, _nrt=False)
+def direct_points(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+    """:func:`_direct_steps` in the endpoint model: (t, reached, count)."""
     return _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, 0)
 
 
-@njit(**INNER)
-def _direct_segments(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+@njit(**ENTRY, _nrt=False)
+def direct_segments(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+    """:func:`_direct_steps` in the segment model."""
     return _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, 1)
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _direct_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, mode):
-    t, reached = t0, False
-    while True:
-        if mode == 0:
-            t, reached, count = _direct_points(
-                geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
-            )
-        else:
-            t, reached, count = _direct_segments(
-                geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
-            )
-        if reached or t >= t1:
-            return t, reached, keys, count
-        keys = grow(keys)
+def _table_shape(box, fp, fs, pos, step):
+    """Per-axis index ranges of the coset lattice through pos covering the box (+1 pad):
+    first index, cells, flat stride (C order) and the cell count."""
+    size_ = step * fs[0]
+    xk = fp[0] + pos * fs[0]
+    first = np.floor((box[0] - xk) / size_).astype(np.int64) - 1
+    size = np.ceil((box[1] - xk) / size_).astype(np.int64) + 1 - first + 1
+    stride = np.ones_like(size)
+    stride[:-1] = np.cumprod(size[:0:-1])[::-1]
+    return first, size, stride, int(stride[0] * size[0])
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _lazy_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, lt):
-    """Walk stages t0..t1-1 of one segment through level e's lazily filled table."""
-    d = pos.shape[0]
-    geom = lt[1]
-    idx = attach(lt, pos, ip[0], e)
-    delta = np.empty(2 * d, dtype=np.int64)
-    for a in range(2 * d):
-        delta[a] = _sign(a) * geom[e, 2, a >> 1]
-    t, reached = t0, False
-    while True:
-        t, idx, reached, count = lazy_steps(
-            geo, fp, fs, ip, digits, t, t1, idx, delta, step, e, keys, count, traj, work, lt
-        )
-        if reached or t >= t1:
-            break
-        keys = grow(keys)
-    cell_point(lt, e, idx, step, pos)
-    return t, reached, keys, count
+def _cell_points(fp, fs, pos, step, shape, cells):
+    """Lattice points (int64[n, d]) and points x (float64[n, d]) of the table cells
+    ``cells`` (flat indices), as the kernels compute them."""
+    first, size, stride, _ = shape
+    lattice = pos + ((cells[:, None] // stride) % size + first) * step
+    return lattice, fp[0] + lattice * fs[0]
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _table_shape(geo, fp, fs, pos, step):
-    """Per-axis index ranges of the coset lattice through pos covering the box (+1 pad)."""
-    box = geo[0]
-    d = pos.shape[0]
-    first = np.empty(d, dtype=np.int64)
-    size = np.empty(d, dtype=np.int64)
-    stride = np.empty(d, dtype=np.int64)
-    sz = step * fs[0]
-    for k in range(d):
-        xk = fp[0, k] + pos[k] * fs[0]
-        a_lo = np.int64(np.floor((box[0, k] - xk) / sz)) - 1
-        a_hi = np.int64(np.ceil((box[1, k] - xk) / sz)) + 1
-        first[k] = a_lo
-        size[k] = a_hi - a_lo + 1
-    total = np.int64(1)
-    for k in range(d - 1, -1, -1):
-        stride[k] = total
-        total *= size[k]
-    return first, size, stride, total
+def _fill_table(geo, fp, fs, pos, step, shape, work, mode):
+    """A coset table: cell flags free and in the goal, by the one compiled point test
+    (:func:`_free_points_into`), in chunks; in the segment model also the edge bits."""
+    first, size, stride, total = shape
+    tab = np.zeros(total, dtype=np.uint16)
+    out = np.zeros(min(total, _FILL_CHUNK), dtype=np.uint8)
+    for c0 in range(0, total, _FILL_CHUNK):
+        cells = np.arange(c0, min(total, c0 + _FILL_CHUNK), dtype=np.int64)
+        xs = _cell_points(fp, fs, pos, step, shape, cells)[1]
+        _free_points_into(geo, xs, xs.shape[0], out, work[4])
+        goal = np.zeros(xs.shape[0])
+        for k in range(xs.shape[1]):  # the sum of _in_goal, in its order
+            dx = xs[:, k] - fp[1, k]
+            goal += dx * dx
+        free = out[: xs.shape[0]] != 0
+        tab[cells] = free * (_FREE | _GOAL * (goal < fs[1]))
+    if mode == 1:
+        _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work)
+    return tab
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -165,34 +149,10 @@ def _next_cell(cur, size):
     return k >= 0
 
 
-@njit(**INNER)
-def _fill_points(geo, fp, fs, pos, step, first, size, tab, work, xs, out):
-    """The cells of a coset table: free, in the goal (endpoint model); the points are
-    tested in chunks of the rows of ``xs`` by one call each."""
-    isc, cur = work[4], work[5]
-    d = pos.shape[0]
-    for k in range(d):
-        cur[k] = 0
-    c = i = 0
-    more = True
-    while more:
-        for k in range(d):
-            xs[i, k] = fp[0, k] + (pos[k] + (cur[k] + first[k]) * step) * fs[0]
-        more = _next_cell(cur, size)
-        c, i = c + 1, i + 1
-        if i == xs.shape[0] or not more:
-            _free_points_into(geo, xs, i, out, isc)
-            for j in range(i):
-                if out[j]:
-                    tab[c - i + j] = _FREE | (_GOAL if _in_goal(fp, fs, xs[j]) else 0)
-            i = 0
-
-
-@njit(**INNER)
-def _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work, xs, out):
-    """Segment model: :func:`_fill_points`, then bit 4 << k of a free cell if the next
-    cell on axis k is free and no obstacle meets the move between them."""
-    _fill_points(geo, fp, fs, pos, step, first, size, tab, work, xs, out)
+@njit(**ENTRY, _nrt=False)
+def _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work):
+    """Segment model: bit 4 << k of a free cell if the next cell on axis k is free and
+    no obstacle meets the move between them."""
     x, xc, lo, hi, isc, cur = work
     d = pos.shape[0]
     for k in range(d):
@@ -214,21 +174,11 @@ def _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work, xs, out)
         c += 1
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _visit_table(tab_seen, stride, base, p, keys, count):
-    for c in range(tab_seen.shape[0]):
-        if tab_seen[c]:
-            _unflatten(c, stride, base, p)
-            if 2 * (count + 1) > keys.shape[0]:
-                keys = grow(keys)
-            count = _insert(keys, count, p)
-    return keys, count
-
-
-@njit(**INNER)
+@njit(**ENTRY, _nrt=False)
 def _table_steps(
     tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e, p
 ):
+    """Stages t0..t1-1 by table lookups from cell ``idx``: (t, idx, reached)."""
     reached = False
     t = t0
     while t < t1 and not reached:
@@ -252,97 +202,90 @@ def _table_steps(
     return t, idx, reached
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _table_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, fill, mode):
-    """Walk stages t0..t1-1 of one segment by table lookups."""
-    record, count_visited = ip[3], ip[4]
-    d = pos.shape[0]
-    first, size, stride, total = _table_shape(geo, fp, fs, pos, step)
-    tab = np.zeros(total, dtype=np.uint16)
-    xs, out = fill
-    if mode == 0:
-        _fill_points(geo, fp, fs, pos, step, first, size, tab, work, xs, out)
-    else:
-        _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work, xs, out)
+def _table_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+    """Walk stages t0..t1-1 of one segment through a table filled up front:
+    (t, reached, keys, count); ``pos`` is moved along."""
+    mode, record, count_visited = int(ip[2]), int(ip[3]), int(ip[4])
+    shape = first, _, stride, total = _table_shape(geo[0], fp, fs, pos, step)
+    tab = _fill_table(geo, fp, fs, pos, step, shape, work, mode)
     seen = np.zeros(total if count_visited else 0, dtype=np.uint8)
-    delta = np.empty(2 * d, dtype=np.int64)
-    for a in range(2 * d):
-        delta[a] = _sign(a) * stride[a >> 1]
-    idx = -_flat_index(first, stride)
-    base = np.empty((3, d), dtype=np.int64)
-    for k in range(d):  # not base[0, :] = pos: slice assignment compiles its error text
-        base[0, k], base[1, k], base[2, k] = pos[k], first[k], step
-    p = work[5]
+    delta = np.repeat(stride, 2) * _SIGNS[: 2 * pos.shape[0]]  # delta[a] = sign(a) e_(a >> 1)
+    base = np.stack([pos, first, np.full_like(pos, step)])
     t, idx, reached = _table_steps(
-        tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e, p
-    )
-    keys, count = _visit_table(seen, stride, base, p, keys, count)
-    _unflatten(idx, stride, base, pos)
+        tab, seen, delta, mode, record, count_visited, digits, t0, t1,
+        -int(first @ stride), stride, base, traj, e, work[5],
+    )  # fmt: skip
+    if count_visited:  # the visited cells, in the order of their flat index
+        rows = _cell_points(fp, fs, pos, step, shape, np.flatnonzero(seen))[0]
+        done, count = insert_rows(keys, count, rows, 0)
+        while done < rows.shape[0]:
+            keys = grow(keys)
+            done, count = insert_rows(keys, count, rows, done)
+    pos[:] = _cell_points(fp, fs, pos, step, shape, np.array([idx]))[0][0]
     return t, reached, keys, count
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _table_points(geo, fs, d, step):
-    box = geo[0]
-    size = step * fs[0]
+def _table_points(box, size: float) -> float:
+    """Points of a coset table with cells of ``size`` (an upper bound, 4 cells of pad)."""
     pts = 1.0
-    for k in range(d):
+    for k in range(box.shape[1]):
         pts *= (box[1, k] - box[0, k]) / size + 4.0
     return pts
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt, mode, direct):
+def _work(d: int) -> tuple:
+    """:func:`_scratch`, allocated in Python (a kernel returning arrays would need NRT)."""
+    x, xc, lo, hi = (np.empty(d) for _ in range(4))
+    return x, xc, lo, hi, np.zeros((3, d), dtype=np.int64), np.empty(d, dtype=np.int64)
+
+
+def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
     """Advance a one-digit-per-step plan (scale-free or fixed) over a digit chunk.
 
     Stage n (1-based) uses the step 2^(M - e) lattice units, e = seg_exp[k] for the last
     segment k with seg_first[k] <= n, and the direction of its digit. A long segment
     whose coset table is small is tabulated up front; otherwise, in the endpoint model,
-    levels e that have a lazy table (:mod:`uniplan.continuous._lazy`) walk through it.
-    Every path gives the direct tests' results. Inlined with constant collision ``mode``
-    and ``direct`` (0: the direct path is not compiled in; a segment that needs it stops
-    the walk with ``state[0] = 1``), so each entry point compiles only its paths.
-    Returns ``keys``.
+    levels e that have a lazy table (:mod:`uniplan.continuous._lazy`) walk through it;
+    the rest by direct tests. Every path gives the direct tests' results. The segment
+    loop runs in Python (a few dozen segments per run), so that a run compiles only the
+    span kernels of the paths it takes. Returns ``keys``.
     """
     d = pos.shape[0]
-    work = _scratch(d)
-    fill = (np.empty((_FILL_CHUNK, d)), np.zeros(_FILL_CHUNK, dtype=np.uint8))
-    n, k, count = state[2], state[4], state[6]
-    depth_max, max_steps, use_tables = ip[0], ip[1], ip[5]
-    use_tables = use_tables and d <= TABLE_MAX_DIMENSION
-    nseg = seg_first.shape[0]
-    outcome = RUNNING
-    t = np.int64(0)  # not 0: a literal would compile every callee twice (Literal[int], int64)
-    while t < digits.shape[0] and outcome == RUNNING:
+    work, delta = _work(d), np.empty(2 * d, dtype=np.int64)
+    n, k, count = int(state[2]), int(state[4]), int(state[6])
+    depth_max, max_steps, mode = int(ip[0]), int(ip[1]), int(ip[2])
+    use_tables = bool(ip[5]) and d <= TABLE_MAX_DIMENSION
+    nseg, end, levels = seg_first.shape[0], digits.shape[0], lt[1].shape[0]
+    outcome, t = RUNNING, 0
+    while t < end and outcome == RUNNING:
         while k + 1 < nseg and seg_first[k + 1] <= n + 1:
             k += 1
-        e = seg_exp[k]
+        e = int(seg_exp[k])
         if e > depth_max:
             outcome = DEPTH
             break
-        last = seg_first[k + 1] - 1 if k + 1 < nseg else max_steps
-        span = min(min(last, max_steps) - n, digits.shape[0] - t)
-        step = np.int64(1) << (depth_max - e)
-        pts = _table_points(geo, fs, d, step)
-        lazy = use_tables and mode == 0 and e < lt[1].shape[0]
-        front = use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span
-        if not (front or lazy or direct):
-            state[0] = 1
-            break
-        t1, hit, stop = t, False, t + span
-        if front and (pts <= TABLE_CACHED_POINTS or not lazy):
-            t1, hit, keys, count = _table_span(
-                geo, fp, fs, ip, digits, t, stop, pos, step, e, keys, count, traj, work, fill, mode
-            )
-        elif lazy:
-            if mode == 0:
-                t1, hit, keys, count = _lazy_span(
-                    geo, fp, fs, ip, digits, t, stop, pos, step, e, keys, count, traj, work, lt
-                )
-        elif direct:
-            t1, hit, keys, count = _direct_span(
-                geo, fp, fs, ip, digits, t, stop, pos, step, e, keys, count, traj, work, mode
-            )
+        last = int(seg_first[k + 1]) - 1 if k + 1 < nseg else max_steps
+        span = min(min(last, max_steps) - n, end - t)
+        step = 1 << (depth_max - e)
+        pts = _table_points(geo[0], step * fs[0])
+        lazy = use_tables and mode == 0 and e < levels
+        args = (geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work)
+        if (
+            use_tables
+            and pts <= TABLE_MAX_POINTS
+            and 2.0 * pts <= span
+            and (pts <= TABLE_CACHED_POINTS or not lazy)
+        ):
+            t1, hit, keys, count = _table_span(*args)
+        else:
+            more = (lt, delta) if lazy else ()
+            span_walk = lazy_span if lazy else (direct_points, direct_segments)[mode]
+            while True:  # the kernels stop early when keys must grow
+                t1, hit, count = span_walk(*args, *more)
+                if hit or t1 >= t + span:
+                    break
+                keys = grow(keys)
+                args = (*args[:5], t1, t + span, pos, step, e, keys, count, traj, work)
         n += t1 - t
         t = t1
         if hit:
@@ -353,21 +296,3 @@ def _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, l
     state[5] = outcome
     state[7] += t
     return keys
-
-
-@njit(cache=True, nogil=True)
-def walk_points(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
-    """:func:`_walk` in the endpoint model, every path."""
-    return _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt, 0, 1)
-
-
-@njit(cache=True, nogil=True)
-def walk_points_tables(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
-    """:func:`_walk` in the endpoint model through the tables only (no direct path)."""
-    return _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt, 0, 0)
-
-
-@njit(cache=True, nogil=True)
-def walk_segments(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
-    """:func:`_walk` in the segment model (front tables and direct tests)."""
-    return _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt, 1, 1)

@@ -107,8 +107,6 @@ class _Setup:
             self.depth if lazy and self.d <= _walks.TABLE_MAX_DIMENSION else -1,
             _walks.TABLE_MAX_POINTS,
         )  # fmt: skip
-        points = _walks.walk_points_tables if len(self.levels) else _walks.walk_points
-        self.schedule_walk = (points, _walks.walk_segments)[mode]
         # the dynamic plan's block table (with its line bits in the segment model)
         self.blocks = blocks.no_block_table(self.d)
         if self.walk == "dynamic" and tables and cap is None:
@@ -124,19 +122,10 @@ class _Setup:
 
 
 def _walk_schedule(setup, ip, digits, state, pos, keys, traj, lt):
-    """A schedule plan's chunk: through the tables only while they serve every segment
-    (the direct path is compiled the first time a run needs it; ``state[0]`` says so)."""
-    done = int(state[7])
-    while True:
-        t = int(state[7]) - done
-        keys = setup.schedule_walk(
-            setup.geo, setup.fp, setup.fs, ip, digits[t:], setup.seg_first, setup.seg_exp,
-            state, pos, keys, traj[t:], lt,
-        )  # fmt: skip
-        if not state[0]:
-            return keys
-        state[0] = 0
-        setup.schedule_walk = _walks.walk_points
+    return _walks.walk_schedule(
+        setup.geo, setup.fp, setup.fs, ip, digits, setup.seg_first, setup.seg_exp,
+        state, pos, keys, traj, lt,
+    )  # fmt: skip
 
 
 def _walk_dynamic(setup, ip, digits, state, pos, keys, traj, lt):
