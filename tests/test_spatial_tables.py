@@ -87,12 +87,12 @@ def test_a_level_keeps_its_table_until_its_coset_changes():
 
 
 def test_a_run_goes_on_by_direct_tests_when_a_level_has_no_table(monkeypatch):
-    """The walk takes each segment's path in turn: the first segment without a table
-    goes by direct tests (``direct_points``, compiled then), mid-chunk."""
+    """The endpoint walk takes each segment's path in turn: the first segment without a
+    table goes by direct tests (``_direct_points``, compiled then), mid-chunk."""
     monkeypatch.setattr(_walks, "TABLE_MAX_POINTS", 8**3)  # level 0 only
     starts = []
-    walk = _walks.direct_points
-    monkeypatch.setattr(_walks, "direct_points", lambda *a: starts.append(a[5]) or walk(*a))
+    walk = _walks._direct_points
+    monkeypatch.setattr(_walks, "_direct_points", lambda *a: starts.append(a[5]) or walk(*a))
     world = random_balls(3, 15, (0.05, 0.12), seed=3)
     problem = world.make_problem(goal=tuple(g + 1e-7 for g in world.goal), goal_radius=1e-9)
     plan = ScaleFreePlan(random_source(20_000, 3, 6))

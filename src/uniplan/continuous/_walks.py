@@ -21,6 +21,8 @@ from numba import njit
 
 from uniplan.continuous._kernels import (
     ENTRY,
+    INNER,
+    _flat_index,
     _free_points_into,
     _in_goal,
     _insert,
@@ -31,19 +33,18 @@ from uniplan.continuous._kernels import (
     _try_move,
     _unflatten,
     grow,
-    insert_rows,
 )
 from uniplan.continuous._lazy import lazy_span
 
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
+FRONT, LAZY, DIRECT = 4, 5, 6  # the path of a segment (:func:`_segment`), or DEPTH
 TABLE_MAX_POINTS = 1 << 22
 #: Up to this many points a long segment's table is filled up front even where a lazy
 #: table exists (it stays in the CPU caches; larger ones are filled lazily, on use).
 TABLE_CACHED_POINTS = 1 << 17
 TABLE_MAX_DIMENSION = 14  # uint16 cells: free, goal and one edge bit per axis
 _FREE, _GOAL = 1, 2
-_FILL_CHUNK = 1 << 14  # points tested per call when a table is filled
-_SIGNS = np.array([-1, 1] + [1, -1] * (TABLE_MAX_DIMENSION - 1), dtype=np.int64)  # _sign(a)
+_FILL_CHUNK = 256  # points tested per call when a table is filled
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -84,56 +85,53 @@ def _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, tr
 
 
 @njit(**ENTRY, _nrt=False)
-def direct_points(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
-    """:func:`_direct_steps` in the endpoint model: (t, reached, count)."""
+def _direct_points(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+    """:func:`_direct_steps` in the endpoint model (also called from Python)."""
     return _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, 0)
 
 
-@njit(**ENTRY, _nrt=False)
-def direct_segments(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
-    """:func:`_direct_steps` in the segment model."""
+@njit(**INNER)
+def _direct_segments(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
     return _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, 1)
 
 
-def _table_shape(box, fp, fs, pos, step):
-    """Per-axis index ranges of the coset lattice through pos covering the box (+1 pad):
-    first index, cells, flat stride (C order) and the cell count."""
-    size_ = step * fs[0]
-    xk = fp[0] + pos * fs[0]
-    first = np.floor((box[0] - xk) / size_).astype(np.int64) - 1
-    size = np.ceil((box[1] - xk) / size_).astype(np.int64) + 1 - first + 1
-    stride = np.ones_like(size)
-    stride[:-1] = np.cumprod(size[:0:-1])[::-1]
-    return first, size, stride, int(stride[0] * size[0])
+@njit(cache=True, nogil=True, inline="always")
+def _direct_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, mode):
+    t, reached = t0, False
+    while True:
+        if mode == 0:
+            t, reached, count = _direct_points(
+                geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
+            )
+        else:
+            t, reached, count = _direct_segments(
+                geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
+            )
+        if reached or t >= t1:
+            return t, reached, keys, count
+        keys = grow(keys)
 
 
-def _cell_points(fp, fs, pos, step, shape, cells):
-    """Lattice points (int64[n, d]) and points x (float64[n, d]) of the table cells
-    ``cells`` (flat indices), as the kernels compute them."""
-    first, size, stride, _ = shape
-    lattice = pos + ((cells[:, None] // stride) % size + first) * step
-    return lattice, fp[0] + lattice * fs[0]
-
-
-def _fill_table(geo, fp, fs, pos, step, shape, work, mode):
-    """A coset table: cell flags free and in the goal, by the one compiled point test
-    (:func:`_free_points_into`), in chunks; in the segment model also the edge bits."""
-    first, size, stride, total = shape
-    tab = np.zeros(total, dtype=np.uint16)
-    out = np.zeros(min(total, _FILL_CHUNK), dtype=np.uint8)
-    for c0 in range(0, total, _FILL_CHUNK):
-        cells = np.arange(c0, min(total, c0 + _FILL_CHUNK), dtype=np.int64)
-        xs = _cell_points(fp, fs, pos, step, shape, cells)[1]
-        _free_points_into(geo, xs, xs.shape[0], out, work[4])
-        goal = np.zeros(xs.shape[0])
-        for k in range(xs.shape[1]):  # the sum of _in_goal, in its order
-            dx = xs[:, k] - fp[1, k]
-            goal += dx * dx
-        free = out[: xs.shape[0]] != 0
-        tab[cells] = free * (_FREE | _GOAL * (goal < fs[1]))
-    if mode == 1:
-        _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work)
-    return tab
+@njit(cache=True, nogil=True, inline="always")
+def _table_shape(geo, fp, fs, pos, step):
+    """Per-axis index ranges of the coset lattice through pos covering the box (+1 pad)."""
+    box = geo[0]
+    d = pos.shape[0]
+    first = np.empty(d, dtype=np.int64)
+    size = np.empty(d, dtype=np.int64)
+    stride = np.empty(d, dtype=np.int64)
+    sz = step * fs[0]
+    for k in range(d):
+        xk = fp[0, k] + pos[k] * fs[0]
+        a_lo = np.int64(np.floor((box[0, k] - xk) / sz)) - 1
+        a_hi = np.int64(np.ceil((box[1, k] - xk) / sz)) + 1
+        first[k] = a_lo
+        size[k] = a_hi - a_lo + 1
+    total = np.int64(1)
+    for k in range(d - 1, -1, -1):
+        stride[k] = total
+        total *= size[k]
+    return first, size, stride, total
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
@@ -149,10 +147,34 @@ def _next_cell(cur, size):
     return k >= 0
 
 
-@njit(**ENTRY, _nrt=False)
-def _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work):
-    """Segment model: bit 4 << k of a free cell if the next cell on axis k is free and
-    no obstacle meets the move between them."""
+@njit(**INNER)
+def _fill_points(geo, fp, fs, pos, step, first, size, tab, work, xs, out):
+    """The cells of a coset table: free, in the goal (endpoint model); the points are
+    tested in chunks of the rows of ``xs`` by one call each."""
+    isc, cur = work[4], work[5]
+    d = pos.shape[0]
+    for k in range(d):
+        cur[k] = 0
+    c = i = 0
+    more = True
+    while more:
+        for k in range(d):
+            xs[i, k] = fp[0, k] + (pos[k] + (cur[k] + first[k]) * step) * fs[0]
+        more = _next_cell(cur, size)
+        c, i = c + 1, i + 1
+        if i == xs.shape[0] or not more:
+            _free_points_into(geo, xs, i, out, isc)
+            for j in range(i):
+                if out[j]:
+                    tab[c - i + j] = _FREE | (_GOAL if _in_goal(fp, fs, xs[j]) else 0)
+            i = 0
+
+
+@njit(**INNER)
+def _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work, xs, out):
+    """Segment model: :func:`_fill_points`, then bit 4 << k of a free cell if the next
+    cell on axis k is free and no obstacle meets the move between them."""
+    _fill_points(geo, fp, fs, pos, step, first, size, tab, work, xs, out)
     x, xc, lo, hi, isc, cur = work
     d = pos.shape[0]
     for k in range(d):
@@ -174,11 +196,21 @@ def _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work):
         c += 1
 
 
-@njit(**ENTRY, _nrt=False)
+@njit(cache=True, nogil=True, inline="always")
+def _visit_table(tab_seen, stride, base, p, keys, count):
+    for c in range(tab_seen.shape[0]):
+        if tab_seen[c]:
+            _unflatten(c, stride, base, p)
+            if 2 * (count + 1) > keys.shape[0]:
+                keys = grow(keys)
+            count = _insert(keys, count, p)
+    return keys, count
+
+
+@njit(**INNER)
 def _table_steps(
     tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e, p
 ):
-    """Stages t0..t1-1 by table lookups from cell ``idx``: (t, idx, reached)."""
     reached = False
     t = t0
     while t < t1 and not reached:
@@ -202,97 +234,171 @@ def _table_steps(
     return t, idx, reached
 
 
-def _table_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
-    """Walk stages t0..t1-1 of one segment through a table filled up front:
-    (t, reached, keys, count); ``pos`` is moved along."""
-    mode, record, count_visited = int(ip[2]), int(ip[3]), int(ip[4])
-    shape = first, _, stride, total = _table_shape(geo[0], fp, fs, pos, step)
-    tab = _fill_table(geo, fp, fs, pos, step, shape, work, mode)
+@njit(cache=True, nogil=True, inline="always")
+def _table_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, fill, mode):
+    """Walk stages t0..t1-1 of one segment by table lookups."""
+    record, count_visited = ip[3], ip[4]
+    d = pos.shape[0]
+    first, size, stride, total = _table_shape(geo, fp, fs, pos, step)
+    tab = np.zeros(total, dtype=np.uint16)
+    xs, out = fill
+    if mode == 0:
+        _fill_points(geo, fp, fs, pos, step, first, size, tab, work, xs, out)
+    else:
+        _fill_edges(geo, fp, fs, pos, step, first, size, stride, tab, work, xs, out)
     seen = np.zeros(total if count_visited else 0, dtype=np.uint8)
-    delta = np.repeat(stride, 2) * _SIGNS[: 2 * pos.shape[0]]  # delta[a] = sign(a) e_(a >> 1)
-    base = np.stack([pos, first, np.full_like(pos, step)])
+    delta = np.empty(2 * d, dtype=np.int64)
+    for a in range(2 * d):
+        delta[a] = _sign(a) * stride[a >> 1]
+    idx = -_flat_index(first, stride)
+    base = np.empty((3, d), dtype=np.int64)
+    for k in range(d):  # not base[0, :] = pos: slice assignment compiles its error text
+        base[0, k], base[1, k], base[2, k] = pos[k], first[k], step
+    p = work[5]
     t, idx, reached = _table_steps(
-        tab, seen, delta, mode, record, count_visited, digits, t0, t1,
-        -int(first @ stride), stride, base, traj, e, work[5],
-    )  # fmt: skip
-    if count_visited:  # the visited cells, in the order of their flat index
-        rows = _cell_points(fp, fs, pos, step, shape, np.flatnonzero(seen))[0]
-        done, count = insert_rows(keys, count, rows, 0)
-        while done < rows.shape[0]:
-            keys = grow(keys)
-            done, count = insert_rows(keys, count, rows, done)
-    pos[:] = _cell_points(fp, fs, pos, step, shape, np.array([idx]))[0][0]
+        tab, seen, delta, mode, record, count_visited, digits, t0, t1, idx, stride, base, traj, e, p
+    )
+    keys, count = _visit_table(seen, stride, base, p, keys, count)
+    _unflatten(idx, stride, base, pos)
     return t, reached, keys, count
 
 
-def _table_points(box, size: float) -> float:
-    """Points of a coset table with cells of ``size`` (an upper bound, 4 cells of pad)."""
-    pts = 1.0
-    for k in range(box.shape[1]):
-        pts *= (box[1, k] - box[0, k]) / size + 4.0
-    return pts
+@njit(cache=True, nogil=True, inline="always")
+def _segment(box, fs, ip, seg_first, seg_exp, levels, n, k, left):
+    """The segment of stage n + 1, searched from segment k on, and its path: (k, e, span,
+    step, path), span its stages left (at most ``left``), path FRONT (a table filled up
+    front), LAZY (level e's lazy table), DIRECT or DEPTH (e beyond the lattice depth).
+    Plain Python too (``_segment.py_func``): it calls no other kernel."""
+    depth_max, max_steps, d = ip[0], ip[1], box.shape[1]
+    nseg = seg_first.shape[0]
+    while k + 1 < nseg and seg_first[k + 1] <= n + 1:
+        k += 1
+    e = seg_exp[k]
+    last = seg_first[k + 1] - 1 if k + 1 < nseg else max_steps
+    span = min(min(last, max_steps) - n, left)
+    step = np.int64(1) << max(depth_max - e, 0)
+    pts = 1.0  # the points of the coset table (4 cells of pad per axis)
+    for a in range(d):
+        pts *= (box[1, a] - box[0, a]) / (step * fs[0]) + 4.0
+    use_tables = ip[5] != 0 and d <= TABLE_MAX_DIMENSION
+    lazy = use_tables and ip[2] == 0 and e < levels
+    path = DIRECT
+    if e > depth_max:
+        path = DEPTH
+    elif use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span:
+        path = FRONT if pts <= TABLE_CACHED_POINTS or not lazy else LAZY
+    elif lazy:
+        path = LAZY
+    return k, e, span, step, path
 
 
-def _work(d: int) -> tuple:
-    """:func:`_scratch`, allocated in Python (a kernel returning arrays would need NRT)."""
-    x, xc, lo, hi = (np.empty(d) for _ in range(4))
-    return x, xc, lo, hi, np.zeros((3, d), dtype=np.int64), np.empty(d, dtype=np.int64)
-
-
-def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
-    """Advance a one-digit-per-step plan (scale-free or fixed) over a digit chunk.
-
-    Stage n (1-based) uses the step 2^(M - e) lattice units, e = seg_exp[k] for the last
-    segment k with seg_first[k] <= n, and the direction of its digit. A long segment
-    whose coset table is small is tabulated up front; otherwise, in the endpoint model,
-    levels e that have a lazy table (:mod:`uniplan.continuous._lazy`) walk through it;
-    the rest by direct tests. Every path gives the direct tests' results. The segment
-    loop runs in Python (a few dozen segments per run), so that a run compiles only the
-    span kernels of the paths it takes. Returns ``keys``.
-    """
+@njit(**ENTRY)
+def walk_segments(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
+    """:func:`walk_schedule` in the segment model: every segment of the chunk, by a table
+    filled up front (path FRONT) or by direct tests. Returns ``keys``."""
     d = pos.shape[0]
-    work, delta = _work(d), np.empty(2 * d, dtype=np.int64)
-    n, k, count = int(state[2]), int(state[4]), int(state[6])
-    depth_max, max_steps, mode = int(ip[0]), int(ip[1]), int(ip[2])
-    use_tables = bool(ip[5]) and d <= TABLE_MAX_DIMENSION
-    nseg, end, levels = seg_first.shape[0], digits.shape[0], lt[1].shape[0]
-    outcome, t = RUNNING, 0
-    while t < end and outcome == RUNNING:
-        while k + 1 < nseg and seg_first[k + 1] <= n + 1:
-            k += 1
-        e = int(seg_exp[k])
-        if e > depth_max:
+    work = _scratch(d)
+    fill = (np.empty((_FILL_CHUNK, d)), np.zeros(_FILL_CHUNK, dtype=np.uint8))
+    n, k, count = state[2], state[4], state[6]
+    outcome = RUNNING
+    t = np.int64(0)  # not 0: a literal would compile every callee twice (Literal[int], int64)
+    while t < digits.shape[0] and outcome == RUNNING:
+        k, e, span, step, path = _segment(
+            geo[0], fs, ip, seg_first, seg_exp, 0, n, k, digits.shape[0] - t
+        )
+        if path == DEPTH:
             outcome = DEPTH
             break
-        last = int(seg_first[k + 1]) - 1 if k + 1 < nseg else max_steps
-        span = min(min(last, max_steps) - n, end - t)
-        step = 1 << (depth_max - e)
-        pts = _table_points(geo[0], step * fs[0])
-        lazy = use_tables and mode == 0 and e < levels
-        args = (geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work)
-        if (
-            use_tables
-            and pts <= TABLE_MAX_POINTS
-            and 2.0 * pts <= span
-            and (pts <= TABLE_CACHED_POINTS or not lazy)
-        ):
-            t1, hit, keys, count = _table_span(*args)
+        if path == FRONT:
+            t1, hit, keys, count = _table_span(
+                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, fill, 1
+            )
         else:
-            more = (lt, delta) if lazy else ()
-            span_walk = lazy_span if lazy else (direct_points, direct_segments)[mode]
-            while True:  # the kernels stop early when keys must grow
-                t1, hit, count = span_walk(*args, *more)
-                if hit or t1 >= t + span:
-                    break
-                keys = grow(keys)
-                args = (*args[:5], t1, t + span, pos, step, e, keys, count, traj, work)
+            t1, hit, keys, count = _direct_span(
+                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, 1
+            )
         n += t1 - t
         t = t1
         if hit:
             outcome = REACHED
-        elif n >= max_steps:
+        elif n >= ip[1]:
             outcome = BUDGET
     state[2], state[4], state[6] = n, k, count
     state[5] = outcome
     state[7] += t
+    return keys
+
+
+@njit(**ENTRY)
+def table_span_points(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, fill):
+    """:func:`_table_span` in the endpoint model: (t, reached, keys, count)."""
+    return _table_span(
+        geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, fill, 0
+    )
+
+
+def _work(d: int) -> tuple:
+    """:func:`_scratch`, allocated in Python."""
+    x, xc, lo, hi = (np.empty(d) for _ in range(4))
+    return x, xc, lo, hi, np.zeros((3, d), dtype=np.int64), np.empty(d, dtype=np.int64)
+
+
+def _piece(kernel, more, geo, fp, fs, ip, digits, t, piece, state, pos, keys, traj, work):
+    """Walk the stages of segment k (level e) left in this chunk from stage t by a span
+    kernel (its last arguments ``more``), ``piece`` = (k, e, span, step); returns
+    ``keys``. The lazy and direct kernels stop early when keys must grow."""
+    k, e, span, step = piece
+    count, t1 = int(state[6]), t
+    while True:
+        args = (geo, fp, fs, ip, digits, t1, t + span, pos, step, e, keys, count, traj, work)
+        if kernel is table_span_points:
+            t1, hit, keys, count = kernel(*args, *more)
+        else:
+            t1, hit, count = kernel(*args, *more)
+        if hit or t1 >= t + span:
+            break
+        keys = grow(keys)
+    state[2] += t1 - t
+    state[4], state[6], state[7] = k, count, state[7] + t1 - t
+    if hit:
+        state[5] = REACHED
+    elif state[2] >= ip[1]:
+        state[5] = BUDGET
+    return keys
+
+
+def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
+    """Advance a scale-free or fixed plan over a digit chunk (``state``, ``pos`` and the
+    returned ``keys`` carry on). Stage n (1-based) uses the step 2^(M - e) lattice units,
+    e = seg_exp[k] for the last segment k with seg_first[k] <= n, and the direction of
+    its digit. A long segment whose coset table is small is tabulated up front; otherwise,
+    in the endpoint model, levels e that have a lazy table (:mod:`uniplan.continuous.
+    _lazy`) walk through it, the rest by direct tests; every path gives the direct
+    tests' results. The segment model walks in :func:`walk_segments`; the endpoint model
+    segment by segment from here, by :func:`table_span_points`, :func:`lazy_span` or
+    :func:`_direct_points`, each compiled when a run first needs it.
+    """
+    if ip[2] == 1:
+        return walk_segments(
+            geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt
+        )
+    d, levels, done = pos.shape[0], lt[1].shape[0], int(state[7])
+    work, fill = _work(d), (np.empty((_FILL_CHUNK, d)), np.zeros(_FILL_CHUNK, dtype=np.uint8))
+    kernels = {
+        FRONT: (table_span_points, (fill,)),
+        LAZY: (lazy_span, (lt, np.empty(2 * d, dtype=np.int64))),
+        DIRECT: (_direct_points, ()),
+    }  # fmt: skip
+    while state[5] == RUNNING and int(state[7]) - done < digits.shape[0]:
+        t = int(state[7]) - done
+        *piece, path = _segment.py_func(
+            geo[0], fs, ip, seg_first, seg_exp, levels, state[2], state[4], digits.shape[0] - t
+        )
+        if path == DEPTH:
+            state[4], state[5] = piece[0], DEPTH
+        else:
+            kernel, more = kernels[path]
+            keys = _piece(
+                kernel, more, geo, fp, fs, ip, digits, t, piece, state, pos, keys, traj, work
+            )
     return keys
