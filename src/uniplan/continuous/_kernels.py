@@ -429,15 +429,6 @@ def _insert(keys, count, p):
     return count
 
 
-@njit(**ENTRY, _nrt=False)
-def insert_rows(keys, count, rows, i):
-    """Insert rows[i:] while the set stays below half full: (next row, count)."""
-    while i < rows.shape[0] and 2 * (count + 1) <= keys.shape[0]:
-        count = _insert(keys, count, rows[i])
-        i += 1
-    return i, count
-
-
 @njit(**ENTRY)
 def grow(keys):
     """The same set in a table twice as large."""

@@ -337,12 +337,6 @@ def table_span_points(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count
     )
 
 
-def _work(d: int) -> tuple:
-    """:func:`_scratch`, allocated in Python."""
-    x, xc, lo, hi = (np.empty(d) for _ in range(4))
-    return x, xc, lo, hi, np.zeros((3, d), dtype=np.int64), np.empty(d, dtype=np.int64)
-
-
 def _piece(kernel, more, geo, fp, fs, ip, digits, t, piece, state, pos, keys, traj, work):
     """Walk the stages of segment k (level e) left in this chunk from stage t by a span
     kernel (its last arguments ``more``), ``piece`` = (k, e, span, step); returns
@@ -371,24 +365,20 @@ def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys,
     """Advance a scale-free or fixed plan over a digit chunk (``state``, ``pos`` and the
     returned ``keys`` carry on). Stage n (1-based) uses the step 2^(M - e) lattice units,
     e = seg_exp[k] for the last segment k with seg_first[k] <= n, and the direction of
-    its digit. A long segment whose coset table is small is tabulated up front; otherwise,
-    in the endpoint model, levels e that have a lazy table (:mod:`uniplan.continuous.
-    _lazy`) walk through it, the rest by direct tests; every path gives the direct
-    tests' results. The segment model walks in :func:`walk_segments`; the endpoint model
-    segment by segment from here, by :func:`table_span_points`, :func:`lazy_span` or
-    :func:`_direct_points`, each compiled when a run first needs it.
+    its digit; each segment takes the path of :func:`_segment`, and every path gives the
+    direct tests' results. The segment model walks in :func:`walk_segments`; the endpoint
+    model segment by segment from here (a few dozen per run), by :func:`table_span_points`,
+    :func:`lazy_span` or :func:`_direct_points`, each compiled when a run first takes it.
     """
     if ip[2] == 1:
         return walk_segments(
             geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt
         )
     d, levels, done = pos.shape[0], lt[1].shape[0], int(state[7])
-    work, fill = _work(d), (np.empty((_FILL_CHUNK, d)), np.zeros(_FILL_CHUNK, dtype=np.uint8))
-    kernels = {
-        FRONT: (table_span_points, (fill,)),
-        LAZY: (lazy_span, (lt, np.empty(2 * d, dtype=np.int64))),
-        DIRECT: (_direct_points, ()),
-    }  # fmt: skip
+    work = _scratch.py_func(d)  # in Python: _scratch would compile (with NRT) to be called
+    fill = (np.empty((_FILL_CHUNK, d)), np.zeros(_FILL_CHUNK, dtype=np.uint8))
+    kernels = {FRONT: (table_span_points, (fill,)), DIRECT: (_direct_points, ()),
+               LAZY: (lazy_span, (lt, np.empty(2 * d, dtype=np.int64)))}  # fmt: skip
     while state[5] == RUNNING and int(state[7]) - done < digits.shape[0]:
         t = int(state[7]) - done
         *piece, path = _segment.py_func(
