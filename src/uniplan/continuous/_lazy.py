@@ -26,6 +26,7 @@ import numpy as np
 from numba import njit
 
 from uniplan.continuous._kernels import ENTRY, _in_goal, _insert, _point_free, _record, _sign
+from uniplan.continuous.geometry import flat_strides
 
 KNOWN, FREE, GOAL, SEEN = 1, 2, 4, 8
 
@@ -134,10 +135,7 @@ def table_levels(box, start, s0: float, depth: int, max_points: int) -> np.ndarr
         cells = np.ceil((hi - x0) / size).astype(np.int64) + 2 - first + 1
         if math.prod(int(c) for c in cells) > max_points:
             break
-        stride = np.ones(d, dtype=np.int64)
-        for k in range(d - 2, -1, -1):
-            stride[k] = stride[k + 1] * cells[k + 1]
-        levels.append((first, cells, stride))
+        levels.append((first, cells, flat_strides(cells)))
     return np.array(levels, dtype=np.int64).reshape(len(levels), 3, d)
 
 

@@ -96,17 +96,13 @@ def _direct_segments(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count,
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _direct_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, mode):
+def _direct_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+    """Stages t0..t1-1 by direct tests of the segment model, ``keys`` grown as needed."""
     t, reached = t0, False
     while True:
-        if mode == 0:
-            t, reached, count = _direct_points(
-                geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
-            )
-        else:
-            t, reached, count = _direct_segments(
-                geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
-            )
+        t, reached, count = _direct_segments(
+            geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
+        )
         if reached or t >= t1:
             return t, reached, keys, count
         keys = grow(keys)
@@ -315,7 +311,7 @@ def walk_segments(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys,
             )
         else:
             t1, hit, keys, count = _direct_span(
-                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, 1
+                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work
             )
         n += t1 - t
         t = t1
