@@ -20,6 +20,7 @@ import numpy as np
 from numba import njit
 
 from uniplan.continuous._kernels import (
+    ENTRY,
     INNER,
     _flat_index,
     _free_points_into,
@@ -33,9 +34,10 @@ from uniplan.continuous._kernels import (
     _unflatten,
     grow,
 )
-from uniplan.continuous._lazy import attach, cell_point, lazy_steps
+from uniplan.continuous._lazy import lazy_span
 
 RUNNING, REACHED, BUDGET, DEPTH = 0, 1, 2, 3
+FRONT, LAZY, DIRECT = 4, 5, 6  # the path of a segment (:func:`_segment`), or DEPTH
 TABLE_MAX_POINTS = 1 << 22
 #: Up to this many points a long segment's table is filled up front even where a lazy
 #: table exists (it stays in the CPU caches; larger ones are filled lazily, on use).
@@ -82,8 +84,9 @@ def _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, tr
     return t, reached, count
 
 
-@njit(**INNER)
+@njit(**ENTRY, _nrt=False)
 def _direct_points(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+    """:func:`_direct_steps` in the endpoint model (also called from Python)."""
     return _direct_steps(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, 0)
 
 
@@ -93,41 +96,16 @@ def _direct_segments(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count,
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _direct_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, mode):
+def _direct_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work):
+    """Stages t0..t1-1 by direct tests of the segment model, ``keys`` grown as needed."""
     t, reached = t0, False
     while True:
-        if mode == 0:
-            t, reached, count = _direct_points(
-                geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
-            )
-        else:
-            t, reached, count = _direct_segments(
-                geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
-            )
+        t, reached, count = _direct_segments(
+            geo, fp, fs, ip, digits, t, t1, pos, step, e, keys, count, traj, work
+        )
         if reached or t >= t1:
             return t, reached, keys, count
         keys = grow(keys)
-
-
-@njit(cache=True, nogil=True, inline="always")
-def _lazy_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, lt):
-    """Walk stages t0..t1-1 of one segment through level e's lazily filled table."""
-    d = pos.shape[0]
-    geom = lt[1]
-    idx = attach(lt, pos, ip[0], e)
-    delta = np.empty(2 * d, dtype=np.int64)
-    for a in range(2 * d):
-        delta[a] = _sign(a) * geom[e, 2, a >> 1]
-    t, reached = t0, False
-    while True:
-        t, idx, reached, count = lazy_steps(
-            geo, fp, fs, ip, digits, t, t1, idx, delta, step, e, keys, count, traj, work, lt
-        )
-        if reached or t >= t1:
-            break
-        keys = grow(keys)
-    cell_point(lt, e, idx, step, pos)
-    return t, reached, keys, count
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -282,72 +260,64 @@ def _table_span(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj
 
 
 @njit(cache=True, nogil=True, inline="always")
-def _table_points(geo, fs, d, step):
-    box = geo[0]
-    size = step * fs[0]
-    pts = 1.0
-    for k in range(d):
-        pts *= (box[1, k] - box[0, k]) / size + 4.0
-    return pts
+def _segment(box, fs, ip, seg_first, seg_exp, levels, n, k, left):
+    """The segment of stage n + 1, searched from segment k on, and its path: (k, e, span,
+    step, path), span its stages left (at most ``left``), path FRONT (a table filled up
+    front), LAZY (level e's lazy table), DIRECT or DEPTH (e beyond the lattice depth).
+    Plain Python too (``_segment.py_func``): it calls no other kernel."""
+    depth_max, max_steps, d = ip[0], ip[1], box.shape[1]
+    nseg = seg_first.shape[0]
+    while k + 1 < nseg and seg_first[k + 1] <= n + 1:
+        k += 1
+    e = seg_exp[k]
+    last = seg_first[k + 1] - 1 if k + 1 < nseg else max_steps
+    span = min(min(last, max_steps) - n, left)
+    step = np.int64(1) << max(depth_max - e, 0)
+    pts = 1.0  # the points of the coset table (4 cells of pad per axis)
+    for a in range(d):
+        pts *= (box[1, a] - box[0, a]) / (step * fs[0]) + 4.0
+    use_tables = ip[5] != 0 and d <= TABLE_MAX_DIMENSION
+    lazy = use_tables and ip[2] == 0 and e < levels
+    path = DIRECT
+    if e > depth_max:
+        path = DEPTH
+    elif use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span:
+        path = FRONT if pts <= TABLE_CACHED_POINTS or not lazy else LAZY
+    elif lazy:
+        path = LAZY
+    return k, e, span, step, path
 
 
-@njit(cache=True, nogil=True, inline="always")
-def _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt, mode, direct):
-    """Advance a one-digit-per-step plan (scale-free or fixed) over a digit chunk.
-
-    Stage n (1-based) uses the step 2^(M - e) lattice units, e = seg_exp[k] for the last
-    segment k with seg_first[k] <= n, and the direction of its digit. A long segment
-    whose coset table is small is tabulated up front; otherwise, in the endpoint model,
-    levels e that have a lazy table (:mod:`uniplan.continuous._lazy`) walk through it.
-    Every path gives the direct tests' results. Inlined with constant collision ``mode``
-    and ``direct`` (0: the direct path is not compiled in; a segment that needs it stops
-    the walk with ``state[0] = 1``), so each entry point compiles only its paths.
-    Returns ``keys``.
-    """
+@njit(**ENTRY)
+def walk_segments(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
+    """:func:`walk_schedule` in the segment model: every segment of the chunk, by a table
+    filled up front (path FRONT) or by direct tests. Returns ``keys``."""
     d = pos.shape[0]
     work = _scratch(d)
     fill = (np.empty((_FILL_CHUNK, d)), np.zeros(_FILL_CHUNK, dtype=np.uint8))
     n, k, count = state[2], state[4], state[6]
-    depth_max, max_steps, use_tables = ip[0], ip[1], ip[5]
-    use_tables = use_tables and d <= TABLE_MAX_DIMENSION
-    nseg = seg_first.shape[0]
     outcome = RUNNING
     t = np.int64(0)  # not 0: a literal would compile every callee twice (Literal[int], int64)
     while t < digits.shape[0] and outcome == RUNNING:
-        while k + 1 < nseg and seg_first[k + 1] <= n + 1:
-            k += 1
-        e = seg_exp[k]
-        if e > depth_max:
+        k, e, span, step, path = _segment(
+            geo[0], fs, ip, seg_first, seg_exp, 0, n, k, digits.shape[0] - t
+        )
+        if path == DEPTH:
             outcome = DEPTH
             break
-        last = seg_first[k + 1] - 1 if k + 1 < nseg else max_steps
-        span = min(min(last, max_steps) - n, digits.shape[0] - t)
-        step = np.int64(1) << (depth_max - e)
-        pts = _table_points(geo, fs, d, step)
-        lazy = use_tables and mode == 0 and e < lt[1].shape[0]
-        front = use_tables and pts <= TABLE_MAX_POINTS and 2.0 * pts <= span
-        if not (front or lazy or direct):
-            state[0] = 1
-            break
-        t1, hit, stop = t, False, t + span
-        if front and (pts <= TABLE_CACHED_POINTS or not lazy):
+        if path == FRONT:
             t1, hit, keys, count = _table_span(
-                geo, fp, fs, ip, digits, t, stop, pos, step, e, keys, count, traj, work, fill, mode
+                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work, fill, 1
             )
-        elif lazy:
-            if mode == 0:
-                t1, hit, keys, count = _lazy_span(
-                    geo, fp, fs, ip, digits, t, stop, pos, step, e, keys, count, traj, work, lt
-                )
-        elif direct:
+        else:
             t1, hit, keys, count = _direct_span(
-                geo, fp, fs, ip, digits, t, stop, pos, step, e, keys, count, traj, work, mode
+                geo, fp, fs, ip, digits, t, t + span, pos, step, e, keys, count, traj, work
             )
         n += t1 - t
         t = t1
         if hit:
             outcome = REACHED
-        elif n >= max_steps:
+        elif n >= ip[1]:
             outcome = BUDGET
     state[2], state[4], state[6] = n, k, count
     state[5] = outcome
@@ -355,19 +325,66 @@ def _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, l
     return keys
 
 
-@njit(cache=True, nogil=True)
-def walk_points(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
-    """:func:`_walk` in the endpoint model, every path."""
-    return _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt, 0, 1)
+@njit(**ENTRY)
+def table_span_points(geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, fill):
+    """:func:`_table_span` in the endpoint model: (t, reached, keys, count)."""
+    return _table_span(
+        geo, fp, fs, ip, digits, t0, t1, pos, step, e, keys, count, traj, work, fill, 0
+    )
 
 
-@njit(cache=True, nogil=True)
-def walk_points_tables(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
-    """:func:`_walk` in the endpoint model through the tables only (no direct path)."""
-    return _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt, 0, 0)
+def _piece(kernel, more, geo, fp, fs, ip, digits, t, piece, state, pos, keys, traj, work):
+    """Walk the stages of segment k (level e) left in this chunk from stage t by a span
+    kernel (its last arguments ``more``), ``piece`` = (k, e, span, step); returns
+    ``keys``. The lazy and direct kernels stop early when keys must grow."""
+    k, e, span, step = piece
+    count, t1 = int(state[6]), t
+    while True:
+        args = (geo, fp, fs, ip, digits, t1, t + span, pos, step, e, keys, count, traj, work)
+        if kernel is table_span_points:
+            t1, hit, keys, count = kernel(*args, *more)
+        else:
+            t1, hit, count = kernel(*args, *more)
+        if hit or t1 >= t + span:
+            break
+        keys = grow(keys)
+    state[2] += t1 - t
+    state[4], state[6], state[7] = k, count, state[7] + t1 - t
+    if hit:
+        state[5] = REACHED
+    elif state[2] >= ip[1]:
+        state[5] = BUDGET
+    return keys
 
 
-@njit(cache=True, nogil=True)
-def walk_segments(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
-    """:func:`_walk` in the segment model (front tables and direct tests)."""
-    return _walk(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt, 1, 1)
+def walk_schedule(geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt):
+    """Advance a scale-free or fixed plan over a digit chunk (``state``, ``pos`` and the
+    returned ``keys`` carry on). Stage n (1-based) uses the step 2^(M - e) lattice units,
+    e = seg_exp[k] for the last segment k with seg_first[k] <= n, and the direction of
+    its digit; each segment takes the path of :func:`_segment`, and every path gives the
+    direct tests' results. The segment model walks in :func:`walk_segments`; the endpoint
+    model segment by segment from here (a few dozen per run), by :func:`table_span_points`,
+    :func:`lazy_span` or :func:`_direct_points`, each compiled when a run first takes it.
+    """
+    if ip[2] == 1:
+        return walk_segments(
+            geo, fp, fs, ip, digits, seg_first, seg_exp, state, pos, keys, traj, lt
+        )
+    d, levels, done = pos.shape[0], lt[1].shape[0], int(state[7])
+    work = _scratch.py_func(d)  # in Python: _scratch would compile (with NRT) to be called
+    fill = (np.empty((_FILL_CHUNK, d)), np.zeros(_FILL_CHUNK, dtype=np.uint8))
+    kernels = {FRONT: (table_span_points, (fill,)), DIRECT: (_direct_points, ()),
+               LAZY: (lazy_span, (lt, np.empty(2 * d, dtype=np.int64)))}  # fmt: skip
+    while state[5] == RUNNING and int(state[7]) - done < digits.shape[0]:
+        t = int(state[7]) - done
+        *piece, path = _segment.py_func(
+            geo[0], fs, ip, seg_first, seg_exp, levels, state[2], state[4], digits.shape[0] - t
+        )
+        if path == DEPTH:
+            state[4], state[5] = piece[0], DEPTH
+        else:
+            kernel, more = kernels[path]
+            keys = _piece(
+                kernel, more, geo, fp, fs, ip, digits, t, piece, state, pos, keys, traj, work
+            )
+    return keys
