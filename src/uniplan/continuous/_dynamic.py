@@ -122,11 +122,10 @@ def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record, seg
     (``segment``) segment model; the results of :func:`_dynamic_steps` without the
     visited set, written to ``state``.
 
-    Compiled per literal ``segment`` (0: the endpoint model; the segment model: d = 2, 3,
-    or 1 for any d), so that each model's walk has no trace of the other and the loops
-    over the axes of d = 2, 3 are unrolled. In the segment model ``at[k]`` is the current
-    block's bit in layout k of the line bits. Array indices are uint64 (known >= 0):
-    numba then skips its negative-index fix-up.
+    Compiled per literal ``segment`` (0 endpoint model; segment model: d = 2, 3, or 1 for
+    any d): each model's walk has no trace of the other, the loops over the axes of d =
+    2, 3 are unrolled. ``at[k]``: the current block's bit in layout k of the line bits.
+    Array indices are uint64 (known >= 0): numba then skips its negative-index fix-up.
     """
     at = work[5]
     tab, tbl, lb, geom, lines = bt
@@ -193,9 +192,8 @@ def _block_walk(geo, fp, fs, ip, digits, state, pos, traj, work, bt, record, seg
 
 @njit(cache=True, nogil=True)
 def walk_dynamic_blocks(geo, fp, fs, ip, digits, state, pos, traj, bt, record):
-    """:func:`walk_dynamic` through the block table ``bt`` (endpoint model, no visited
-    set in the kernel), writing the trajectory rows (p, depth) into ``traj`` if
-    ``record``. One entry point per collision model: a run compiles only its own."""
+    """:func:`walk_dynamic` through the block table ``bt`` (endpoint model, no visited set),
+    the rows (p, depth) into ``traj`` if ``record``; a run compiles only its model's walk."""
     _block_walk(geo, fp, fs, ip, digits, state, pos, traj, _scratch(pos.shape[0]), bt, record, 0)
 
 
@@ -215,8 +213,7 @@ def _segments_3(geo, fp, fs, ip, digits, state, pos, traj, bt, record):
 
 
 def walk_dynamic_segments(geo, fp, fs, ip, digits, state, pos, traj, bt, record):
-    """:func:`walk_dynamic_blocks` in the segment model (``bt`` with its line bits): one
-    kernel for d = 2, one for d = 3 (its loops over the axes unrolled), one for d > 3."""
+    """:func:`walk_dynamic_blocks` in the segment model: the kernel of d = 2, 3 or d > 3."""
     walk = (_segments_2, _segments_3)[pos.shape[0] - 2] if pos.shape[0] < 4 else _segments
     walk(geo, fp, fs, ip, digits, state, pos, traj, bt, record)
 
