@@ -146,3 +146,15 @@ def test_voxel_faces_are_blocked():
     assert not world.is_free((0.5, 0.25, 0.25))  # on the face of the blocked voxel
     assert world.is_free((0.5 + 1e-12, 0.25, 0.25))
     assert world.obstacle_at((0.25, 0.25, 0.25)) == "voxels[0, 0, 0]"
+
+
+def test_squared_distance_adds_as_the_kernels_do():
+    # plain left-to-right float addition: 1 + 1e-16 + 1e-16 stays 1 (a compensated sum,
+    # Python's sum() from 3.12 on, gives 1 + 2^-52 and would disagree with the kernels)
+    from uniplan.continuous.world import squared_distance
+
+    assert squared_distance((1.0, 1e-8, 1e-8), (0.0, 0.0, 0.0)) == 1.0
+    world = ContinuousWorld((0, 0, 0, 2, 2, 2), balls=((0.0, 0.5, 0.5, 1.0),))
+    edge = (1.0, 0.5 + 1e-8, 0.5 + 1e-8)  # on the sphere in the kernels' arithmetic
+    assert world.obstacle_at(edge) == "balls[0]"
+    assert not world.points_free(np.array([edge]))[0]

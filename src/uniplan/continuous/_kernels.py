@@ -51,11 +51,22 @@ def _in_ball(balls, k, x):
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _in_box(boxes, k, x):
-    d = x.shape[0]
+def _ball_meets(balls, k, lo, hi):
+    d = lo.shape[0]
+    s = 0.0
+    for a in range(d):
+        c = balls[k, a]
+        q = min(max(c, lo[a]), hi[a])
+        s += (q - c) * (q - c)
+    return s <= balls[k, d] * balls[k, d]
+
+
+@njit(cache=True, nogil=True, _nrt=False, inline="always")
+def _box_meets(boxes, k, lo, hi):
+    d = lo.shape[0]
     hit = True
     for a in range(d):
-        hit = hit & (boxes[k, a] <= x[a]) & (x[a] <= boxes[k, d + a])
+        hit = hit & (lo[a] <= boxes[k, d + a]) & (hi[a] >= boxes[k, a])
     return hit
 
 
@@ -203,7 +214,7 @@ def _point_free(geo, x, scratch):
                 if q < nb:
                     hit = _in_ball(balls, q, x)
                 elif q < nx:
-                    hit = _in_box(boxes, q - nb, x)
+                    hit = _box_meets(boxes, q - nb, x, x)  # the same two tests per axis
                 else:
                     hit = _in_polygon(pv, polys[q - nx, 0], polys[q - nx, 1], x[0], x[1])
                 if hit:
@@ -212,26 +223,6 @@ def _point_free(geo, x, scratch):
     if free and vox.shape[0] > 0:
         free = not _voxels_meet(vox, vgeo, vdims, x, x, scratch[0], scratch[1], scratch[2])
     return free
-
-
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _ball_meets(balls, k, lo, hi):
-    d = lo.shape[0]
-    s = 0.0
-    for a in range(d):
-        c = balls[k, a]
-        q = min(max(c, lo[a]), hi[a])
-        s += (q - c) * (q - c)
-    return s <= balls[k, d] * balls[k, d]
-
-
-@njit(cache=True, nogil=True, _nrt=False, inline="always")
-def _box_meets(boxes, k, lo, hi):
-    d = lo.shape[0]
-    hit = True
-    for a in range(d):
-        hit = hit & (lo[a] <= boxes[k, d + a]) & (hi[a] >= boxes[k, a])
-    return hit
 
 
 @njit(cache=True, nogil=True, _nrt=False, inline="always")

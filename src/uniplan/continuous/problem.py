@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 from uniplan._repr import FigureRepr
 from uniplan.checks import check_choice
 from uniplan.continuous.numbers import check_radius
-from uniplan.continuous.world import ContinuousWorld
+from uniplan.continuous.world import ContinuousWorld, squared_distance
 from uniplan.errors import InputError
 
 __all__ = ["COLLISION_MODES", "ContinuousProblem"]
@@ -84,10 +84,8 @@ class ContinuousProblem(FigureRepr):
 
     def in_goal(self, point) -> bool:
         """True if the point is in X_G = B_r(x_G) ∩ int X."""
-        s = 0.0
-        for x, g in zip(point, self.goal, strict=True):
-            s += (x - g) * (x - g)
-        return s < self.goal_radius * self.goal_radius and self.world.is_free(point)
+        inside = squared_distance(point, self.goal) < self.goal_radius * self.goal_radius
+        return inside and self.world.is_free(point)
 
     def diagnose(self, plan=None) -> dict:
         """Checks before a run: ``{"connectivity": {...}, "warnings": [...]}``.

@@ -70,8 +70,7 @@ def L_w(n: int, w: float = 1.0) -> int:
 def beta(n: int) -> int:
     """beta_n = max{k : k(k+1)/2 <= n}, for n >= 1 (beta_1..9 = 1,1,2,2,2,3,3,3,3)."""
     n = _check_stage(n)
-    k = (math.isqrt(8 * n + 1) - 1) // 2
-    return k
+    return (math.isqrt(8 * n + 1) - 1) // 2
 
 
 def phi(n: int) -> int:

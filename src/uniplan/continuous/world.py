@@ -53,6 +53,15 @@ def _check_bounds(bounds) -> tuple[int, tuple[float, ...]]:
     return d, values
 
 
+def squared_distance(point, centre) -> float:
+    """sum_k (x_k - c_k)^2 added left to right, as the kernels add it (not ``sum``, which
+    compensates its rounding from Python 3.12 on), so both agree on every boundary."""
+    s = 0.0
+    for x, c in zip(point, centre, strict=False):
+        s += (x - c) * (x - c)
+    return s
+
+
 def _point_in_polygon(x: float, y: float, poly) -> bool:
     """Closed point-in-polygon test (even-odd rule; boundary points count as inside)."""
     inside = False
@@ -230,9 +239,7 @@ class ContinuousWorld(FigureRepr):
         d = self.d
         names = ("discs", "rects") if d == 2 else ("balls", "boxes")
         for k, ball in enumerate(self.balls):
-            if sum((point[a] - ball[a]) * (point[a] - ball[a]) for a in range(d)) <= (
-                ball[d] * ball[d]
-            ):
+            if squared_distance(point, ball[:d]) <= ball[d] * ball[d]:
                 return f"{names[0]}[{k}]"
         for k, box in enumerate(self.boxes):
             if all(box[a] <= point[a] <= box[d + a] for a in range(d)):
