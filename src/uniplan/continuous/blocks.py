@@ -14,6 +14,7 @@ import math
 
 import numpy as np
 
+from uniplan.continuous import _blocks
 from uniplan.continuous.geometry import flat_strides
 
 __all__ = [
@@ -84,31 +85,32 @@ def classification_margin(*coordinates) -> float:
     return math.ldexp(float(max(np.abs(np.asarray(c)).max() for c in coordinates)), -28)
 
 
-def problem_block_table(problem, *, s0: float, depth: int, d: int, max_steps: int,
-                        bounds, classify, lines=None) -> tuple:  # fmt: skip
+def problem_block_table(problem, fp, fs, *, s0: float, depth: int, max_steps: int,
+                        segment: bool) -> tuple:  # fmt: skip
     """The dynamic plan's ``bt`` = (tab, tbl, lb, geom, lines) for (s0, M, budget), built
     once per problem (``problem.kernel_table``) and shared by its runs and trials.
 
-    ``bounds()`` gives the lattice bounds lb of the box, ``classify(geom)`` the table;
-    when no layout fits, every array is empty and the walk tests directly. ``lines(tab,
-    geom)``, given in the segment model, adds the FREE and BLOCKED bits of the blocks
-    along every line of the table (:func:`uniplan.continuous._blocks.line_bits`; else
-    empty).
+    ``fp``, ``fs``: the walks' x_I, x_G and h, r^2. When no layout fits, every array is
+    empty and the walk tests directly. In the ``segment`` model ``lines`` holds the FREE
+    and BLOCKED bits of the blocks along every line of the table
+    (:func:`uniplan.continuous._blocks.line_bits`; else it is empty).
     """
+    geo, d = problem.compiled, problem.d
     most = min(MAX_BLOCKS, max(1 << 12, BLOCKS_PER_STEP * max_steps))
 
     def build():
-        lb = bounds()
+        lb = _blocks.lattice_bounds(fp, fs, geo.box)
         geom = block_geometry(lb, depth, most)
         if geom is None:
             return no_block_table(d)
-        return classify(geom), step_table(geom, depth, d), lb, geom
+        tab = _blocks.classify_blocks(geo, fp, fs, geom, classification_margin(geo.box, fp[0]))
+        return tab, step_table(geom, depth, d), lb, geom
 
     bt = problem.kernel_table(("blocks", s0, depth, most), build)
-    if lines is None or not bt[0].size:
+    if not segment or not bt[0].size:
         return (*bt[:4], np.zeros(0, dtype=np.uint64))
     return (*bt[:4], problem.kernel_table(("block-lines", s0, depth, most),
-                                          lambda: lines(bt[0], bt[3])))  # fmt: skip
+                                          lambda: _blocks.line_bits(bt[0], bt[3])))  # fmt: skip
 
 
 def no_block_table(d: int) -> tuple:

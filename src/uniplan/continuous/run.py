@@ -23,7 +23,7 @@ from collections.abc import Callable
 import numpy as np
 
 from uniplan.checks import check_max_steps
-from uniplan.continuous import _blocks, _dynamic, _lazy, _walks, blocks
+from uniplan.continuous import _dynamic, _lazy, _walks, blocks
 from uniplan.continuous._kernels import _EMPTY, _insert
 from uniplan.continuous.distinct import DistinctPoints
 from uniplan.continuous.plans import ContinuousPlan, resolve_source
@@ -112,13 +112,8 @@ class _Setup:
         self.blocks = blocks.no_block_table(self.d)
         if self.walk == "dynamic" and tables and cap is None:
             self.blocks = blocks.problem_block_table(
-                problem, s0=self.s0, depth=self.depth, d=self.d, max_steps=max_steps,
-                bounds=lambda: _blocks.lattice_bounds(self.fp, self.fs, self.geo.box),
-                classify=lambda geom: _blocks.classify_blocks(
-                    self.geo, self.fp, self.fs, geom,
-                    blocks.classification_margin(self.geo.box, self.fp[0]),
-                ),
-                lines=_blocks.line_bits if mode == 1 else None,
+                problem, self.fp, self.fs, s0=self.s0, depth=self.depth, max_steps=max_steps,
+                segment=mode == 1,
             )  # fmt: skip
 
 
