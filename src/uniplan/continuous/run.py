@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import threading
 from collections.abc import Callable
 
 import numpy as np
@@ -29,6 +28,7 @@ from uniplan.continuous.distinct import DistinctPoints
 from uniplan.continuous.plans import ContinuousPlan, resolve_source
 from uniplan.continuous.problem import ContinuousProblem
 from uniplan.continuous.results import ContinuousRunResult
+from uniplan.digits import LockedSource
 from uniplan.errors import InputError
 from uniplan.limits import DEFAULT_MAX_STEPS
 
@@ -84,7 +84,7 @@ class _Setup:
     def __init__(self, problem, plan, max_steps, record, count_visited, tables):
         world = problem.world
         self.d = world.d
-        self.walk = plan.walk
+        self.walk, self.per = plan.walk, plan.digits_per_step
         self.s0 = plan.unit_step(world)
         self.depth = lattice_depth(world, self.s0)
         self.h = math.ldexp(self.s0, -self.depth)
@@ -125,18 +125,14 @@ def _walk_schedule(setup, ip, digits, state, pos, keys, traj, lt):
 
 
 def _walk_dynamic(setup, ip, digits, state, pos, keys, traj, lt):
-    if lt[0].size:  # the block table (its walks never count visits in the kernel)
+    """The dynamic plan or ``bump-halve`` (``plan.digits_per_step`` 2 or 1): through the
+    block table if it has one (those walks never count visits in the kernel)."""
+    if lt[0].size:
         walk = (_dynamic.walk_dynamic_blocks, _dynamic.walk_dynamic_segments)[int(ip[2])]
         walk(setup.geo, setup.fp, setup.fs, ip, digits, state, pos, traj, lt, bool(ip[3]))
         return keys
     return _dynamic.walk_dynamic(
-        setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 2
-    )
-
-
-def _walk_bump(setup, ip, digits, state, pos, keys, traj, lt):
-    return _dynamic.walk_dynamic(
-        setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, 1
+        setup.geo, setup.fp, setup.fs, ip, digits, state, pos, keys, traj, setup.per
     )
 
 
@@ -144,7 +140,7 @@ def _walk_bump(setup, ip, digits, state, pos, keys, traj, lt):
 WALKS: dict[str, Callable] = {
     "schedule": _walk_schedule,
     "dynamic": _walk_dynamic,
-    "bump": _walk_bump,
+    "bump": _walk_dynamic,
 }
 
 
@@ -258,19 +254,6 @@ def walk_through_goal(
     setup.start_in_goal = False
     _execute(setup, plan, resolve_source(plan.source), max_steps, True, on_chunk)
     return setup.h, setup.s0
-
-
-class LockedSource:
-    """Serialise digit reads: digit sources are not promised to be thread-safe."""
-
-    def __init__(self, source) -> None:
-        self._source = source
-        self._lock = threading.Lock()
-        self.name = getattr(source, "name", str(source))
-
-    def digits(self, offset: int, count: int, base: int = 4):
-        with self._lock:
-            return self._source.digits(offset, count, base=base)
 
 
 def trials_at(

@@ -27,7 +27,7 @@ from uniplan.digits.filesource import FileSource
 from uniplan.digits.packed import PackedDigits
 from uniplan.digits.radix import DIGIT_CHARS, digits_from_string, to_string
 from uniplan.digits.rich import is_rich_name, rich_source
-from uniplan.digits.sources import ConstantSource, DigitSource, PrecomputeResult
+from uniplan.digits.sources import ConstantSource, DigitSource, LockedSource, PrecomputeResult
 from uniplan.digits.synthetic import ChampernowneSource, RandomSource
 from uniplan.errors import DigitSourceError
 
@@ -39,6 +39,7 @@ __all__ = [
     "DigitCache",
     "DigitSource",
     "FileSource",
+    "LockedSource",
     "PackedDigits",
     "PrecomputeResult",
     "RandomSource",

@@ -12,6 +12,7 @@ from __future__ import annotations
 import contextlib
 import math
 import os
+import threading
 import time
 from abc import ABC, abstractmethod
 from dataclasses import dataclass
@@ -37,7 +38,14 @@ from uniplan.digits.radix import (
 )
 from uniplan.errors import DigitSourceError
 
-__all__ = ["ConstantSource", "DigitSource", "PrecomputeResult", "check_base", "check_index"]
+__all__ = [
+    "ConstantSource",
+    "DigitSource",
+    "LockedSource",
+    "PrecomputeResult",
+    "check_base",
+    "check_index",
+]
 
 MIN_BASE, MAX_BASE = 2, 36
 # cache sizes: at least 2^17 bytes (2^20 bits) per file, at most 2^30 bytes
@@ -320,3 +328,18 @@ class ConstantSource(DigitSource):
             files.append(self.cache.path_for(self.name, base))
         found = tuple((str(p), p.stat().st_size) for p in files if p.exists())
         return PrecomputeResult(self.name, base, count, seconds, cached=True, files=found)
+
+
+class LockedSource:
+    """Any digit source, its reads serialised by a lock: sources are not promised to be
+    thread-safe, and trials on a pool of threads share one (the continuous runner's)."""
+
+    def __init__(self, source) -> None:
+        self._source = source
+        self._lock = threading.Lock()
+        self.name = getattr(source, "name", str(source))
+
+    def digits(self, offset: int, count: int, base: int = 4):
+        """``source.digits(offset, count, base)``, one read at a time."""
+        with self._lock:
+            return self._source.digits(offset, count, base=base)
