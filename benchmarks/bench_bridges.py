@@ -1,6 +1,6 @@
 """Speed of the bridges, as ratios against uniplan's engine measured in the same run.
 
-    /work/venv/bin/python benchmarks/bench_bridges.py [--quick]
+    python benchmarks/bench_bridges.py [--quick]
 
 1. MiniGrid: steps/s of the universal plan driven through MiniGrid's own ``step``
    (native actions) vs the same digits on the compiled native automaton (uniplan engine);

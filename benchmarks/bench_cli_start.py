@@ -5,9 +5,9 @@ the median wall time of each and their difference (the CLI's own cost) are print
 The goal of docs/architecture.md is ``uniplan --help`` under 0.3 s on this machine.
 
 ``--compare SRC`` adds ``uniplan --help`` run from another source tree (e.g. a worktree
-of an older commit: ``git worktree add /tmp/old HEAD~1``, then ``--compare /tmp/old/src``).
+of an older commit: ``git worktree add ../old HEAD~1``, then ``--compare ../old/src``).
 
-Run:  /work/venv/bin/python benchmarks/bench_cli_start.py [--repeat 15] [--compare SRC]
+Run:  python benchmarks/bench_cli_start.py [--repeat 15] [--compare SRC]
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ references measured in the same run: the time of one gather of the world's table
 the compiled order (``table[np.ix_(order, lut)]``, the unavoidable copy), and the size
 of the compiled table itself.
 
-Run:  /work/venv/bin/python benchmarks/bench_compile.py [--world grid:2000x2000]
+Run:  python benchmarks/bench_compile.py [--world grid:2000x2000]
 """
 
 from __future__ import annotations

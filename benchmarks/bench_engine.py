@@ -1,6 +1,6 @@
 """Speed of the discrete engine, as ratios against references measured in the same run.
 
-    /work/venv/bin/python benchmarks/bench_engine.py [--world SPEC] [--n 1000] [--quick]
+    python benchmarks/bench_engine.py [--world SPEC] [--n 1000] [--quick]
 
 On the paper-size world (default ``random:100x100:density=0.28:seed=226``, 7,124 free
 cells), with the digits of pi in base 4, this prints steps/s of

@@ -1,6 +1,6 @@
 """Speed of the exact hitting-time solvers (uniplan.analysis.hitting), ratios in one run.
 
-    /work/venv/bin/python benchmarks/bench_exact.py [--side 1000] [--no-direct]
+    python benchmarks/bench_exact.py [--side 1000] [--no-direct]
 
 For the open n x n box (n = ``--side``, n^2 states; start (0,0), goal (n-1,n-1)) and
 uniform digits: wall time of ``hitting_times`` (E and std, two solves) with the AMG

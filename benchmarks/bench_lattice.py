@@ -1,6 +1,6 @@
 """Lattice compilation and engine throughput, against the 2-D grid engine in the same run.
 
-    /work/venv/bin/python benchmarks/bench_lattice.py [--size 512] [--headings 16]
+    python benchmarks/bench_lattice.py [--size 512] [--headings 16]
         [--max-steps 4000000] [--trials 4] [--quick]
 
 On ``random:SxS:density=0.2:seed=1`` (largest free region kept) this prints

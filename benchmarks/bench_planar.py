@@ -5,7 +5,7 @@ References measured in the same run: a pure-Python loop (exact lattice, point te
 ``shapely.contains_xy`` on the prepared union of the obstacles). The goal ball is put
 off the lattice with a tiny radius, so every run spends its whole budget.
 
-Run:  /work/venv/bin/python benchmarks/bench_planar.py [--steps 20000000]
+Run:  python benchmarks/bench_planar.py [--steps 20000000]
 """
 
 from __future__ import annotations

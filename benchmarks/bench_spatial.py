@@ -11,7 +11,7 @@ lines give dynamic / scale-free in each world (the issue's goal: >= 0.5). The dy
 plan's block table is classified on the warm-up run and reused by the timed runs (as
 trials and studies reuse it); its classification time is printed apart.
 
-Run:  /work/venv/bin/python benchmarks/bench_spatial.py [--steps 20000000]
+Run:  python benchmarks/bench_spatial.py [--steps 20000000]
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 
 Usage::
 
-    /work/venv/bin/python benchmarks/bench_theory.py [--quick]
+    python benchmarks/bench_theory.py [--quick]
 
 Prints, for each case, our time, the reference's time measured in the same run and
 the ratio. References (both exact, both in numba so the ratio measures the algorithm,
