@@ -6,9 +6,10 @@ collision test, never accumulated.
 
 ``fp`` float64[2, d]: x_I, x_G. ``fs`` float64[2]: h, r^2 (the open goal ball).
 ``ip`` int64[7]: M, max_steps, collision (0 endpoint, 1 segment), record (0/1), count
-visited (0/1), use lattice tables (0/1), the dynamic plan's depth cap. ``state`` int64[8]: unused, unused, steps n,
-depth (dynamic plan), segment k, outcome (0 running, 1 reached, 2 budget, 3 depth
-limit), distinct positions, digits consumed; ``pos`` int64[d] the lattice position.
+visited (0/1), use lattice tables (0/1), the dynamic plan's depth cap. ``state``
+int64[8]: unused, unused, steps n, depth (dynamic plan), segment k, outcome (0 running,
+1 reached, 2 budget, 3 depth limit), distinct positions, digits consumed; ``pos``
+int64[d] the lattice position.
 ``traj`` int64[n, d + 1]: position and step exponent of every step (when recorded).
 
 Directions (convention 9): digit 0 -> -x, 1 -> +x, 2k -> +e_k, 2k + 1 -> -e_k (k >= 1).
