@@ -57,7 +57,7 @@ def squared_distance(point, centre) -> float:
     """sum_k (x_k - c_k)^2 added left to right, as the kernels add it (not ``sum``, which
     compensates its rounding from Python 3.12 on), so both agree on every boundary."""
     s = 0.0
-    for x, c in zip(point, centre, strict=False):
+    for x, c in zip(point, centre, strict=True):
         s += (x - c) * (x - c)
     return s
 
