@@ -9,8 +9,11 @@ a tiny radius so every run spends its whole budget, pre-drawn digits. A tree who
 package is ``uniplan.planar``/``uniplan.spatial`` (before the fold) is run through those
 modules, one with ``uniplan.continuous`` through it.
 
+With ``--visits`` the runs count distinct visited points, as ``uniplan run`` does by
+default (the dynamic plan then records its positions and sorts them).
+
 Run:  python benchmarks/bench_fold.py OLD_TREE NEW_TREE [--steps 5000000] [--rounds 2]
-      [--plan dynamic]
+      [--plan dynamic] [--visits]
 """
 
 from __future__ import annotations
@@ -54,7 +57,7 @@ class Memory:
         return self.values[offset : offset + count]
 
 
-def measure(steps: int, only: str | None = None) -> dict:
+def measure(steps: int, only: str | None = None, visits: bool = False) -> dict:
     """Rates (M steps per CPU second) of every case (of plan ``only``), in this tree."""
     import numpy as np
 
@@ -76,7 +79,7 @@ def measure(steps: int, only: str | None = None) -> dict:
                 best = float("inf")
                 for _ in range(3):
                     t = time.process_time()
-                    run(problem, plan, n, count_visited=False)
+                    run(problem, plan, n, count_visited=visits)
                     best = min(best, time.process_time() - t)
                 out[f"{label} | {collision} | {name}"] = n / best / 1e6
     return out
@@ -89,10 +92,11 @@ def main() -> None:
     parser.add_argument("--steps", type=int, default=5_000_000)
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--plan", choices=("fixed", "scale-free", "dynamic"), help="one plan only")
+    parser.add_argument("--visits", action="store_true", help="count distinct visited points")
     parser.add_argument("--measure", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.measure:
-        print(json.dumps(measure(args.steps, args.plan)))
+        print(json.dumps(measure(args.steps, args.plan, args.visits)))
         return
     best: dict = {"old": {}, "new": {}}
     print(f"load average at start: {os.getloadavg()}")
@@ -101,6 +105,7 @@ def main() -> None:
             env = {**os.environ, "PYTHONPATH": os.path.join(getattr(args, side), "src")}
             cmd = [sys.executable, __file__, args.old, args.new, "--measure"]
             cmd += ["--steps", str(args.steps)] + (["--plan", args.plan] if args.plan else [])
+            cmd += ["--visits"] if args.visits else []
             text = subprocess.run(cmd, env=env, check=True, capture_output=True,
                                   text=True).stdout  # fmt: skip
             for key, rate in json.loads(text.splitlines()[-1]).items():

@@ -279,6 +279,42 @@ def test_distinct_points_in_d_dimensions_match_a_set(d, monkeypatch):
         assert acc.count == len(expected)
 
 
+def test_distinct_points_repack_when_the_bounds_and_the_power_of_two_change(monkeypatch):
+    """Coarse points first, then finer ones further out: the keys are packed anew
+    (smaller shift, lower lo, wider fields) and keep their order for the merge."""
+    from uniplan.continuous import distinct
+
+    monkeypatch.setattr(distinct, "_MIN_BATCH", 16)
+    rng = np.random.default_rng(7)
+    acc = distinct.DistinctPoints((0, 0, 0))
+    expected = {(0, 0, 0)}
+    for scale, reach in ((1 << 20, 4), (1 << 12, 40), (1 << 3, 900), (1, 5000)):
+        for _ in range(6):
+            pts = rng.integers(-reach, reach, size=(30, 3)) * scale
+            acc.add(pts[:, [0, 1, 2, 0]][:, :3])  # a strided view, as the walks pass
+            expected.update(map(tuple, pts.tolist()))
+            assert acc.count == len(expected)
+
+
+def test_distinct_kernels_match_plain_python():
+    from uniplan.continuous import _distinct_kernels as k
+
+    rng = np.random.default_rng(11)
+    rows = np.repeat(rng.integers(-3, 3, size=(60, 3)), rng.integers(1, 4, 60), axis=0)
+    wide = np.c_[rows, rng.integers(0, 9, rows.shape[0])]
+    first, lo, hi = np.array([1, 0, -1]), np.zeros(3, np.int64), np.zeros(3, np.int64)
+    out, bits = k.drop_repeats(wide, 3, first, lo, hi)
+    kept = [r for t, r in enumerate(rows.tolist()) if t == 0 or r != rows[t - 1].tolist()]
+    assert out.T.tolist() == kept
+    np.testing.assert_array_equal(lo, np.minimum(rows.min(0), 0))
+    np.testing.assert_array_equal(hi, np.maximum(rows.max(0), 0))
+    assert int(bits) == int(np.bitwise_or.reduce((rows - first).ravel()))
+    a = np.unique(rng.integers(0, 50, 30))
+    b = np.sort(rng.integers(0, 50, 40))
+    assert k.merge_distinct(a, b).tolist() == sorted(set(a.tolist()) | set(b.tolist()))
+    assert k.merge_distinct(a[:0], b[:0]).tolist() == []
+
+
 def test_visited_set_spreads_multiples_of_large_powers_of_two():
     """Coarse lattice points (multiples of 2^40) must not pile into a few slots."""
     from uniplan.continuous import _kernels

@@ -7,69 +7,56 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def drop_repeats(rows, d):
-    """The first d columns of ``rows`` without rows equal to the row before them."""
-    out = np.empty((rows.shape[0], d), dtype=np.int64)
-    m = 0
+def drop_repeats(rows, d, first, lo, hi):
+    """(the first d columns of ``rows``, any layout, without the rows equal to the row
+    before them, as columns (d, m); the OR of their p_k - first_k), lo and hi widened to
+    them in place (a pass per column: vectorised)."""
+    out = np.empty((d, rows.shape[0]), dtype=np.int64)
+    m, bits = 0, np.int64(0)
     for t in range(rows.shape[0]):
-        same = m > 0
+        same = t > 0
         for k in range(d):
-            same = same and rows[t, k] == out[m - 1, k]
-        if not same:
-            for k in range(d):
-                out[m, k] = rows[t, k]
-            m += 1
-    return out[:m]
-
-
-@njit(cache=True, nogil=True)
-def key_layout(points):
-    """(lo, shift, widths): the smallest coordinates, the common power of two of
-    points - lo, and the bits of each coordinate's range after that shift."""
-    n, d = points.shape
-    lo = points[0].copy()
-    hi = points[0].copy()
-    for t in range(n):
-        for k in range(d):
-            lo[k] = min(lo[k], points[t, k])
-            hi[k] = max(hi[k], points[t, k])
-    bits = np.int64(0)
-    for t in range(n):
-        for k in range(d):
-            bits |= points[t, k] - lo[k]
-    shift = 0
-    while bits != 0 and (bits >> shift) & 1 == 0:
-        shift += 1
-    widths = np.zeros(d, dtype=np.int64)
+            v = out[k, m] = rows[t, k]
+            same &= v == rows[max(t - 1, 0), k]
+        m += not same
     for k in range(d):
-        r = (hi[k] - lo[k]) >> shift
-        while r >> widths[k]:
-            widths[k] += 1
-    return lo, shift, widths
+        a, b, f, column = lo[k], hi[k], first[k], out[k]
+        for t in range(m):
+            a, b, bits = min(a, column[t]), max(b, column[t]), bits | (column[t] - f)
+        lo[k], hi[k] = a, b
+    return out[:, :m], bits
 
 
 @njit(cache=True, nogil=True)
 def pack(points, lo, shift, offsets):
-    """One int64 key per row: ((p_k - lo_k) >> shift) << offsets_k, summed."""
-    keys = np.zeros(points.shape[0], dtype=np.int64)
-    for t in range(points.shape[0]):
-        key = np.int64(0)
-        for k in range(points.shape[1]):
-            key |= ((points[t, k] - lo[k]) >> shift) << offsets[k]
-        keys[t] = key
+    """One int64 key per point (column of the (d, n) ``points``): ((p_k - lo_k) >> shift)
+    << offsets_k, summed."""
+    keys = np.zeros(points.shape[1], dtype=np.int64)
+    for k in range(points.shape[0]):
+        for t in range(points.shape[1]):
+            keys[t] |= ((points[k, t] - lo[k]) >> shift) << offsets[k]
     return keys
 
 
 @njit(cache=True, nogil=True)
-def unpack_distinct(keys, lo, shift, offsets, widths):
-    """The rows of the distinct values of the sorted ``keys``."""
-    d = lo.shape[0]
-    out = np.empty((keys.shape[0], d), dtype=np.int64)
-    m = 0
-    for t in range(keys.shape[0]):
-        if t == 0 or keys[t] != keys[t - 1]:
-            for k in range(d):
-                v = (keys[t] >> offsets[k]) & ((np.int64(1) << widths[k]) - 1)
-                out[m, k] = (v << shift) + lo[k]
-            m += 1
+def unpack(keys, lo, shift, offsets, widths):
+    """The points (d, n) of the keys (the inverse of :func:`pack`)."""
+    out = np.empty((lo.shape[0], keys.shape[0]), dtype=np.int64)
+    for k in range(lo.shape[0]):
+        for t in range(keys.shape[0]):
+            out[k, t] = (((keys[t] >> offsets[k]) & ((1 << widths[k]) - 1)) << shift) + lo[k]
+    return out
+
+
+@njit(cache=True, nogil=True)
+def merge_distinct(a, b):
+    """The sorted distinct values of the sorted arrays a and b."""
+    out = np.empty(a.shape[0] + b.shape[0], dtype=np.int64)
+    i = j = m = 0
+    while i < a.shape[0] or j < b.shape[0]:
+        take_a = j == b.shape[0] or (i < a.shape[0] and a[i] <= b[j])
+        v = a[i] if take_a else b[j]
+        i, j = i + take_a, j + (not take_a)
+        out[m] = v
+        m += m == 0 or out[m - 1] != v
     return out[:m]

@@ -2,14 +2,14 @@
 
 The dynamic plan visits millions of distinct fine-lattice points; a hash set of them
 misses the CPU caches on almost every insertion (~4 M steps/s). Instead the walk records
-its positions (it already can, for trajectories) and this accumulator sorts them in
-batches: repeats of the previous row (blocked moves)
-are dropped at once, the points are packed into one int64 key each (relative to the
-smallest coordinates, divided by their common power of two, each coordinate in as many
-bits as its range needs: exact), and a vectorised ``numpy.sort`` brings equal keys
-together. When the keys would need more than 63 bits, rows are compared whole
-(``numpy.unique``, slower, exact). The batch grows with the set, so every point is
-sorted O(log n) times at most.
+its positions (it already can, for trajectories) and this accumulator keeps the points
+seen as one sorted array of int64 keys: each point relative to the smallest coordinates
+seen, divided by the common power of two of the points' differences, each coordinate in
+as many bits as its range needs (exact). A batch of new points (repeats of the row
+before, blocked moves, dropped at once) is packed, sorted with numpy and merged in; when
+the bounds or the power of two change, the keys are packed anew, which keeps their
+order. When the keys would need more than 63 bits, rows are compared whole
+(``numpy.unique``, slower, exact).
 """
 
 from __future__ import annotations
@@ -25,15 +25,13 @@ __all__ = ["DistinctPoints"]
 _MIN_BATCH = 1 << 20
 
 
-def _distinct_rows(points: np.ndarray) -> np.ndarray:
-    """The distinct rows of an (n, d) int64 array (any order)."""
-    lo, shift, widths = _k.key_layout(points)
-    if int(widths.sum()) > 63:  # not packable into one key: the slower exact path
-        return np.unique(points, axis=0)
-    offsets = np.zeros_like(widths)
-    offsets[:-1] = np.cumsum(widths[::-1])[::-1][1:]  # the last coordinate in the low bits
-    keys = np.sort(_k.pack(points, lo, shift, offsets))  # numpy's sort: faster than numba's
-    return _k.unpack_distinct(keys, lo, shift, offsets, widths)
+def _layout(lo: np.ndarray, hi: np.ndarray, bits: int) -> tuple | None:
+    """(lo, shift, offsets, widths) of the keys of points in [lo, hi] whose differences
+    OR to ``bits``, or None past 63 bits (the last coordinate in the low bits)."""
+    shift = (bits & -bits).bit_length() - 1 if bits else 0
+    widths = np.array([(int(w) >> shift).bit_length() for w in hi - lo], dtype=np.int64)
+    offsets = np.cumsum(widths[::-1])[::-1] - widths
+    return (lo.copy(), shift, offsets, widths) if int(widths.sum()) <= 63 else None
 
 
 class DistinctPoints:
@@ -47,27 +45,41 @@ class DistinctPoints:
     """
 
     def __init__(self, first: Sequence[int] = (0, 0)):
-        self._points = np.array([first], dtype=np.int64)
+        self._first = np.array(first, dtype=np.int64)
+        self._lo, self._hi, self._bits = self._first.copy(), self._first.copy(), 0
+        self._layout = _layout(self._lo, self._hi, 0)
+        self._keys = np.zeros(1, dtype=np.int64)  # the first point
+        self._rows: np.ndarray | None = None  # the points (d, n), once keys pass 63 bits
         self._pending: list[np.ndarray] = []
-        self._n_pending = 0
 
     def add(self, points: np.ndarray) -> None:
         """Add the rows of an (n, >= d) int64 array (its first d columns; copied)."""
-        if points.shape[0] == 0:
-            return
-        rows = np.ascontiguousarray(points, dtype=np.int64)
-        self._pending.append(_k.drop_repeats(rows, self._points.shape[1]))
-        self._n_pending += self._pending[-1].shape[0]
-        if self._n_pending >= max(_MIN_BATCH, self._points.shape[0]):
+        new, bits = _k.drop_repeats(np.asarray(points, dtype=np.int64), self._first.shape[0],
+                                     self._first, self._lo, self._hi)  # fmt: skip
+        self._pending.append(new)
+        self._bits |= int(bits)
+        if sum(p.shape[1] for p in self._pending) >= max(_MIN_BATCH, self._size()):
             self._flush()
 
+    def _size(self) -> int:
+        return int(self._keys.shape[0] if self._rows is None else self._rows.shape[1])
+
     def _flush(self) -> None:
-        if self._pending:
-            self._points = _distinct_rows(np.concatenate([self._points, *self._pending]))
-            self._pending, self._n_pending = [], 0
+        if not self._pending:
+            return
+        new, self._pending = np.concatenate(self._pending, axis=1), []
+        layout = _layout(self._lo, self._hi, self._bits)
+        if layout is None or self._rows is not None:  # points compared whole
+            old = _k.unpack(self._keys, *self._layout) if self._rows is None else self._rows
+            self._rows = np.unique(np.concatenate([old, new], axis=1), axis=1)
+            return
+        old, self._layout = self._layout, layout
+        if not all(np.array_equal(a, b) for a, b in zip(old, layout, strict=True)):
+            self._keys = _k.pack(_k.unpack(self._keys, *old), *layout[:3])  # keeps their order
+        self._keys = _k.merge_distinct(self._keys, np.sort(_k.pack(new, *layout[:3])))
 
     @property
     def count(self) -> int:
         """The number of distinct points added so far (the first one included)."""
         self._flush()
-        return int(self._points.shape[0])
+        return self._size()
