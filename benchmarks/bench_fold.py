@@ -57,19 +57,29 @@ class Memory:
         return self.values[offset : offset + count]
 
 
-def measure(steps: int, only: str | None = None, visits: bool = False) -> dict:
-    """Rates (M steps per CPU second) of every case (of plan ``only``), in this tree."""
+def pre_drawn(world, steps: int) -> Memory:
+    """Digits of base 2d (seed 1) for ``steps`` steps of any plan (two digits a step)."""
     import numpy as np
 
+    return Memory(np.random.default_rng(1).integers(0, 2 * world.d, 2 * steps + 16, np.uint8))
+
+
+def budget_problem(world, collision: str):
+    """The world's problem with its goal put off the lattice (radius 1e-12), so that every
+    run spends its whole budget."""
+    goal = tuple(g + 1e-7 * (k + 1) for k, g in enumerate(world.goal))
+    return world.make_problem(goal=goal, goal_radius=1e-12, collision=collision)
+
+
+def measure(steps: int, only: str | None = None, visits: bool = False) -> dict:
+    """Rates (M steps per CPU second) of every case (of plan ``only``), in this tree."""
     load, run, plans = _engine()
     out = {}
     for spec, label in CASES:
         world = load(spec.replace("discs:", "balls:d=2:"))
-        source = Memory(np.random.default_rng(1).integers(0, 2 * world.d, 2 * steps + 16, np.uint8))
-
-        goal = tuple(g + 1e-7 * (k + 1) for k, g in enumerate(world.goal))
+        source = pre_drawn(world, steps)
         for collision in ("endpoint", "segment"):
-            problem = world.make_problem(goal=goal, goal_radius=1e-12, collision=collision)
+            problem = budget_problem(world, collision)
             for name, cls in plans.items():
                 if only is not None and name != only:
                     continue

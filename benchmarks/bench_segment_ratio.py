@@ -19,27 +19,12 @@ import os
 import statistics
 import time
 
-import numpy as np
+from bench_fold import CASES, budget_problem, pre_drawn  # the same worlds, digits, goals
 
 from uniplan.continuous import DynamicStepPlan, load_continuous_world, run_continuous
 
-CASES = (
-    ("balls:d=2:n=20:r=0.03..0.08:seed=1", "2-D, 20 discs", 130.0),
-    ("balls:d=2:n=1000:r=0.005..0.012:seed=1", "2-D, 1000 discs", 130.0),
-    ("balls:d=3:n=100:r=0.03..0.06:seed=1", "3-D, 100 balls", 140.0),
-)
-
-
-class Memory:
-    """Pre-drawn digits, so that digit generation is not timed."""
-
-    name = "memory"
-
-    def __init__(self, values) -> None:
-        self.values = values
-
-    def digits(self, offset: int, count: int, base: int = 4):
-        return self.values[offset : offset + count]
+#: The issue's endpoint rates of the dynamic plan on a quiet machine, by dimension.
+QUIET_ENDPOINT = {2: 130.0, 3: 140.0}
 
 
 def _rate(problem, plan, steps: int) -> float:
@@ -58,13 +43,10 @@ def main() -> None:
     args = parser.parse_args()
     print(f"load average at start: {os.getloadavg()}")
     print(f"{'case':<18} {'endpoint':>9} {'segment':>9} {'ratio':>6}  (M steps per CPU second)")
-    for spec, label, quiet in CASES:
+    for spec, label in CASES:
         world = load_continuous_world(spec)
-        rng = np.random.default_rng(1)
-        plan = DynamicStepPlan(Memory(rng.integers(0, 2 * world.d, 2 * args.steps + 16, np.uint8)))
-        goal = tuple(g + 1e-7 * (k + 1) for k, g in enumerate(world.goal))
-        problems = [world.make_problem(goal=goal, goal_radius=1e-12, collision=c)
-                    for c in ("endpoint", "segment")]  # fmt: skip
+        plan = DynamicStepPlan(pre_drawn(world, args.steps))
+        problems = [budget_problem(world, c) for c in ("endpoint", "segment")]
         for problem in problems:
             run_continuous(problem, plan, args.steps, count_visited=False)  # tables, compile
         ratios = []
@@ -72,7 +54,7 @@ def main() -> None:
             end, seg = (_rate(problem, plan, args.steps) for problem in problems)
             ratios.append(seg / end)
             print(f"{label:<18} {end:9.1f} {seg:9.1f} {seg / end:6.3f}")
-        median = statistics.median(ratios)
+        median, quiet = statistics.median(ratios), QUIET_ENDPOINT[world.d]
         print(f"{label:<18} median ratio {median:.3f}, at {quiet:.0f} M endpoint: "
               f"{median * quiet:.1f} M steps/s")  # fmt: skip
     print(f"load average at end: {os.getloadavg()}")
